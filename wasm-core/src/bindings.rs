@@ -1,0 +1,228 @@
+//! The wasm-bindgen layer, kept thin: `Raw*` types convert at the edge and turn
+//! every `Error` into a JavaScript exception carrying its message.
+
+use crate::error::Error;
+use crate::load;
+use crate::options::JsOptions;
+use crate::stream::{timed_trace, Bleeding, Droplet, TimedTrack};
+use crate::surface::{Surface, SurfaceOptions};
+use crate::walk::Stop;
+use glam::DVec3;
+use std::rc::Rc;
+use wasm_bindgen::prelude::*;
+
+impl From<Error> for JsValue {
+    fn from(error: Error) -> JsValue {
+        js_sys::Error::new(&error.message).into()
+    }
+}
+
+type JsResult<T> = std::result::Result<T, JsValue>;
+
+#[wasm_bindgen]
+pub struct RawSurface {
+    inner: Rc<Surface>,
+}
+
+fn surface_options(weld_tolerance: f64) -> JsResult<SurfaceOptions> {
+    if !(weld_tolerance.is_finite() && weld_tolerance >= 0.0) {
+        return Err(
+            Error::argument(format!("weldTolerance must be >= 0, got {weld_tolerance}")).into(),
+        );
+    }
+    Ok(SurfaceOptions { weld_tolerance })
+}
+
+#[wasm_bindgen]
+impl RawSurface {
+    /// Model bytes; `resolve(uri)` returns an external glTF buffer's bytes or undefined.
+    #[wasm_bindgen(js_name = fromBytes)]
+    pub fn from_bytes(
+        bytes: &[u8],
+        resolve: &js_sys::Function,
+        weld_tolerance: f64,
+    ) -> JsResult<RawSurface> {
+        let options = surface_options(weld_tolerance)?;
+        let resolver = |uri: &str| -> Option<Vec<u8>> {
+            let value = resolve
+                .call1(&JsValue::NULL, &JsValue::from_str(uri))
+                .ok()?;
+            value
+                .dyn_into::<js_sys::Uint8Array>()
+                .ok()
+                .map(|a| a.to_vec())
+        };
+        let soup = load::load(bytes, &resolver)?;
+        Ok(RawSurface {
+            inner: Rc::new(Surface::new(&soup, &options)?),
+        })
+    }
+
+    #[wasm_bindgen(js_name = fromArrays)]
+    pub fn from_arrays(
+        positions: &[f32],
+        indices: &[u32],
+        weld_tolerance: f64,
+    ) -> JsResult<RawSurface> {
+        let options = surface_options(weld_tolerance)?;
+        let soup = load::from_arrays(positions, indices)?;
+        Ok(RawSurface {
+            inner: Rc::new(Surface::new(&soup, &options)?),
+        })
+    }
+
+    #[wasm_bindgen(js_name = infoJson)]
+    pub fn info_json(&self) -> String {
+        serde_json::to_string(self.inner.info()).unwrap_or_default()
+    }
+
+    /// Welded vertex positions, xyz per vertex.
+    pub fn positions(&self) -> Vec<f32> {
+        let s = &self.inner;
+        (0..s.vertex_count())
+            .flat_map(|v| s.position(v).as_vec3().to_array())
+            .collect()
+    }
+
+    /// Smooth vertex normals, xyz per vertex.
+    pub fn normals(&self) -> Vec<f32> {
+        let s = &self.inner;
+        (0..s.vertex_count())
+            .flat_map(|v| s.vertex_normal(v).as_vec3().to_array())
+            .collect()
+    }
+
+    /// Triangle vertex indices, three per face.
+    pub fn indices(&self) -> Vec<u32> {
+        let s = &self.inner;
+        (0..s.face_count()).flat_map(|f| s.triangle(f)).collect()
+    }
+
+    /// `[x, y, z, nx, ny, nz]` of the surface point closest to (x, y, z).
+    #[wasm_bindgen(js_name = closestPoint)]
+    pub fn closest_point(&self, x: f64, y: f64, z: f64) -> JsResult<Vec<f64>> {
+        let p = finite_point(x, y, z)?;
+        let point = self.inner.closest_point(p);
+        let (at, normal) = (
+            self.inner.point_position(&point),
+            self.inner.point_normal(&point),
+        );
+        Ok([at.to_array(), normal.to_array()].concat())
+    }
+}
+
+fn finite_point(x: f64, y: f64, z: f64) -> JsResult<DVec3> {
+    let p = DVec3::new(x, y, z);
+    if !p.is_finite() {
+        return Err(Error::argument(format!("point must be finite, got ({x}, {y}, {z})")).into());
+    }
+    Ok(p)
+}
+
+/// The whole descent from the point closest to (x, y, z), as `TraceResult` JSON.
+#[wasm_bindgen]
+pub fn trace(surface: &RawSurface, x: f64, y: f64, z: f64, options_json: &str) -> JsResult<String> {
+    let options = JsOptions::parse(options_json)?;
+    let track = timed_trace(
+        &surface.inner,
+        finite_point(x, y, z)?,
+        &options.walk()?,
+        &options.speed()?,
+        options.max_time()?,
+    )?;
+    Ok(trace_json(&track).to_string())
+}
+
+fn trace_json(track: &TimedTrack) -> serde_json::Value {
+    serde_json::json!({
+        "start": track.start.to_array(),
+        "points": track.points.iter().map(|p| p.to_array()).collect::<Vec<_>>(),
+        "speeds": track.speeds,
+        "length": track.length,
+        "time": track.time,
+        "stop": track.stop,
+        "steps": track.steps,
+    })
+}
+
+#[wasm_bindgen]
+pub struct RawBleeding {
+    surface: Rc<Surface>,
+    inner: Bleeding,
+}
+
+#[wasm_bindgen]
+impl RawBleeding {
+    #[wasm_bindgen(constructor)]
+    pub fn new(surface: &RawSurface, options_json: &str) -> JsResult<RawBleeding> {
+        let options = JsOptions::parse(options_json)?.stream()?;
+        Ok(RawBleeding {
+            surface: surface.inner.clone(),
+            inner: Bleeding::new(options)?,
+        })
+    }
+
+    #[wasm_bindgen(js_name = addSource)]
+    pub fn add_source(&mut self, x: f64, y: f64, z: f64) -> JsResult<u32> {
+        Ok(self
+            .inner
+            .add_source(&self.surface, finite_point(x, y, z)?)?)
+    }
+
+    #[wasm_bindgen(js_name = sourceCount)]
+    pub fn source_count(&self) -> u32 {
+        self.inner.source_count()
+    }
+
+    pub fn step(&mut self, dt: f64) -> JsResult<()> {
+        Ok(self.inner.step(&self.surface, dt)?)
+    }
+
+    #[wasm_bindgen(js_name = setGravity)]
+    pub fn set_gravity(&mut self, x: f64, y: f64, z: f64) -> JsResult<()> {
+        Ok(self.inner.set_gravity(&self.surface, DVec3::new(x, y, z))?)
+    }
+
+    /// New balls of one source: centre xyz and normal xyz each.
+    #[wasm_bindgen(js_name = takeNewBalls)]
+    pub fn take_new_balls(&mut self, source: u32) -> JsResult<Vec<f32>> {
+        let balls = self.inner.take_new_balls(source)?;
+        Ok(balls
+            .iter()
+            .flat_map(|b| [b.centre.as_vec3().to_array(), b.normal.as_vec3().to_array()].concat())
+            .collect())
+    }
+
+    /// `[x, y, z, vx, vy, vz, speed, nx, ny, nz, travelled, stopCode]`.
+    pub fn droplet(&self, source: u32) -> JsResult<Vec<f64>> {
+        Ok(droplet_array(&self.inner.droplet(source)?))
+    }
+
+    pub fn clear(&mut self) {
+        self.inner.clear();
+    }
+}
+
+fn droplet_array(d: &Droplet) -> Vec<f64> {
+    let mut out = Vec::with_capacity(12);
+    out.extend(d.position.to_array());
+    out.extend(d.velocity.to_array());
+    out.push(d.speed);
+    out.extend(d.normal.to_array());
+    out.push(d.travelled);
+    out.push(stop_code(d.stop));
+    out
+}
+
+/// Matches `STOPS` in web/src/core/stream.ts.
+fn stop_code(stop: Option<Stop>) -> f64 {
+    match stop {
+        None => 0.0,
+        Some(Stop::Minimum) => 1.0,
+        Some(Stop::Flat) => 2.0,
+        Some(Stop::Boundary) => 3.0,
+        Some(Stop::MaxSteps) => 4.0,
+        Some(Stop::MaxLength) => 5.0,
+        Some(Stop::MaxTime) => 6.0,
+    }
+}

@@ -1,0 +1,386 @@
+//! Bleeding over time: front droplets that walk at the speed law and lay the
+//! groove behind them as the paper's list of balls. Only the fronts are dynamic.
+
+use crate::error::{Error, Result};
+use crate::speed::SpeedLaw;
+use crate::surface::Surface;
+use crate::walk::{Segment, Step, Stop, WalkOptions, Walker};
+use glam::DVec3;
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StreamOptions {
+    pub speed: SpeedLaw,
+    /// Gravity for new sources (model space of the surface).
+    pub gravity: DVec3,
+    /// Groove ball radius, meters.
+    pub ball_radius: f64,
+    /// Distance between consecutive balls; at most `ball_radius / 3` for a smooth groove.
+    pub ball_spacing: f64,
+    pub max_steps: u32,
+}
+
+impl Default for StreamOptions {
+    fn default() -> Self {
+        let ball_radius = 0.002;
+        Self {
+            speed: SpeedLaw::default(),
+            gravity: WalkOptions::default().gravity,
+            ball_radius,
+            ball_spacing: ball_radius / 4.0,
+            max_steps: WalkOptions::default().max_steps,
+        }
+    }
+}
+
+impl StreamOptions {
+    pub fn validate(&self) -> Result<()> {
+        if !(self.ball_radius.is_finite() && self.ball_radius > 0.0) {
+            return Err(Error::argument(format!(
+                "ballRadius must be positive, got {}",
+                self.ball_radius
+            )));
+        }
+        if !(self.ball_spacing > 0.0 && self.ball_spacing <= self.ball_radius / 3.0 + 1e-12) {
+            return Err(Error::argument(format!(
+                "ballSpacing must be in (0, ballRadius/3 = {}], got {}",
+                self.ball_radius / 3.0,
+                self.ball_spacing
+            )));
+        }
+        check_gravity(self.gravity)
+    }
+}
+
+pub fn check_gravity(g: DVec3) -> Result<()> {
+    if !(g.is_finite() && g.length() > 1e-12) {
+        return Err(Error::argument(format!(
+            "gravity must be a nonzero finite vector, got {g:?}"
+        )));
+    }
+    Ok(())
+}
+
+/// One groove ball: centre on the surface and the smooth surface normal there.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Ball {
+    pub centre: DVec3,
+    pub normal: DVec3,
+}
+
+/// What the renderer needs of a front droplet.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Droplet {
+    pub position: DVec3,
+    pub velocity: DVec3,
+    pub speed: f64,
+    pub normal: DVec3,
+    pub travelled: f64,
+    pub stop: Option<Stop>,
+}
+
+/// The move in progress and how far along it the droplet is.
+#[derive(Debug, Clone, Copy)]
+struct Progress {
+    segment: Segment,
+    start_normal: DVec3,
+    end_normal: DVec3,
+    along: f64,
+}
+
+impl Progress {
+    fn left(&self) -> f64 {
+        (self.segment.length() - self.along).max(0.0)
+    }
+    fn direction(&self) -> DVec3 {
+        (self.segment.to - self.segment.from).normalize_or_zero()
+    }
+    fn at(&self, along: f64) -> Ball {
+        let length = self.segment.length();
+        let s = if length > 0.0 {
+            (along / length).clamp(0.0, 1.0)
+        } else {
+            1.0
+        };
+        Ball {
+            centre: self.segment.from.lerp(self.segment.to, s),
+            normal: self
+                .start_normal
+                .lerp(self.end_normal, s)
+                .normalize_or_zero(),
+        }
+    }
+}
+
+/// One injury: its walk, its front droplet and the track it has laid.
+#[derive(Debug, Clone)]
+struct Source {
+    walker: Walker,
+    progress: Option<Progress>,
+    /// Where the droplet is when no move is in progress.
+    rest: Ball,
+    speed: f64,
+    travelled: f64,
+    stop: Option<Stop>,
+    balls: Vec<Ball>,
+    sent: usize,
+}
+
+/// Any number of sources on one surface. The surface is passed to each call
+/// instead of held, so the caller decides who owns it.
+#[derive(Debug, Clone)]
+pub struct Bleeding {
+    options: StreamOptions,
+    sources: Vec<Source>,
+}
+
+impl Bleeding {
+    pub fn new(options: StreamOptions) -> Result<Self> {
+        options.validate()?;
+        Ok(Self {
+            options,
+            sources: Vec::new(),
+        })
+    }
+
+    pub fn options(&self) -> &StreamOptions {
+        &self.options
+    }
+
+    pub fn source_count(&self) -> u32 {
+        self.sources.len() as u32
+    }
+
+    /// Starts a bleed at the surface point closest to `at`; returns its id.
+    pub fn add_source(&mut self, surface: &Surface, at: DVec3) -> Result<u32> {
+        if !at.is_finite() {
+            return Err(Error::argument(format!(
+                "bleed position must be finite, got {at:?}"
+            )));
+        }
+        let start = surface.closest_point(at);
+        let rest = Ball {
+            centre: surface.point_position(&start),
+            normal: surface.point_normal(&start),
+        };
+        self.sources.push(Source {
+            walker: Walker::new(surface, start, self.options.gravity, self.options.max_steps),
+            progress: None,
+            rest,
+            speed: 0.0,
+            travelled: 0.0,
+            stop: None,
+            balls: vec![rest],
+            sent: 0,
+        });
+        Ok(self.sources.len() as u32 - 1)
+    }
+
+    /// New gravity for new sources and for fronts still moving (they re-walk from where they are).
+    pub fn set_gravity(&mut self, surface: &Surface, gravity: DVec3) -> Result<()> {
+        check_gravity(gravity)?;
+        if gravity.normalize().dot(self.options.gravity.normalize()) > 1.0 - 1e-12 {
+            return Ok(());
+        }
+        self.options.gravity = gravity;
+        for source in self.sources.iter_mut().filter(|s| s.stop.is_none()) {
+            let here = source.droplet_ball();
+            let point = surface.closest_point(here.centre);
+            source.walker = Walker::new(surface, point, gravity, self.options.max_steps);
+            source.rest = here;
+            source.progress = None;
+        }
+        Ok(())
+    }
+
+    /// Advances every front by `dt` seconds; any split of the same time gives the same track.
+    pub fn step(&mut self, surface: &Surface, dt: f64) -> Result<()> {
+        if !(dt.is_finite() && dt >= 0.0) {
+            return Err(Error::argument(format!(
+                "dt must be a finite time >= 0, got {dt}"
+            )));
+        }
+        for source in &mut self.sources {
+            source.advance(surface, &self.options, dt);
+        }
+        Ok(())
+    }
+
+    /// Balls laid since the last call for this source (the groove is static: none is sent twice).
+    pub fn take_new_balls(&mut self, source: u32) -> Result<&[Ball]> {
+        let source = self.source_mut(source)?;
+        let start = source.sent;
+        source.sent = source.balls.len();
+        Ok(&source.balls[start..])
+    }
+
+    /// The whole track laid so far.
+    pub fn balls(&self, source: u32) -> Result<&[Ball]> {
+        Ok(&self.source(source)?.balls)
+    }
+
+    pub fn droplet(&self, source: u32) -> Result<Droplet> {
+        let source = self.source(source)?;
+        let here = source.droplet_ball();
+        let moving = source.stop.is_none();
+        let direction = source
+            .progress
+            .map(|p| p.direction())
+            .unwrap_or(DVec3::ZERO);
+        let speed = if moving { source.speed } else { 0.0 };
+        Ok(Droplet {
+            position: here.centre,
+            velocity: direction * speed,
+            speed,
+            normal: here.normal,
+            travelled: source.travelled,
+            stop: source.stop,
+        })
+    }
+
+    pub fn clear(&mut self) {
+        self.sources.clear();
+    }
+
+    fn source(&self, id: u32) -> Result<&Source> {
+        self.sources
+            .get(id as usize)
+            .ok_or_else(|| unknown_source(id, self.sources.len()))
+    }
+
+    fn source_mut(&mut self, id: u32) -> Result<&mut Source> {
+        let count = self.sources.len();
+        self.sources
+            .get_mut(id as usize)
+            .ok_or_else(|| unknown_source(id, count))
+    }
+}
+
+fn unknown_source(id: u32, count: usize) -> Error {
+    Error::argument(format!("no bleeding source {id} (there are {count})"))
+}
+
+impl Source {
+    fn droplet_ball(&self) -> Ball {
+        self.progress.map(|p| p.at(p.along)).unwrap_or(self.rest)
+    }
+
+    fn advance(&mut self, surface: &Surface, options: &StreamOptions, mut dt: f64) {
+        let law = &options.speed;
+        while dt > 0.0 && self.stop.is_none() {
+            let Some(mut progress) = self.progress.or_else(|| self.next_move(surface)) else {
+                return;
+            };
+            let terminal = law.terminal(progress.segment.slope);
+            let left = progress.left();
+            let (moved, took) = match law.time_to_cover(self.speed, terminal, left) {
+                Some(t) if t <= dt => (left, t),
+                _ => (law.distance_after(self.speed, terminal, dt).min(left), dt),
+            };
+            self.speed = law.speed_after(self.speed, terminal, took);
+            progress.along += moved;
+            self.lay_balls(&progress, moved, options.ball_spacing);
+            dt -= took;
+            self.progress = (progress.left() > 0.0).then_some(progress);
+            if self.progress.is_none() {
+                self.rest = progress.at(progress.segment.length());
+            }
+        }
+    }
+
+    fn next_move(&mut self, surface: &Surface) -> Option<Progress> {
+        match self.walker.next(surface) {
+            Step::Move(segment) => {
+                let progress = Progress {
+                    segment,
+                    start_normal: self.rest.normal,
+                    end_normal: surface.point_normal(&segment.end),
+                    along: 0.0,
+                };
+                self.progress = Some(progress);
+                Some(progress)
+            }
+            Step::Stop(stop) => {
+                self.stop = Some(stop);
+                None
+            }
+        }
+    }
+
+    /// Balls sit at every multiple of `spacing` along the travelled length.
+    fn lay_balls(&mut self, progress: &Progress, moved: f64, spacing: f64) {
+        let before = self.travelled;
+        self.travelled += moved;
+        let segment_start = before - (progress.along - moved);
+        let mut next = ((before / spacing).floor() + 1.0) * spacing;
+        while next <= self.travelled {
+            self.balls.push(progress.at(next - segment_start));
+            next += spacing;
+        }
+    }
+}
+
+/// A whole walk with the speed law applied: what `bloodstream trace` prints.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TimedTrack {
+    pub start: DVec3,
+    pub points: Vec<DVec3>,
+    /// Terminal speed on each segment, m/s.
+    pub speeds: Vec<f64>,
+    pub length: f64,
+    /// Sum of segment length / speed, seconds.
+    pub time: f64,
+    pub stop: Stop,
+    pub steps: u32,
+}
+
+/// Walks from the surface point closest to `at`, stopping early past `max_time` seconds.
+pub fn timed_trace(
+    surface: &Surface,
+    at: DVec3,
+    walk: &WalkOptions,
+    law: &SpeedLaw,
+    max_time: f64,
+) -> Result<TimedTrack> {
+    check_gravity(walk.gravity)?;
+    if !at.is_finite() {
+        return Err(Error::argument(format!(
+            "trace start must be finite, got {at:?}"
+        )));
+    }
+    let track = crate::walk::trace(surface, surface.closest_point(at), walk);
+    let mut timed = TimedTrack {
+        start: track.start,
+        points: vec![track.start],
+        speeds: Vec::new(),
+        length: 0.0,
+        time: 0.0,
+        stop: track.stop,
+        steps: track.steps,
+    };
+    for segment in &track.segments {
+        let speed = law.terminal(segment.slope);
+        let duration = segment.length() / speed;
+        if timed.time + duration > max_time {
+            let fraction = ((max_time - timed.time) / duration).clamp(0.0, 1.0);
+            timed.push(
+                segment.from.lerp(segment.to, fraction),
+                speed,
+                max_time - timed.time,
+            );
+            timed.stop = Stop::MaxTime;
+            break;
+        }
+        timed.push(segment.to, speed, duration);
+    }
+    Ok(timed)
+}
+
+impl TimedTrack {
+    fn push(&mut self, point: DVec3, speed: f64, duration: f64) {
+        let from = self.points.last().copied().unwrap_or(self.start);
+        self.length += (point - from).length();
+        self.time += duration;
+        self.points.push(point);
+        self.speeds.push(speed);
+    }
+}

@@ -1,0 +1,104 @@
+//! Soup → surface: weld, drop degenerate and duplicate faces, compact vertices.
+
+use super::tolerance::DEGENERATE_SINE;
+use super::weld::Welder;
+use super::SurfaceOptions;
+use crate::error::{Error, Result};
+use crate::load::TriangleSoup;
+use glam::DVec3;
+use std::collections::HashSet;
+
+/// Welded, compacted faces: only vertices used by kept faces, numbered in
+/// order of first use (so an indexed mesh and its split copy number alike).
+pub(crate) struct Faces {
+    pub positions: Vec<DVec3>,
+    pub triangles: Vec<[u32; 3]>,
+    pub dropped: u32,
+}
+
+pub(crate) fn weld_and_clean(soup: &TriangleSoup, options: &SurfaceOptions) -> Result<Faces> {
+    if soup.triangles.is_empty() {
+        return Err(Error::invalid("the model has no triangles"));
+    }
+    let count = soup.positions.len();
+    let mut min = DVec3::INFINITY;
+    let mut max = DVec3::NEG_INFINITY;
+    for (f, t) in soup.triangles.iter().enumerate() {
+        for &v in t {
+            let Some(p) = soup.positions.get(v as usize) else {
+                return Err(Error::invalid(format!(
+                    "triangle {f} uses vertex {v}, but there are only {count} vertices"
+                )));
+            };
+            let p = p.as_dvec3();
+            if !p.is_finite() {
+                return Err(Error::invalid(format!(
+                    "vertex {v} has a non-finite position"
+                )));
+            }
+            min = min.min(p);
+            max = max.max(p);
+        }
+    }
+    let diagonal = (max - min).length();
+    let mut welder = Welder::new(min, options.weld_tolerance * diagonal);
+    let mut welded_id = vec![u32::MAX; count];
+    let mut seen = HashSet::new();
+    let mut kept = Vec::with_capacity(soup.triangles.len());
+    let mut dropped = 0;
+    for t in &soup.triangles {
+        let ids = t.map(|v| {
+            let slot = &mut welded_id[v as usize];
+            if *slot == u32::MAX {
+                *slot = welder.insert(soup.positions[v as usize].as_dvec3());
+            }
+            *slot
+        });
+        let corners = ids.map(|v| {
+            welder
+                .positions
+                .get(v as usize)
+                .copied()
+                .unwrap_or(DVec3::ZERO)
+        });
+        let mut key = ids;
+        key.sort_unstable();
+        // A duplicate (same three vertices, either winding) adds nothing the walk
+        // can use and would make its edges look non-manifold.
+        if is_degenerate(corners) || key[0] == key[1] || key[1] == key[2] || !seen.insert(key) {
+            dropped += 1;
+            continue;
+        }
+        kept.push(ids);
+    }
+    if kept.is_empty() {
+        return Err(Error::invalid("every triangle of the model has zero area"));
+    }
+    // Compact: keep only vertices that kept faces use.
+    let mut new_id = vec![u32::MAX; welder.positions.len()];
+    let mut positions = Vec::new();
+    for t in kept.iter_mut() {
+        for v in t.iter_mut() {
+            let slot = &mut new_id[*v as usize];
+            if *slot == u32::MAX {
+                *slot = positions.len() as u32;
+                positions.push(welder.positions[*v as usize]);
+            }
+            *v = *slot;
+        }
+    }
+    Ok(Faces {
+        positions,
+        triangles: kept,
+        dropped,
+    })
+}
+
+fn is_degenerate([a, b, c]: [DVec3; 3]) -> bool {
+    let longest = (b - a)
+        .length_squared()
+        .max((c - b).length_squared())
+        .max((a - c).length_squared());
+    let twice_area = (b - a).cross(c - a).length();
+    !(twice_area > DEGENERATE_SINE * longest)
+}

@@ -1,0 +1,355 @@
+//! Surface: a welded, connected triangle mesh the droplet can walk on.
+//!
+//! Built from a `TriangleSoup`: vertices welded by position (seams), zero-area
+//! triangles dropped, edge–face adjacency, vertex normals and a spatial index
+//! for closest-point queries. Positions are f64 so the walk's predicates are stable.
+
+mod adjacency;
+mod build;
+mod bvh;
+pub mod tolerance;
+mod triangle;
+mod weld;
+
+use crate::error::Result;
+use crate::load::TriangleSoup;
+use adjacency::Csr;
+use bvh::Bvh;
+use glam::DVec3;
+use tolerance::SNAP_BARY;
+
+/// Marks "no face on this side" in `Edge::faces`.
+pub const NO_FACE: u32 = u32::MAX;
+
+/// A point on the surface, tagged by where it lies: the walk dispatches on this.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum SurfacePoint {
+    Vertex(u32),
+    /// On edge `edge` at parameter `t` ∈ (0, 1) from `vertices[0]` to `vertices[1]`.
+    Edge {
+        edge: u32,
+        t: f64,
+    },
+    /// Inside face `face`, barycentric coordinates over its three corners.
+    Face {
+        face: u32,
+        bary: DVec3,
+    },
+}
+
+/// An undirected edge and the faces beside it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Edge {
+    pub vertices: [u32; 2],
+    /// Up to two faces; `NO_FACE` where there is none. Non-manifold edges keep
+    /// `NO_FACE` on both sides for the walk (it treats them as boundary).
+    pub faces: [u32; 2],
+    /// More than two faces share this edge.
+    pub non_manifold: bool,
+}
+
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize)]
+pub struct BoundingBox {
+    pub min: [f64; 3],
+    pub max: [f64; 3],
+}
+
+/// What `bloodstream info` prints (after welding).
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize)]
+#[serde(rename_all = "camelCase")]
+pub struct SurfaceInfo {
+    pub triangles: u32,
+    pub vertices: u32,
+    pub boundary_edges: u32,
+    pub non_manifold_edges: u32,
+    /// Triangles dropped: zero area after welding, or a duplicate of another.
+    pub degenerate_triangles: u32,
+    pub skipped_primitives: u32,
+    pub bbox: BoundingBox,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SurfaceOptions {
+    /// Weld distance as a fraction of the bounding-box diagonal.
+    pub weld_tolerance: f64,
+}
+
+impl Default for SurfaceOptions {
+    fn default() -> Self {
+        Self {
+            weld_tolerance: 1e-6,
+        }
+    }
+}
+
+/// Returned by `edge` for an id that is not an edge of this surface.
+const NO_EDGE: Edge = Edge {
+    vertices: [0, 0],
+    faces: [NO_FACE; 2],
+    non_manifold: false,
+};
+
+/// Accessors never panic: an id that is out of range gives a zero vector, an
+/// empty list or `NO_EDGE`. Check ids with `contains` where they come from users.
+pub struct Surface {
+    positions: Vec<DVec3>,
+    triangles: Vec<[u32; 3]>,
+    face_normals: Vec<DVec3>,
+    vertex_normals: Vec<DVec3>,
+    edges: Vec<Edge>,
+    face_edges: Vec<[u32; 3]>,
+    vertex_faces: Csr,
+    vertex_edges: Csr,
+    on_boundary: Vec<bool>,
+    bvh: Bvh,
+    info: SurfaceInfo,
+    scale: f64,
+}
+
+impl Surface {
+    pub fn new(soup: &TriangleSoup, options: &SurfaceOptions) -> Result<Surface> {
+        let faces = build::weld_and_clean(soup, options)?;
+        let (positions, triangles) = (faces.positions, faces.triangles);
+        let adjacency = adjacency::build(positions.len(), &triangles);
+        let corners =
+            |t: &[u32; 3]| t.map(|v| positions.get(v as usize).copied().unwrap_or(DVec3::ZERO));
+        let mut face_normals = Vec::with_capacity(triangles.len());
+        let mut vertex_sums = vec![DVec3::ZERO; positions.len()];
+        for t in &triangles {
+            let [a, b, c] = corners(t);
+            // Unnormalised cross product: its length is twice the area (the weight).
+            let n = (b - a).cross(c - a);
+            face_normals.push(n.normalize_or_zero());
+            for &v in t {
+                if let Some(sum) = vertex_sums.get_mut(v as usize) {
+                    *sum += n;
+                }
+            }
+        }
+        // Inconsistent winding can cancel a vertex's sum; fall back to any face normal.
+        let vertex_normals = vertex_sums
+            .iter()
+            .enumerate()
+            .map(|(v, sum)| {
+                let first = adjacency.vertex_faces.row(v as u32).first();
+                let fallback = first.and_then(|&f| face_normals.get(f as usize)).copied();
+                sum.try_normalize().or(fallback).unwrap_or(DVec3::Y)
+            })
+            .collect();
+        let (mut min, mut max) = (DVec3::INFINITY, DVec3::NEG_INFINITY);
+        for p in &positions {
+            min = min.min(*p);
+            max = max.max(*p);
+        }
+        let info = SurfaceInfo {
+            triangles: triangles.len() as u32,
+            vertices: positions.len() as u32,
+            boundary_edges: adjacency.boundary_edges,
+            non_manifold_edges: adjacency.non_manifold_edges,
+            degenerate_triangles: faces.dropped,
+            skipped_primitives: soup.stats.skipped_primitives,
+            bbox: BoundingBox {
+                min: min.to_array(),
+                max: max.to_array(),
+            },
+        };
+        Ok(Surface {
+            bvh: Bvh::build(&positions, &triangles),
+            scale: (max - min).length(),
+            positions,
+            triangles,
+            face_normals,
+            vertex_normals,
+            edges: adjacency.edges,
+            face_edges: adjacency.face_edges,
+            vertex_faces: adjacency.vertex_faces,
+            vertex_edges: adjacency.vertex_edges,
+            on_boundary: adjacency.on_boundary,
+            info,
+        })
+    }
+    pub fn info(&self) -> &SurfaceInfo {
+        &self.info
+    }
+    pub fn vertex_count(&self) -> u32 {
+        self.positions.len() as u32
+    }
+    pub fn face_count(&self) -> u32 {
+        self.triangles.len() as u32
+    }
+    pub fn edge_count(&self) -> u32 {
+        self.edges.len() as u32
+    }
+    /// Model size: the bounding-box diagonal. Tolerances are relative to it.
+    pub fn scale(&self) -> f64 {
+        self.scale
+    }
+    pub fn position(&self, vertex: u32) -> DVec3 {
+        self.positions
+            .get(vertex as usize)
+            .copied()
+            .unwrap_or(DVec3::ZERO)
+    }
+    /// The three welded vertex ids of a face, counter-clockwise as loaded.
+    pub fn triangle(&self, face: u32) -> [u32; 3] {
+        self.triangles.get(face as usize).copied().unwrap_or([0; 3])
+    }
+    /// The three corner positions of a face.
+    pub fn corners(&self, face: u32) -> [DVec3; 3] {
+        self.triangle(face).map(|v| self.position(v))
+    }
+    /// Unit normal of a face.
+    pub fn face_normal(&self, face: u32) -> DVec3 {
+        self.face_normals
+            .get(face as usize)
+            .copied()
+            .unwrap_or(DVec3::ZERO)
+    }
+    /// Unit, area-weighted normal at a vertex.
+    pub fn vertex_normal(&self, vertex: u32) -> DVec3 {
+        self.vertex_normals
+            .get(vertex as usize)
+            .copied()
+            .unwrap_or(DVec3::ZERO)
+    }
+    pub fn edge(&self, edge: u32) -> &Edge {
+        self.edges.get(edge as usize).unwrap_or(&NO_EDGE)
+    }
+    /// Edge ids of a face: `[v0–v1, v1–v2, v2–v0]`.
+    pub fn face_edges(&self, face: u32) -> [u32; 3] {
+        self.face_edges
+            .get(face as usize)
+            .copied()
+            .unwrap_or([u32::MAX; 3])
+    }
+    pub fn vertex_faces(&self, vertex: u32) -> &[u32] {
+        self.vertex_faces.row(vertex)
+    }
+    pub fn vertex_edges(&self, vertex: u32) -> &[u32] {
+        self.vertex_edges.row(vertex)
+    }
+    /// The vertex lies on a boundary or non-manifold edge.
+    pub fn is_boundary_vertex(&self, vertex: u32) -> bool {
+        self.on_boundary
+            .get(vertex as usize)
+            .copied()
+            .unwrap_or(false)
+    }
+    /// World position of a surface point.
+    pub fn point_position(&self, point: &SurfacePoint) -> DVec3 {
+        match *point {
+            SurfacePoint::Vertex(v) => self.position(v),
+            SurfacePoint::Edge { edge, t } => {
+                let [a, b] = self.edge(edge).vertices.map(|v| self.position(v));
+                a.lerp(b, t)
+            }
+            SurfacePoint::Face { face, bary } => {
+                let [a, b, c] = self.corners(face);
+                a * bary.x + b * bary.y + c * bary.z
+            }
+        }
+    }
+    /// Interpolated unit vertex normal at a surface point (smooth, for drawing).
+    pub fn point_normal(&self, point: &SurfacePoint) -> DVec3 {
+        let (sum, face) = match *point {
+            SurfacePoint::Vertex(v) => return self.vertex_normal(v),
+            SurfacePoint::Edge { edge, t } => {
+                let e = self.edge(edge);
+                let [a, b] = e.vertices.map(|v| self.vertex_normal(v));
+                let face = self
+                    .vertex_faces(e.vertices[0])
+                    .first()
+                    .copied()
+                    .unwrap_or(0);
+                (a.lerp(b, t), face)
+            }
+            SurfacePoint::Face { face, bary } => {
+                let [a, b, c] = self.triangle(face).map(|v| self.vertex_normal(v));
+                (a * bary.x + b * bary.y + c * bary.z, face)
+            }
+        };
+        sum.try_normalize()
+            .unwrap_or_else(|| self.face_normal(face))
+    }
+    /// The surface point closest to `p` (spatial index, not a linear scan).
+    /// Lands on an `Edge` or `Vertex` when it is (within `SNAP_BARY`) on one.
+    /// A non-finite `p` gives the centroid of face 0.
+    pub fn closest_point(&self, p: DVec3) -> SurfacePoint {
+        let centroid = SurfacePoint::Face {
+            face: 0,
+            bary: DVec3::splat(1.0 / 3.0),
+        };
+        let Some(hit) = self.bvh.closest(p, &self.positions, &self.triangles) else {
+            return centroid;
+        };
+        self.snap(SurfacePoint::Face {
+            face: hit.face,
+            bary: hit.bary,
+        })
+        .unwrap_or(centroid)
+    }
+    /// Barycentric coordinates of `p` projected onto the plane of `face` (unclamped).
+    pub fn barycentric(&self, face: u32, p: DVec3) -> DVec3 {
+        let [a, b, c] = self.corners(face);
+        triangle::barycentric(p, a, b, c)
+    }
+    /// How the barycentric coordinates of a point in `face` change per unit
+    /// move along `direction` (its component in the face plane).
+    pub fn barycentric_direction(&self, face: u32, direction: DVec3) -> DVec3 {
+        let [a, b, c] = self.corners(face);
+        let [g0, g1, g2] = triangle::barycentric_gradients(a, b, c);
+        DVec3::new(direction.dot(g0), direction.dot(g1), direction.dot(g2))
+    }
+    /// Is `point` a valid point of this surface (ids in range, finite coordinates)?
+    pub fn contains(&self, point: &SurfacePoint) -> bool {
+        match *point {
+            SurfacePoint::Vertex(v) => v < self.vertex_count(),
+            SurfacePoint::Edge { edge, t } => edge < self.edge_count() && t.is_finite(),
+            SurfacePoint::Face { face, bary } => face < self.face_count() && bary.is_finite(),
+        }
+    }
+    /// The canonical form of a point: clamped onto its face or edge, and moved
+    /// to the edge or vertex it lies on (within `SNAP_BARY`). `None` if the
+    /// point is not on this surface.
+    pub fn snap(&self, point: SurfacePoint) -> Option<SurfacePoint> {
+        if !self.contains(&point) {
+            return None;
+        }
+        Some(match point {
+            SurfacePoint::Vertex(_) => point,
+            SurfacePoint::Edge { edge, t } => {
+                let [a, b] = self.edge(edge).vertices;
+                if t <= SNAP_BARY {
+                    SurfacePoint::Vertex(a)
+                } else if t >= 1.0 - SNAP_BARY {
+                    SurfacePoint::Vertex(b)
+                } else {
+                    point
+                }
+            }
+            SurfacePoint::Face { face, bary } => {
+                let bary = triangle::clamp_barycentric(bary);
+                let small = bary.to_array().map(|b| b <= SNAP_BARY);
+                let tri = self.triangle(face);
+                match small {
+                    [false, false, false] => SurfacePoint::Face { face, bary },
+                    // Two (or three, impossible after clamping) near zero: the remaining corner.
+                    [true, true, _] => SurfacePoint::Vertex(tri[2]),
+                    [true, _, true] => SurfacePoint::Vertex(tri[1]),
+                    [_, true, true] => SurfacePoint::Vertex(tri[0]),
+                    _ => {
+                        // One near zero, at corner i: the edge opposite it, [v(i+1)–v(i+2)].
+                        let i = small.iter().position(|&s| s).unwrap_or(0);
+                        let edge = self.face_edges(face)[(i + 1) % 3];
+                        let [e0, e1] = self.edge(edge).vertices;
+                        let weight =
+                            |v: u32| tri.iter().position(|&c| c == v).map_or(0.0, |k| bary[k]);
+                        let (w0, w1) = (weight(e0), weight(e1));
+                        let t = if w0 + w1 > 0.0 { w1 / (w0 + w1) } else { 0.5 };
+                        SurfacePoint::Edge { edge, t }
+                    }
+                }
+            }
+        })
+    }
+}

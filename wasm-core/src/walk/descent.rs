@@ -1,0 +1,91 @@
+//! The geometry of going downhill: heights, a face's downhill direction,
+//! slopes, and which side of an edge or corner a direction points to.
+
+use crate::surface::tolerance::{DIRECTION_SINE, SLOPE_CAP};
+use crate::surface::{Edge, Surface};
+use glam::DVec3;
+
+/// Height along gravity (`gravity` is unit): lower is further along it.
+pub(super) fn height(gravity: DVec3, p: DVec3) -> f64 {
+    -p.dot(gravity)
+}
+
+/// Gravity projected onto the face plane: the face's downhill direction. Its
+/// length is the sine of the face's dip (the descent per unit length along it).
+/// Independent of the face's winding.
+pub(super) fn face_flow(surface: &Surface, gravity: DVec3, face: u32) -> DVec3 {
+    let n = surface.face_normal(face);
+    gravity - n * gravity.dot(n)
+}
+
+/// k = tan(dip) of a face, capped at `SLOPE_CAP` (vertical faces).
+pub(super) fn face_slope(surface: &Surface, gravity: DVec3, face: u32) -> f64 {
+    let n = surface.face_normal(face);
+    capped_ratio(face_flow(surface, gravity, face).length(), gravity.dot(n).abs())
+}
+
+/// k = vertical drop / horizontal run of the straight move a → b, capped.
+pub(super) fn move_slope(gravity: DVec3, a: DVec3, b: DVec3) -> f64 {
+    let u = b - a;
+    let drop = u.dot(gravity);
+    capped_ratio(drop.abs(), (u - gravity * drop).length())
+}
+
+fn capped_ratio(rise: f64, run: f64) -> f64 {
+    if !(rise > 0.0) {
+        0.0
+    } else if rise >= SLOPE_CAP * run {
+        SLOPE_CAP
+    } else {
+        rise / run
+    }
+}
+
+/// Where a face's downhill direction points, seen from one of its edges.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(super) enum Side {
+    /// Away from the edge, into the face.
+    Into,
+    /// Parallel to the edge (within `DIRECTION_SINE`).
+    Along,
+    /// Towards the edge: the flow leaves the face over it.
+    Out,
+}
+
+/// `flow` (in the plane of the face) relative to edge a–b, whose face has its
+/// third corner at `o`.
+pub(super) fn side(flow: DVec3, a: DVec3, b: DVec3, o: DVec3) -> Side {
+    let u = (b - a).normalize_or_zero();
+    let inward = ((o - a) - u * (o - a).dot(u)).normalize_or_zero();
+    let length = flow.length();
+    if !(length > 0.0) {
+        return Side::Along;
+    }
+    let sine = flow.dot(inward) / length;
+    if sine > DIRECTION_SINE {
+        Side::Into
+    } else if sine < -DIRECTION_SINE {
+        Side::Out
+    } else {
+        Side::Along
+    }
+}
+
+/// The corner of `face` that is not on `edge`.
+pub(super) fn opposite_corner(surface: &Surface, face: u32, edge: &Edge) -> Option<usize> {
+    surface.triangle(face).iter().position(|v| !edge.vertices.contains(v))
+}
+
+/// Does `direction`, started at corner `v` of triangle v-a-b, run inside the
+/// corner's wedge (on its sides within `DIRECTION_SINE`)? Winding-independent.
+pub(super) fn in_wedge(v: DVec3, a: DVec3, b: DVec3, direction: DVec3) -> bool {
+    let (e1, e2) = (a - v, b - v);
+    let n = e1.cross(e2);
+    let scale = direction.length() * n.length();
+    if !(scale > 0.0) {
+        return false;
+    }
+    let past_first = e1.cross(direction).dot(n) / (scale * e1.length());
+    let before_second = direction.cross(e2).dot(n) / (scale * e2.length());
+    past_first >= -DIRECTION_SINE && before_second >= -DIRECTION_SINE
+}

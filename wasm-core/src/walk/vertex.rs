@@ -1,0 +1,92 @@
+//! At a vertex: take the steepest way down among the faces whose downhill
+//! direction starts inside their corner, and the valley edges going down.
+
+use super::descent::{face_flow, in_wedge, move_slope};
+use super::edge::carries_flow;
+use super::face::cross_face;
+use super::{Carrier, Move, Stop};
+use crate::surface::tolerance::FLAT_SLOPE;
+use crate::surface::{Surface, SurfacePoint};
+use glam::DVec3;
+
+#[derive(Clone, Copy)]
+enum Way {
+    Face { face: u32, corner: usize },
+    Edge { edge: u32, to: u32 },
+}
+
+pub(super) fn leave_vertex(
+    surface: &Surface,
+    gravity: DVec3,
+    v: u32,
+    came_from: Option<Carrier>,
+) -> Result<Move, Stop> {
+    let p = surface.position(v);
+    // Ways are ranked by descent per unit length (cosine of the angle with gravity).
+    let mut best: Option<(f64, Way)> = None;
+    let mut offer = |rate: f64, way: Way| {
+        if best.is_none_or(|(r, _)| rate > r) {
+            best = Some((rate, way));
+        }
+    };
+    let (mut any_flat, mut any_sloped) = (false, false);
+    for &face in surface.vertex_faces(v) {
+        let flow = face_flow(surface, gravity, face);
+        let rate = flow.length();
+        if !(rate > FLAT_SLOPE) {
+            any_flat = true;
+            continue;
+        }
+        any_sloped = true;
+        let tri = surface.triangle(face);
+        let Some(corner) = tri.iter().position(|&c| c == v) else { continue };
+        let a = surface.position(tri[(corner + 1) % 3]);
+        let b = surface.position(tri[(corner + 2) % 3]);
+        if came_from != Some(Carrier::Face(face)) && in_wedge(p, a, b, flow) {
+            offer(rate, Way::Face { face, corner });
+        }
+    }
+    // Steepest downhill edge of all: the fallback when rounding matched no way.
+    let mut steepest_edge: Option<(f64, Way)> = None;
+    for &edge in surface.vertex_edges(v) {
+        if came_from == Some(Carrier::Edge(edge)) {
+            continue;
+        }
+        let [e0, e1] = surface.edge(edge).vertices;
+        let to = if e0 == v { e1 } else { e0 };
+        let along = surface.position(to) - p;
+        let rate = along.dot(gravity) / along.length();
+        if !(rate > FLAT_SLOPE) {
+            continue;
+        }
+        let way = Way::Edge { edge, to };
+        if steepest_edge.is_none_or(|(r, _)| rate > r) {
+            steepest_edge = Some((rate, way));
+        }
+        if carries_flow(surface, gravity, edge) {
+            offer(rate, way);
+        }
+    }
+    let way = match (best, steepest_edge) {
+        (Some((_, way)), _) => way,
+        // The only ways down leave the mesh: the droplet drips off its border.
+        _ if any_sloped && surface.is_boundary_vertex(v) => return Err(Stop::Boundary),
+        (None, Some((_, way))) => way,
+        (None, None) if any_flat => return Err(Stop::Flat),
+        (None, None) => return Err(Stop::Minimum),
+    };
+    Ok(match way {
+        Way::Face { face, corner } => {
+            let mut bary = DVec3::ZERO;
+            bary[corner] = 1.0;
+            let mut exits = [false; 3];
+            exits[corner] = true;
+            return cross_face(surface, gravity, face, bary, exits);
+        }
+        Way::Edge { edge, to } => Move {
+            carrier: Carrier::Edge(edge),
+            slope: move_slope(gravity, p, surface.position(to)),
+            end: SurfacePoint::Vertex(to),
+        },
+    })
+}

@@ -1,0 +1,108 @@
+// Installs what a fresh machine lacks and rebuilds what is stale. No npm deps:
+// this runs before `npm ci` may have happened.
+import { execFileSync, spawnSync } from "node:child_process";
+import { existsSync, readFileSync, readdirSync, statSync, mkdirSync, cpSync } from "node:fs";
+import { join, dirname } from "node:path";
+import { fileURLToPath } from "node:url";
+
+export const ROOT = join(dirname(fileURLToPath(import.meta.url)), "..", "..");
+export const CORE = join(ROOT, "wasm-core");
+export const PKG = join(ROOT, "web", "src", "wasm", "pkg");
+const WASM_TARGET = "wasm32-unknown-unknown";
+const BIN = join(ROOT, "node_modules", ".bin");
+
+/** Runs a command in the foreground; throws with the command line if it fails. */
+export function run(cmd, args, options = {}) {
+  const result = spawnSync(cmd, args, { stdio: "inherit", cwd: ROOT, ...options });
+  if (result.error) throw new Error(`${cmd}: ${result.error.message}`);
+  if (result.status !== 0) throw new Error(`failed (exit ${result.status}): ${cmd} ${args.join(" ")}`);
+}
+
+export function npmBin(name) {
+  return join(BIN, name);
+}
+
+function output(cmd, args) {
+  try {
+    return execFileSync(cmd, args, { encoding: "utf8", stdio: ["ignore", "pipe", "ignore"] });
+  } catch {
+    return "";
+  }
+}
+
+export function ensureNodeModules() {
+  if (!existsSync(join(ROOT, "node_modules", ".package-lock.json"))) run("npm", ["ci", "--no-audit", "--no-fund"]);
+}
+
+function ensureWasmTarget() {
+  if (!output("rustup", ["target", "list", "--installed"]).split("\n").includes(WASM_TARGET)) {
+    run("rustup", ["target", "add", WASM_TARGET]);
+  }
+}
+
+/** The wasm-bindgen version Cargo.lock pins; the CLI must match it exactly. */
+export function lockedWasmBindgenVersion() {
+  const lock = readFileSync(join(CORE, "Cargo.lock"), "utf8");
+  const match = lock.match(/name = "wasm-bindgen"\nversion = "([^"]+)"/);
+  if (!match) throw new Error("wasm-core/Cargo.lock does not name wasm-bindgen");
+  return match[1];
+}
+
+function ensureWasmBindgenCli() {
+  const version = lockedWasmBindgenVersion();
+  if (output("wasm-bindgen", ["--version"]).trim() === `wasm-bindgen ${version}`) return;
+  // --locked fails here: the CLI's lock names a crate version this registry lacks.
+  run("cargo", ["install", "wasm-bindgen-cli", "--version", version]);
+}
+
+function newestMtime(path) {
+  const stat = statSync(path);
+  if (!stat.isDirectory()) return stat.mtimeMs;
+  return Math.max(stat.mtimeMs, ...readdirSync(path).map((name) => newestMtime(join(path, name))));
+}
+
+function isStale(output, inputs) {
+  if (!existsSync(output)) return true;
+  const built = statSync(output).mtimeMs;
+  return inputs.some((input) => existsSync(input) && newestMtime(input) > built);
+}
+
+const WASM_OUT = join(PKG, "bloodstream_core_bg.wasm");
+const WASM_OPT_FEATURES = [
+  "--enable-bulk-memory",
+  "--enable-nontrapping-float-to-int",
+  "--enable-sign-ext",
+  "--enable-mutable-globals",
+  "--enable-reference-types",
+  "--enable-multivalue",
+];
+
+function buildWasm() {
+  const inputs = [join(CORE, "src"), join(CORE, "Cargo.toml"), join(CORE, "Cargo.lock")];
+  if (!isStale(WASM_OUT, inputs)) return;
+  run("cargo", ["build", "--release", "--lib", "--target", WASM_TARGET], { cwd: CORE });
+  const built = join(CORE, "target", WASM_TARGET, "release", "bloodstream_core.wasm");
+  run("wasm-bindgen", ["--target", "web", "--out-dir", PKG, built]);
+  run(npmBin("wasm-opt"), ["-O3", ...WASM_OPT_FEATURES, WASM_OUT, "-o", WASM_OUT]);
+}
+
+const DIST = join(ROOT, "web", "dist");
+
+/** The CLI runs on plain node: compile core + cli to JavaScript next to a copy of the wasm. */
+function buildCli() {
+  const entry = join(DIST, "cli", "main.js");
+  const inputs = [join(ROOT, "web", "src", "core"), join(ROOT, "web", "src", "cli"), WASM_OUT];
+  if (!isStale(entry, inputs)) return;
+  run(npmBin("tsc"), ["-p", join(ROOT, "web", "tsconfig.cli.json")]);
+  mkdirSync(join(DIST, "wasm"), { recursive: true });
+  cpSync(PKG, join(DIST, "wasm", "pkg"), { recursive: true });
+}
+
+/** Everything `npm start`, `npm test` and the CLI need, built only when missing or stale. */
+export function ensureBuilt() {
+  ensureNodeModules();
+  ensureWasmTarget();
+  ensureWasmBindgenCli();
+  buildWasm();
+  buildCli();
+}

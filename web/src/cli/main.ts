@@ -1,0 +1,111 @@
+// `bloodstream info FILE` and `bloodstream trace FILE --at X,Y,Z`: JSON on stdout;
+// bad input exits 2 with one `error:` line on stderr.
+import { readFileSync } from "node:fs";
+import { dirname, join } from "node:path";
+import { initNode, Surface, trace, type TraceOptions } from "../core/node.js";
+import { parseArgs, parseNumber, parseVec3, UsageError } from "./args.js";
+
+const USAGE = `usage:
+  bloodstream info FILE
+  bloodstream trace FILE --at X,Y,Z [--gravity X,Y,Z] [--c1 V] [--c2 V]
+                    [--speed-model closed-form|inertial] [--drag V]
+                    [--max-steps N] [--max-length M] [--max-time S] [--weld T]
+FILE is .glb, .gltf (external buffers read next to it), .stl or .obj.`;
+
+const VALUE_OPTIONS = new Set([
+  "at",
+  "gravity",
+  "c1",
+  "c2",
+  "speed-model",
+  "drag",
+  "max-steps",
+  "max-length",
+  "max-time",
+  "weld",
+]);
+const FLAGS = new Set(["help"]);
+
+export async function runCli(argv: string[]): Promise<number> {
+  try {
+    const args = parseArgs(argv, VALUE_OPTIONS, FLAGS);
+    if (args.options.has("help") || args.command === "help") {
+      console.log(USAGE);
+      return 0;
+    }
+    await initNode();
+    console.log(JSON.stringify(execute(args.command, args.positionals, args.options)));
+    return 0;
+  } catch (error) {
+    const message = error instanceof Error ? error.message : String(error);
+    console.error(`error: ${message.split("\n")[0]}`);
+    if (error instanceof UsageError) console.error(USAGE);
+    return 2;
+  }
+}
+
+function execute(command: string | undefined, positionals: string[], options: Map<string, string>): unknown {
+  if (command !== "info" && command !== "trace") {
+    throw new UsageError(command ? `unknown command "${command}"` : "missing command");
+  }
+  if (positionals.length !== 1) throw new UsageError(`${command} takes one FILE`);
+  const surface = loadSurface(positionals[0], options);
+  try {
+    return command === "info" ? surface.info() : traceFrom(surface, options);
+  } finally {
+    surface.free();
+  }
+}
+
+function loadSurface(file: string, options: Map<string, string>): Surface {
+  const bytes = readModel(file);
+  const weld = options.get("weld");
+  return Surface.fromBytes(bytes, {
+    weldTolerance: weld === undefined ? undefined : parseNumber("weld", weld),
+    resolve: (uri) => readSibling(file, uri),
+  });
+}
+
+function readModel(file: string): Uint8Array {
+  try {
+    return readFileSync(file);
+  } catch (error) {
+    throw new Error(`cannot read ${file}: ${(error as NodeJS.ErrnoException).code ?? "read failed"}`);
+  }
+}
+
+function readSibling(file: string, uri: string): Uint8Array | undefined {
+  try {
+    return readFileSync(join(dirname(file), decodeURIComponent(uri)));
+  } catch {
+    return undefined;
+  }
+}
+
+function traceFrom(surface: Surface, options: Map<string, string>): unknown {
+  const at = options.get("at");
+  if (at === undefined) throw new UsageError("trace needs --at X,Y,Z");
+  return trace(surface, parseVec3("at", at), traceOptions(options));
+}
+
+function traceOptions(options: Map<string, string>): TraceOptions {
+  const number = (name: string) => {
+    const text = options.get(name);
+    return text === undefined ? undefined : parseNumber(name, text);
+  };
+  const gravity = options.get("gravity");
+  const model = options.get("speed-model");
+  if (model !== undefined && model !== "closed-form" && model !== "inertial") {
+    throw new UsageError(`--speed-model must be closed-form or inertial, got "${model}"`);
+  }
+  return {
+    gravity: gravity === undefined ? undefined : parseVec3("gravity", gravity),
+    c1: number("c1"),
+    c2: number("c2"),
+    speedModel: model,
+    drag: number("drag"),
+    maxSteps: number("max-steps"),
+    maxLength: number("max-length"),
+    maxTime: number("max-time"),
+  };
+}

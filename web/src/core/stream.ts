@@ -1,0 +1,88 @@
+import { raw } from "./wasm.js";
+import type { Surface } from "./surface.js";
+import type { SpeedOptions, StopReason, Vec3 } from "./types.js";
+
+export interface BleedingOptions extends SpeedOptions {
+  /** Model-space gravity for new sources, default (0, -1, 0). */
+  gravity?: Vec3;
+  /** Groove ball radius, meters. */
+  ballRadius?: number;
+  /** Distance between groove balls, at most ballRadius / 3. */
+  ballSpacing?: number;
+  maxSteps?: number;
+}
+
+export interface DropletState {
+  position: Vec3;
+  /** m/s, along the track. */
+  velocity: Vec3;
+  speed: number;
+  /** Smooth surface normal under the droplet. */
+  normal: Vec3;
+  /** Track length so far, meters. */
+  travelled: number;
+  /** Why it stopped, or null while it moves. */
+  stop: StopReason | null;
+}
+
+/** Floats per ball in `takeNewBalls`: centre xyz, surface normal xyz. */
+export const BALL_STRIDE = 6;
+
+const STOPS: (StopReason | null)[] = [null, "minimum", "flat", "boundary", "max-steps", "max-length", "max-time"];
+
+/**
+ * Any number of bleeding sources on one surface. Only the front droplets move;
+ * the groove behind each is a static list of balls. Call `free()` when done.
+ */
+export class Bleeding {
+  readonly raw: raw.RawBleeding;
+
+  constructor(surface: Surface, options: BleedingOptions = {}) {
+    this.raw = new raw.RawBleeding(surface.raw, JSON.stringify(options));
+  }
+
+  /** Starts a bleed at the surface point closest to `at`; returns its id. */
+  addSource(at: Vec3): number {
+    return this.raw.addSource(at[0], at[1], at[2]);
+  }
+
+  get sourceCount(): number {
+    return this.raw.sourceCount();
+  }
+
+  /** Advances every front droplet by `dt` seconds (any frame rate). */
+  step(dt: number): void {
+    this.raw.step(dt);
+  }
+
+  /** Gravity for sources added from now on and for fronts still moving. */
+  setGravity(g: Vec3): void {
+    this.raw.setGravity(g[0], g[1], g[2]);
+  }
+
+  /** Groove balls laid since the last call for this source (BALL_STRIDE floats each). */
+  takeNewBalls(source: number): Float32Array {
+    return this.raw.takeNewBalls(source);
+  }
+
+  droplet(source: number): DropletState {
+    const d = this.raw.droplet(source);
+    return {
+      position: [d[0], d[1], d[2]],
+      velocity: [d[3], d[4], d[5]],
+      speed: d[6],
+      normal: [d[7], d[8], d[9]],
+      travelled: d[10],
+      stop: STOPS[d[11]] ?? null,
+    };
+  }
+
+  /** Removes every source. */
+  clear(): void {
+    this.raw.clear();
+  }
+
+  free(): void {
+    this.raw.free();
+  }
+}

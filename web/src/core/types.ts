@@ -1,0 +1,18 @@
+/** A point or vector in world (or model) space, meters. */
+export type Vec3 = [number, number, number];
+
+export type StopReason = "minimum" | "flat" | "boundary" | "max-steps" | "max-length" | "max-time";
+
+export type SpeedModel = "closed-form" | "inertial";
+
+/** The paper's speed law: v = c1·exp(-c2/(k+1)), k = tan(dip). */
+export interface SpeedOptions {
+  /** m/s: the speed on a vertical face. */
+  c1?: number;
+  /** How strongly gentle slopes slow the blood. */
+  c2?: number;
+  /** "closed-form" (the paper's) or "inertial" (relaxes toward it). */
+  speedModel?: SpeedModel;
+  /** 1/s: how fast the inertial model reaches terminal speed. */
+  drag?: number;
+}
