@@ -34,21 +34,20 @@ describe("trace on Liver.stl", () => {
   });
 });
 
-/** A bleeding whose 8 fronts have already run `seconds` (a long groove behind them). */
-function bleedingAfter(seconds: number): Bleeding {
-  const bleeding = new Bleeding(liver, { c1: 40, ballRadius: 2, ballSpacing: 0.5 }); // the STL is in mm
+const MM = { c1: 40, ballRadius: 2, ballSpacing: 0.5 }; // the STL is in millimetres
+
+/** One second of bleeding from 8 fresh cuts at 60 frames per second, balls fetched each frame. */
+function bleedOneSecond(frames: number) {
+  const bleeding = new Bleeding(liver, MM);
   for (const p of starts.slice(0, 8)) bleeding.addSource(p);
-  for (let t = 0; t < seconds; t += 1 / 60) bleeding.step(1 / 60);
-  return bleeding;
+  for (let f = 0; f < frames; f++) {
+    bleeding.step(1 / frames);
+    for (let s = 0; s < bleeding.sourceCount; s++) bleeding.takeNewBalls(s);
+  }
+  bleeding.free();
 }
 
-describe("one 1/60 s frame of 8 bleeding sources", () => {
-  const early = bleedingAfter(0.1);
-  const late = bleedingAfter(1.5);
-  const frame = (b: Bleeding) => {
-    b.step(1 / 60);
-    for (let s = 0; s < b.sourceCount; s++) b.takeNewBalls(s);
-  };
-  bench("early (short grooves)", () => frame(early));
-  bench("late (long grooves)", () => frame(late));
+describe("1 s of bleeding from 8 cuts (divide by the frame count for a frame)", () => {
+  bench("60 frames of 1/60 s", () => bleedOneSecond(60));
+  bench("1 frame of 1 s", () => bleedOneSecond(1));
 });

@@ -1,7 +1,11 @@
 import { describe, expect, it } from "vitest";
 import { spawnSync } from "node:child_process";
 import { fileURLToPath } from "node:url";
-import { corpusPath } from "../corpus.js";
+import { mkdtempSync, writeFileSync } from "node:fs";
+import { tmpdir } from "node:os";
+import { join } from "node:path";
+import { corpusBytes, corpusPath } from "../corpus.js";
+import { BAD_GLTF } from "../fixtures.js";
 
 const BIN = fileURLToPath(new URL("../../web/cli/bloodstream.mjs", import.meta.url));
 
@@ -90,5 +94,24 @@ describe("bloodstream trace", () => {
     [["info", corpusPath("organs/openhelp/LICENSE")], /not a glTF, STL or OBJ/],
   ])("bloodstream %j fails with exit 2 and one error line", (args, message) => {
     expectUsageError(cli(...(args as string[])), message);
+  });
+});
+
+describe("bloodstream on broken files", () => {
+  const dir = mkdtempSync(join(tmpdir(), "bloodstream-cli-"));
+  const write = (name: string, bytes: Uint8Array) => {
+    const path = join(dir, name);
+    writeFileSync(path, bytes);
+    return path;
+  };
+  const broken: [string, string, RegExp][] = [
+    ...BAD_GLTF.map(([name, bytes, message], i): [string, string, RegExp] => [name, write(`bad${i}.gltf`, bytes), message]),
+    ["a truncated GLB", write("cut.glb", corpusBytes("khronos/Box/glTF-Binary/Box.glb").subarray(0, 700)), /./],
+    ["a glTF 1.0 GLB", corpusPath("cesium-3d-tiles-tools/glTF1GlbWithoutBin.glb"), /glTF 1|version 1/i],
+    ["points only", corpusPath("asset-generator/Mesh_PrimitiveMode/Mesh_PrimitiveMode_00.gltf"), /no triangles/],
+    ["a .gltf whose .bin is missing", write("lonely.gltf", corpusBytes("khronos/Box/glTF/Box.gltf")), /Box0\.bin/],
+  ];
+  it.each(broken)("info on %s fails with exit 2 and one error line", (_name, path, message) => {
+    expectUsageError(cli("info", path), message);
   });
 });

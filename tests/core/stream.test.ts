@@ -56,6 +56,7 @@ describe("Bleeding", () => {
       expect(moving.stop).toBeNull();
       expect(moving.speed).toBeGreaterThan(0);
       expect(moving.position[0]).toBeLessThan(0.05);
+      expect(moving.radius).toBeCloseTo(1.6 * 0.002, 12); // the front is larger than a groove ball
       bleeding.step(100);
       const stopped = bleeding.droplet(0);
       expect(stopped.stop).toBe("minimum");

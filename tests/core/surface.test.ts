@@ -1,6 +1,7 @@
 import { beforeAll, describe, expect, it } from "vitest";
 import { initNode, Surface } from "../../web/src/core/node.js";
 import { corpusBytes } from "../corpus.js";
+import { BAD_GLTF, gltfJson } from "../fixtures.js";
 
 beforeAll(initNode);
 
@@ -63,6 +64,16 @@ describe("Surface", () => {
     const ok = Surface.fromArrays(SPLIT_SQUARE);
     expect(ok.info().triangles).toBe(2);
     ok.free();
+  });
+
+  it("loads the unbroken handmade glTF that the bad-input cases break", () => {
+    const surface = Surface.fromBytes(gltfJson({}));
+    expect(surface.info().triangles).toBe(1);
+    surface.free();
+  });
+
+  it.each(BAD_GLTF)("refuses a glTF with %s", (_name, bytes, message) => {
+    expect(() => Surface.fromBytes(bytes)).toThrow(message);
   });
 
   it("refuses bad arrays with a message", () => {

@@ -54,7 +54,15 @@ describe("metaball field", () => {
   });
 
   it("stretches a droplet along its axis", () => {
-    const ball: FieldBall = { x: 0, y: 0, z: 0, radius: 3 * r, weight: blobWeight(2 * r, 3 * r), axis: [1, 0, 0], stretch: 2 };
+    const ball: FieldBall = {
+      x: 0,
+      y: 0,
+      z: 0,
+      radius: 3 * r,
+      weight: blobWeight(2 * r, 3 * r),
+      axis: [1, 0, 0],
+      stretch: 2,
+    };
     expect(fieldAt([ball], [4 * r, 0, 0])).toBeCloseTo(ISOLATION, 9);
     expect(fieldAt([ball], [0, 2 * r, 0])).toBeCloseTo(ISOLATION, 9);
   });
@@ -90,5 +98,19 @@ describe("ball offsets along normals", () => {
     // Its top is r above the centre: r·(1 + 0.35) above the tissue; not sunk.
     expect(fieldAt(balls, [0, offset + 0.95 * r, 0])).toBeGreaterThan(ISOLATION);
     expect(fieldAt(balls, [0, offset + 1.05 * r, 0])).toBeLessThan(ISOLATION);
+  });
+});
+
+describe("flattened groove", () => {
+  it("squashes the tube along the normal: r wide, flatten·r high", () => {
+    const flatten = 0.7;
+    const balls = groove(r / 4, 20 * r).map((b) => ({
+      ...b,
+      axis: [0, 1, 0] as [number, number, number],
+      stretch: flatten,
+    }));
+    expect(fieldAt(balls, [0, 0, r]) / ISOLATION).toBeCloseTo(1, 1);
+    expect(fieldAt(balls, [0, flatten * r, 0]) / ISOLATION).toBeCloseTo(1, 1);
+    expect(fieldAt(balls, [0, 0.8 * r, 0])).toBeLessThan(ISOLATION);
   });
 });

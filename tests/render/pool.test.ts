@@ -58,7 +58,11 @@ describe("DripTimer", () => {
 
 describe("tangentFrame", () => {
   it("spans the plane perpendicular to the normal", () => {
-    for (const n of [[0, 1, 0], [1, 0, 0], [0.6, 0, 0.8]]) {
+    for (const n of [
+      [0, 1, 0],
+      [1, 0, 0],
+      [0.6, 0, 0.8],
+    ]) {
       const [t1, t2] = tangentFrame(n);
       const dot = (a: number[], b: number[]) => a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
       expect(dot(t1, n)).toBeCloseTo(0, 12);

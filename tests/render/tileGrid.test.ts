@@ -13,7 +13,11 @@ function grooveBall(x: number, y: number, z: number, spacing = r / 4): FieldBall
 
 /** World position of a tile's local sample (i, j, k). */
 function samplePosition(grid: TileGrid, tile: Tile, i: number, j: number, k: number): [number, number, number] {
-  return [(tile.first[0] + i) * grid.cellSize, (tile.first[1] + j) * grid.cellSize, (tile.first[2] + k) * grid.cellSize];
+  return [
+    (tile.first[0] + i) * grid.cellSize,
+    (tile.first[1] + j) * grid.cellSize,
+    (tile.first[2] + k) * grid.cellSize,
+  ];
 }
 
 /** A droplet running down a bent track for `frames` frames, laying balls; the grid's loop as BleedingView runs it. */
@@ -26,12 +30,12 @@ function simulate(grid: TileGrid, frames: number, speedPerFrame: number) {
   const perFrame: number[] = [];
   let violations = 0;
   for (let frame = 0; frame < frames; frame++) {
-    const front = frame * speedPerFrame;
+    const moving = frame < frames - 5;
+    const front = Math.min(frame, frames - 5) * speedPerFrame;
     while (laid + spacing <= front) {
       laid += spacing;
       grid.addBall(grooveBall(...track(laid)));
     }
-    const moving = frame < frames - 5;
     const p = track(front);
     const dynamic: FieldBall[] = moving ? [{ x: p[0], y: p[1], z: p[2], radius: 3.5 * r, weight: 3 }] : [];
     const todo = grid.plan(dynamic);
@@ -126,9 +130,9 @@ describe("TileGrid", () => {
       const onPlane: Vector3[] = [];
       for (let v = 0; v < cubes.count; v++) {
         const local = new Vector3().fromArray(cubes.positionArray, v * 3);
-        const world = local.multiplyScalar(half * cellSize).add(
-          new Vector3(...tile.first).addScalar(half).multiplyScalar(cellSize),
-        );
+        const world = local
+          .multiplyScalar(half * cellSize)
+          .add(new Vector3(...tile.first).addScalar(half).multiplyScalar(cellSize));
         if (Math.abs(world.x - border) < 1e-7) onPlane.push(world);
       }
       planes.push(onPlane);
@@ -143,7 +147,7 @@ describe("TileGrid", () => {
 
   it("freezes tiles behind the front and never polygonizes them again", () => {
     const grid = new TileGrid({ cellSize, tileCells: 24 });
-    const { frozenAt, perFrame, violations } = simulate(grid, 600, 0.0006);
+    const { frozenAt, violations } = simulate(grid, 600, 0.0006);
     expect(violations).toBe(0);
     for (const [tile, at] of frozenAt) expect(tile.polygonizations).toBe(at.count);
     // Every tile with blood ends frozen, and each was polygonized a bounded number of times.
@@ -155,12 +159,17 @@ describe("TileGrid", () => {
   it("does a frame's work near the front only: the cost does not grow with the groove's length", () => {
     const grid = new TileGrid({ cellSize, tileCells: 24 });
     const { perFrame } = simulate(grid, 1200, 0.0006);
-    const early = Math.max(...perFrame.slice(50, 250));
-    const late = Math.max(...perFrame.slice(950, 1150));
-    expect(late).toBeLessThanOrEqual(Math.max(early, 12));
-    expect(Math.max(...perFrame)).toBeLessThanOrEqual(16);
-    // Total work is linear in the track, not quadratic: about (frames spent in a tile) per tile.
-    expect(grid.stats().total).toBeLessThan(perFrame.length * 8);
+    const mean = (a: number[]) => a.reduce((x, y) => x + y, 0) / a.length;
+    const early = perFrame.slice(50, 250);
+    const late = perFrame.slice(950, 1150);
+    // The groove is 3.5× longer late than early, the work per frame is the same.
+    expect(mean(late)).toBeLessThan(1.5 * mean(early));
+    // At most the 3×3×3 tiles around the front.
+    expect(Math.max(...perFrame)).toBeLessThanOrEqual(27);
+    // Total work is linear in the track's length, not quadratic.
+    const half = new TileGrid({ cellSize, tileCells: 24 });
+    simulate(half, 600, 0.0006);
+    expect(grid.stats().total / half.stats().total).toBeLessThan(2.3);
   });
 
   it("opens a frozen tile again only when a later source lays balls in it", () => {

@@ -130,19 +130,33 @@ pub fn trace(surface: &RawSurface, x: f64, y: f64, z: f64, options_json: &str) -
         &options.speed()?,
         options.max_time()?,
     )?;
-    Ok(trace_json(&track).to_string())
+    Ok(serde_json::to_string(&TraceJson::from(&track)).unwrap_or_default())
 }
 
-fn trace_json(track: &TimedTrack) -> serde_json::Value {
-    serde_json::json!({
-        "start": track.start.to_array(),
-        "points": track.points.iter().map(|p| p.to_array()).collect::<Vec<_>>(),
-        "speeds": track.speeds,
-        "length": track.length,
-        "time": track.time,
-        "stop": track.stop,
-        "steps": track.steps,
-    })
+/// `TraceResult` in web/src/core/walk.ts, fields in the documented order.
+#[derive(serde::Serialize)]
+struct TraceJson {
+    start: [f64; 3],
+    points: Vec<[f64; 3]>,
+    speeds: Vec<f64>,
+    length: f64,
+    time: f64,
+    stop: Stop,
+    steps: u32,
+}
+
+impl From<&TimedTrack> for TraceJson {
+    fn from(track: &TimedTrack) -> Self {
+        Self {
+            start: track.start.to_array(),
+            points: track.points.iter().map(|p| p.to_array()).collect(),
+            speeds: track.speeds.clone(),
+            length: track.length,
+            time: track.time,
+            stop: track.stop,
+            steps: track.steps,
+        }
+    }
 }
 
 #[wasm_bindgen]
@@ -193,7 +207,7 @@ impl RawBleeding {
             .collect())
     }
 
-    /// `[x, y, z, vx, vy, vz, speed, nx, ny, nz, travelled, stopCode]`.
+    /// `[x, y, z, vx, vy, vz, speed, nx, ny, nz, travelled, stopCode, radius]`.
     pub fn droplet(&self, source: u32) -> JsResult<Vec<f64>> {
         Ok(droplet_array(&self.inner.droplet(source)?))
     }
@@ -204,13 +218,14 @@ impl RawBleeding {
 }
 
 fn droplet_array(d: &Droplet) -> Vec<f64> {
-    let mut out = Vec::with_capacity(12);
+    let mut out = Vec::with_capacity(13);
     out.extend(d.position.to_array());
     out.extend(d.velocity.to_array());
     out.push(d.speed);
     out.extend(d.normal.to_array());
     out.push(d.travelled);
     out.push(stop_code(d.stop));
+    out.push(d.radius);
     out
 }
 

@@ -3,7 +3,7 @@
 
 use crate::error::{Error, Result};
 use crate::speed::{SpeedLaw, SpeedModel};
-use crate::stream::StreamOptions;
+use crate::stream::{StreamOptions, DROPLET_SCALE};
 use crate::walk::WalkOptions;
 use glam::DVec3;
 use serde::Deserialize;
@@ -21,6 +21,7 @@ pub struct JsOptions {
     pub max_time: Option<f64>,
     pub ball_radius: Option<f64>,
     pub ball_spacing: Option<f64>,
+    pub droplet_radius: Option<f64>,
 }
 
 impl JsOptions {
@@ -77,6 +78,7 @@ impl JsOptions {
             gravity: walk.gravity,
             ball_radius,
             ball_spacing: self.ball_spacing.unwrap_or(ball_radius / 4.0),
+            droplet_radius: self.droplet_radius.unwrap_or(ball_radius * DROPLET_SCALE),
             max_steps: walk.max_steps,
         };
         options.validate()?;

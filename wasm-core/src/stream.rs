@@ -16,8 +16,13 @@ pub struct StreamOptions {
     pub ball_radius: f64,
     /// Distance between consecutive balls; at most `ball_radius / 3` for a smooth groove.
     pub ball_spacing: f64,
+    /// The front droplet is larger than the groove balls (paper §1.3).
+    pub droplet_radius: f64,
     pub max_steps: u32,
 }
+
+/// Default front droplet radius, in groove ball radii.
+pub const DROPLET_SCALE: f64 = 1.6;
 
 impl Default for StreamOptions {
     fn default() -> Self {
@@ -27,6 +32,7 @@ impl Default for StreamOptions {
             gravity: WalkOptions::default().gravity,
             ball_radius,
             ball_spacing: ball_radius / 4.0,
+            droplet_radius: ball_radius * DROPLET_SCALE,
             max_steps: WalkOptions::default().max_steps,
         }
     }
@@ -45,6 +51,12 @@ impl StreamOptions {
                 "ballSpacing must be in (0, ballRadius/3 = {}], got {}",
                 self.ball_radius / 3.0,
                 self.ball_spacing
+            )));
+        }
+        if !(self.droplet_radius.is_finite() && self.droplet_radius > 0.0) {
+            return Err(Error::argument(format!(
+                "dropletRadius must be positive, got {}",
+                self.droplet_radius
             )));
         }
         check_gravity(self.gravity)
@@ -74,6 +86,7 @@ pub struct Droplet {
     pub velocity: DVec3,
     pub speed: f64,
     pub normal: DVec3,
+    pub radius: f64,
     pub travelled: f64,
     pub stop: Option<Stop>,
 }
@@ -232,6 +245,7 @@ impl Bleeding {
             velocity: direction * speed,
             speed,
             normal: here.normal,
+            radius: self.options.droplet_radius,
             travelled: source.travelled,
             stop: source.stop,
         })

@@ -686,29 +686,37 @@ fn quantized_unsigned_byte_positions_are_integers_when_not_normalized() {
 
 #[test]
 fn sparse_accessor_without_buffer_view_starts_from_zeros() {
-    let mut buffer = u16_bytes(&[2, 0]);
-    buffer.extend(f32_bytes(&[7.0, 8.0, 9.0, 1.0, 0.0, 0.0]));
-    let bytes = gltf_with_buffer(
-        &buffer,
-        json!({
-            "nodes": [{ "mesh": 0 }],
-            "meshes": [{ "primitives": [{ "attributes": { "POSITION": 0 } }] }],
-            "bufferViews": [
-                { "buffer": 0, "byteOffset": 0, "byteLength": 4 },
-                { "buffer": 0, "byteOffset": 4, "byteLength": 24 }
-            ],
-            "accessors": [{
-                "componentType": 5126, "count": 3, "type": "VEC3",
-                "sparse": { "count": 2,
-                    "indices": { "bufferView": 0, "componentType": 5123 },
-                    "values": { "bufferView": 1 } }
-            }]
-        }),
-    );
-    let s = load_bytes(&bytes).unwrap();
+    // Sparse indices must strictly increase (glTF 2.0 §3.6.2.3); gltf's reader relies on it.
+    let sparse = |indices: [u16; 2], values: [f32; 6]| {
+        let mut buffer = u16_bytes(&indices);
+        buffer.extend(f32_bytes(&values));
+        gltf_with_buffer(
+            &buffer,
+            json!({
+                "nodes": [{ "mesh": 0 }],
+                "meshes": [{ "primitives": [{ "attributes": { "POSITION": 0 } }] }],
+                "bufferViews": [
+                    { "buffer": 0, "byteOffset": 0, "byteLength": 4 },
+                    { "buffer": 0, "byteOffset": 4, "byteLength": 24 }
+                ],
+                "accessors": [{
+                    "componentType": 5126, "count": 3, "type": "VEC3",
+                    "sparse": { "count": 2,
+                        "indices": { "bufferView": 0, "componentType": 5123 },
+                        "values": { "bufferView": 1 } }
+                }]
+            }),
+        )
+    };
+    let s = load_bytes(&sparse([0, 2], [1.0, 0.0, 0.0, 7.0, 8.0, 9.0])).unwrap();
     assert_eq!(
         s.positions,
         vec![Vec3::X, Vec3::ZERO, Vec3::new(7.0, 8.0, 9.0)]
+    );
+    assert_err(
+        load_bytes(&sparse([2, 0], [7.0, 8.0, 9.0, 1.0, 0.0, 0.0])),
+        ErrorKind::Invalid,
+        "glTF accessor 0's sparse indices do not strictly increase",
     );
 }
 
@@ -828,9 +836,27 @@ fn ascii_stl_made_in_test_loads() {
 }
 
 #[test]
-fn ascii_stl_errors_name_the_line() {
+fn ascii_stl_with_several_solids_reads_them_all() {
+    let solid = |name: &str, x: f32| {
+        format!(
+            "solid {name}\nfacet normal 0 0 1\nouter loop\nvertex {x} 0 0\nvertex 0 1 0\n\
+             vertex 0 0 0\nendloop\nendfacet\nendsolid {name}\n"
+        )
+    };
+    let text = format!("{}{}", solid("a", 1.0), solid("b", 2.0)).replace("solid a", "solid");
+    let s = load_bytes(text.as_bytes()).unwrap();
+    assert_eq!(s.triangles.len(), 2);
+    assert_eq!(corners(&s)[1][0], Vec3::new(2.0, 0.0, 0.0));
+}
+
+#[test]
+fn ascii_stl_errors_name_the_facet() {
+    // stl_io's messages carry no line numbers; the facet number says where.
     let bad = "solid x\nfacet normal 0 0 1\nouter loop\nvertex 1 0\nvertex 0 1 0\nvertex 0 0 0\nendloop\nendfacet\nendsolid\n";
-    assert_err(load_bytes(bad.as_bytes()), ErrorKind::Format, "line 4");
+    assert_err(load_bytes(bad.as_bytes()), ErrorKind::Format, "facet 1");
+    let good = "facet normal 0 0 1\nouter loop\nvertex 1 0 0\nvertex 0 1 0\nvertex 0 0 0\nendloop\nendfacet\n";
+    let second = bad.replacen("solid x\n", &format!("solid x\n{good}"), 1);
+    assert_err(load_bytes(second.as_bytes()), ErrorKind::Format, "facet 2");
     let cut = "solid x\nfacet normal 0 0 1\nouter loop\nvertex 1 0 0\nvertex 0 1 0\n";
     assert_err(load_bytes(cut.as_bytes()), ErrorKind::Format, "truncated");
     assert_err(
@@ -914,10 +940,11 @@ fn obj_polygons_slashes_and_relative_indices() {
 
 #[test]
 fn obj_bad_faces_are_reported() {
+    // tobj checks face indices when a group ends, so these name no line.
     assert_err(
         load_bytes(b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n"),
         ErrorKind::Invalid,
-        "line 4",
+        "face uses a vertex that does not exist",
     );
     assert_err(
         load_bytes(b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 -7\n"),

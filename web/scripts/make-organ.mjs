@@ -66,29 +66,42 @@ const smoothstep = (a, b, x) => {
 /** Angular distance-ish between unit vectors (0 when equal, 2 when opposite). */
 const away = (d, c) => 1 - (d[0] * c[0] + d[1] * c[1] + d[2] * c[2]) / Math.hypot(c[0], c[1], c[2]);
 
+/** A smooth bump of height `h` (fraction of the radius) around direction `c`, angular width `w`. */
+const bump = (d, c, h, w) => h * Math.exp(-away(d, c) / (w * w));
+
 /** The organ: a unit direction to a point in meters (model space, +Y up, +Z toward the viewer). */
 function organPoint(d) {
   const [dx, dy, dz] = d;
-  // Radial modulation first (in direction space): bulges, a fissure, folds.
+  // Radial modulation first (in direction space): lobes, a fissure, bumps and folds.
   let radial = 1;
-  radial += 0.1 * Math.exp(-away(d, [-0.55, 0.35, 0.75]) * 6); // right lobe bulge, front
-  radial += 0.06 * Math.exp(-away(d, [0.45, 0.2, 0.8]) * 8); // left lobe bulge, front
-  radial += 0.08 * Math.exp(-away(d, [-0.2, -0.7, -0.6]) * 7); // caudate lobe, under and behind
+  radial += bump(d, [-0.55, 0.35, 0.75], 0.08, 0.45); // right lobe, front
+  radial += bump(d, [0.45, 0.2, 0.8], 0.05, 0.35); // left lobe, front
+  radial += bump(d, [-0.2, -0.7, -0.6], 0.08, 0.4); // caudate lobe, under and behind
+  // Smaller swellings on the front and top: a bleed meets them and bends around them.
+  radial += bump(d, [-0.12, 0.05, 1], 0.05, 0.16);
+  radial += bump(d, [0.2, 0.32, 0.92], 0.045, 0.15);
+  radial += bump(d, [-0.35, -0.1, 0.93], 0.04, 0.14);
+  radial += bump(d, [0.05, 0.62, 0.78], 0.035, 0.14);
   radial -= 0.07 * gauss(dx - 0.18, 0.07) * smoothstep(-0.5, 0.2, dy); // fissure between the lobes
-  // Shallow oblique folds on the front and top: bleeds running down cross them and bend.
+  // Shallow oblique folds on the front and top (valleys running diagonally).
   const front = smoothstep(-0.1, 0.5, dz);
-  radial += 0.03 * front * Math.sin(14 * (0.8 * dx + 0.6 * dy) + 0.7);
-  radial += 0.015 * front * Math.sin(23 * (-0.5 * dx + 0.85 * dy) + 1.9);
+  radial += 0.03 * front * Math.sin(11 * (0.75 * dx + 0.66 * dy) + 0.7);
+  radial += 0.016 * front * Math.sin(19 * (-0.55 * dx + 0.83 * dy) + 1.9);
   radial += 0.012 * Math.sin(9 * dz + 5 * dx) * smoothstep(0.2, 0.8, dy);
 
-  // Then the body: a wedge that thins toward +x, a domed top and a flatter underside.
+  // Then the body: a wedge that thins toward +x, a domed top sloping to a thinner front
+  // border, and a flatter underside.
   const u = (dx + 1) / 2; // 0 at the right lobe (viewer's left), 1 at the left lobe tip
-  const thickness = 1 - 0.55 * Math.pow(u, 1.6);
-  const vertical = dy * (0.8 + 0.2 * Math.tanh(3 * dy)) * thickness;
-  let x = 0.105 * dx * radial;
-  let y = 0.06 * vertical * radial;
-  let z = 0.075 * dz * radial * (1 - 0.3 * Math.pow(u, 2));
-  // A gentle bend: the lobes droop a little at both ends, the underside is slightly concave.
+  const thickness = 1 - 0.5 * Math.pow(u, 1.6);
+  // The liver's wedge: thick at the back, thinning to a sharp front (inferior) border,
+  // so the top slopes down toward the viewer and bleeds bend on it.
+  const wedge = 1 - 0.55 * smoothstep(-0.5, 1, dz);
+  const vertical = dy * (0.8 + 0.2 * Math.tanh(3 * dy)) * thickness * wedge;
+  const x = 0.105 * dx * radial;
+  let y = 0.09 * vertical * radial;
+  const z = 0.08 * dz * radial * (1 - 0.3 * Math.pow(u, 2));
+  // The top falls toward the front; the lobes droop a little at both ends; the underside is slightly concave.
+  y -= 0.012 * dz * smoothstep(-0.2, 0.6, dy);
   y -= 0.018 * dx * dx;
   y += 0.01 * gauss(dx + 0.1, 0.45) * smoothstep(0, -0.6, dy);
   return [x, y, z];
@@ -160,7 +173,10 @@ function glb({ positions, normals, indices }) {
     nodes: [{ name: "liver", mesh: 0, translation: [0, 0.12, 0] }],
     meshes: [{ name: "liver", primitives: [{ attributes: { POSITION: 0, NORMAL: 1 }, indices: 2, material: 0 }] }],
     materials: [
-      { name: "tissue", pbrMetallicRoughness: { baseColorFactor: [0.78, 0.36, 0.34, 1], metallicFactor: 0, roughnessFactor: 0.45 } },
+      {
+        name: "tissue",
+        pbrMetallicRoughness: { baseColorFactor: [0.78, 0.36, 0.34, 1], metallicFactor: 0, roughnessFactor: 0.45 },
+      },
     ],
     buffers: [{ byteLength: bin.byteLength }],
     bufferViews: [
@@ -169,7 +185,14 @@ function glb({ positions, normals, indices }) {
       { buffer: 0, byteOffset: offsets[2], byteLength: indices.byteLength, target: 34963 },
     ],
     accessors: [
-      { bufferView: 0, componentType: 5126, count: positions.length / 3, type: "VEC3", min: round(min), max: round(max) },
+      {
+        bufferView: 0,
+        componentType: 5126,
+        count: positions.length / 3,
+        type: "VEC3",
+        min: round(min),
+        max: round(max),
+      },
       { bufferView: 1, componentType: 5126, count: normals.length / 3, type: "VEC3" },
       { bufferView: 2, componentType: 5125, count: indices.length, type: "SCALAR" },
     ],

@@ -1,11 +1,14 @@
 //! Loading: model bytes → a world-space triangle soup.
 //!
-//! glTF (.glb/.gltf), STL (binary and ASCII) and OBJ all end up as the same
-//! `TriangleSoup`, checked the same way (finite positions, indices in range).
+//! glTF (.glb/.gltf, read with the gltf crate), STL (binary and ASCII, stl_io)
+//! and OBJ (tobj) all end up as the same `TriangleSoup`, checked the same way
+//! (finite positions, indices in range).
 
 mod accessor;
+mod buffers;
 mod gltf;
-mod gltf_json;
+mod gltf_mesh;
+mod gltf_scene;
 mod obj;
 mod stl;
 mod uri;

@@ -1,151 +1,126 @@
-//! STL reader: binary (80-byte header, u32 count, 50 bytes a facet) and ASCII.
+//! STL reader on stl_io: binary (80-byte header, u32 count, 50 bytes a facet) and ASCII.
 //!
-//! Written by hand rather than with stl_io: real binary headers often start with
-//! "solid" or "COLOR=", and ASCII files vary in case and layout more than stl_io allows.
+//! Which of the two a file is, is decided in `detect_format` by the binary size
+//! rule, not by stl_io: it takes any file whose first line starts "solid " for
+//! ASCII, and real binary headers often do.
 
 use super::{LoadStats, TriangleSoup};
 use crate::error::{Error, Result};
 use glam::Vec3;
-use std::collections::HashMap;
+use std::borrow::Cow;
+use std::io::{self, Cursor};
+use stl_io::{Triangle, TriangleIterator};
 
-const HEADER: usize = 84;
-const FACET: usize = 50;
+const HEADER: u64 = 84;
+const FACET: u64 = 50;
 
 /// The size a binary STL with this header's triangle count must have.
 pub(super) fn binary_size(bytes: &[u8]) -> Option<u64> {
-    let count = u32_at(bytes, 80)?;
-    Some(HEADER as u64 + FACET as u64 * u64::from(count))
+    let count: [u8; 4] = bytes.get(80..84)?.try_into().ok()?;
+    Some(HEADER + FACET * u64::from(u32::from_le_bytes(count)))
 }
 
 pub(super) fn load(bytes: &[u8]) -> Result<TriangleSoup> {
+    let mut soup = TriangleSoup {
+        stats: LoadStats {
+            primitives: 1,
+            skipped_primitives: 0,
+        },
+        ..TriangleSoup::default()
+    };
     if binary_size(bytes) == Some(bytes.len() as u64) {
-        load_binary(bytes)
+        append(&mut soup, &neutral_header(bytes), "binary STL")?;
     } else {
-        load_ascii(bytes)
-    }
-}
-
-fn load_binary(bytes: &[u8]) -> Result<TriangleSoup> {
-    let body = bytes.get(HEADER..).unwrap_or_default();
-    let mut soup = Soup::default();
-    for facet in body.chunks_exact(FACET) {
-        // Skip the 12-byte normal; the 2 attribute bytes at the end are ignored too.
-        let corners = [12, 24, 36].map(|at| vec3_at(facet, at).unwrap_or(Vec3::NAN));
-        soup.push(corners);
-    }
-    Ok(soup.finish())
-}
-
-fn load_ascii(bytes: &[u8]) -> Result<TriangleSoup> {
-    let mut soup = Soup::default();
-    let mut facet: Vec<Vec3> = Vec::new();
-    let mut facet_line = 0;
-    for (n, line) in bytes.split(|&b| b == b'\n').enumerate() {
-        let line_no = n + 1;
-        let mut tokens = line
-            .split(|b| b.is_ascii_whitespace())
-            .filter(|t| !t.is_empty());
-        let Some(keyword) = tokens.next() else {
-            continue;
-        };
-        let keyword = keyword.to_ascii_lowercase();
-        match keyword.as_slice() {
-            b"vertex" => {
-                let mut xyz = [0.0f32; 3];
-                for c in &mut xyz {
-                    *c = tokens.next().and_then(parse_f32).ok_or_else(|| {
-                        Error::format(format!(
-                            "ASCII STL line {line_no}: expected three numbers after \"vertex\""
-                        ))
-                    })?;
-                }
-                if facet.is_empty() {
-                    facet_line = line_no;
-                }
-                facet.push(Vec3::from_array(xyz));
-            }
-            b"facet" | b"endloop" | b"endfacet" | b"endsolid" | b"solid" => {
-                flush(&mut soup, &mut facet, facet_line)?;
-            }
-            _ => {}
+        for solid in solids_for_stl_io(bytes) {
+            append(&mut soup, &solid, "ASCII STL")?;
         }
     }
-    if !facet.is_empty() {
-        return Err(Error::format(format!(
-            "ASCII STL ends inside the facet that starts on line {facet_line} (is the file truncated?)"
-        )));
-    }
-    Ok(soup.finish())
+    Ok(soup)
 }
 
-/// Ends a facet: three corners make a triangle, more are fanned (some exporters write quads).
-fn flush(soup: &mut Soup, facet: &mut Vec<Vec3>, line: usize) -> Result<()> {
-    match facet.as_slice() {
-        [] => {}
-        [first, rest @ ..] if rest.len() >= 2 => {
-            for pair in rest.windows(2) {
-                if let [b, c] = pair {
-                    soup.push([*first, *b, *c]);
-                }
-            }
-        }
-        short => {
-            return Err(Error::format(format!(
-                "ASCII STL facet starting on line {line} has only {} vertices",
-                short.len()
-            )))
-        }
-    }
-    facet.clear();
+/// Reads one STL with stl_io, which shares bit-identical corners (real welding
+/// happens later), and appends its triangles.
+fn append(soup: &mut TriangleSoup, bytes: &[u8], kind: &str) -> Result<()> {
+    let before = soup.triangles.len();
+    let mut cursor = Cursor::new(bytes);
+    let reader = stl_io::create_stl_reader(&mut cursor);
+    let mut facets = Counted {
+        inner: reader.map_err(|e| stl_error(kind, before, e))?,
+        read: 0,
+    };
+    let mesh = facets.as_indexed_triangles();
+    let mesh = mesh.map_err(|e| stl_error(kind, before + facets.read, e))?;
+    let base = soup.positions.len() as u32;
+    soup.positions
+        .extend(mesh.vertices.iter().map(|v| Vec3::from(v.0)));
+    // Fewer than 2^32 vertices: every one took at least 12 bytes of the file.
+    let tris = mesh
+        .faces
+        .iter()
+        .map(|f| f.vertices.map(|i| base + i as u32));
+    soup.triangles.extend(tris);
     Ok(())
 }
 
-/// Collects triangles, sharing bit-identical corners (real welding happens later).
-#[derive(Default)]
-struct Soup {
-    positions: Vec<Vec3>,
-    triangles: Vec<[u32; 3]>,
-    index: HashMap<[u32; 3], u32>,
+/// The binary file with a header stl_io cannot mistake for ASCII ("solid ...").
+fn neutral_header(bytes: &[u8]) -> Cow<'_, [u8]> {
+    if !bytes.starts_with(b"solid") {
+        return Cow::Borrowed(bytes);
+    }
+    let mut copy = bytes.to_vec();
+    copy[0] = 0;
+    Cow::Owned(copy)
 }
 
-impl Soup {
-    fn push(&mut self, corners: [Vec3; 3]) {
-        let tri = corners.map(|p| {
-            let next = self.positions.len() as u32;
-            let i = *self
-                .index
-                .entry(p.to_array().map(f32::to_bits))
-                .or_insert(next);
-            if i == next {
-                self.positions.push(p);
+/// The solids of an ASCII STL, each as stl_io reads them. stl_io wants lower-case
+/// keywords and a first line starting exactly "solid ", and stops at the first
+/// "endsolid"; real files also have upper case, indentation, a bare "solid" and
+/// several solids. (`detect_format` saw "solid" first, after any BOM and blanks.)
+fn solids_for_stl_io(bytes: &[u8]) -> Vec<Vec<u8>> {
+    let mut solids: Vec<Vec<u8>> = Vec::new();
+    let text = super::skip_bom_and_space(bytes);
+    for line in text.split_inclusive(|&b| b == b'\n') {
+        let line = line.trim_ascii_start();
+        let rest = match line.get(..5) {
+            Some(head) if head.eq_ignore_ascii_case(b"solid") => {
+                solids.push(b"solid ".to_vec());
+                &line[5..]
             }
-            i
-        });
-        self.triangles.push(tri);
-    }
-
-    fn finish(self) -> TriangleSoup {
-        TriangleSoup {
-            positions: self.positions,
-            triangles: self.triangles,
-            stats: LoadStats {
-                primitives: 1,
-                skipped_primitives: 0,
-            },
+            _ => line,
+        };
+        if let Some(solid) = solids.last_mut() {
+            solid.extend(rest.iter().map(u8::to_ascii_lowercase));
         }
     }
+    solids
 }
 
-fn parse_f32(token: &[u8]) -> Option<f32> {
-    std::str::from_utf8(token).ok()?.parse().ok()
+/// stl_io's messages say what it expected, not where; the facet number says where.
+fn stl_error(kind: &str, facets_read: usize, e: io::Error) -> Error {
+    let at = facets_read + 1;
+    if e.kind() == io::ErrorKind::UnexpectedEof {
+        Error::format(format!(
+            "{kind} ends inside facet {at} (is the file truncated?): {e}"
+        ))
+    } else {
+        Error::format(format!("{kind} facet {at}: {e}"))
+    }
 }
 
-fn u32_at(bytes: &[u8], at: usize) -> Option<u32> {
-    let b: [u8; 4] = bytes.get(at..at + 4)?.try_into().ok()?;
-    Some(u32::from_le_bytes(b))
+/// stl_io's facet iterator, counting facets read so an error can say where it is.
+struct Counted<'a> {
+    inner: Box<dyn TriangleIterator<Item = io::Result<Triangle>> + 'a>,
+    read: usize,
 }
 
-fn vec3_at(bytes: &[u8], at: usize) -> Option<Vec3> {
-    let f = |k: usize| u32_at(bytes, at + 4 * k).map(f32::from_bits);
-    Some(Vec3::new(f(0)?, f(1)?, f(2)?))
+impl Iterator for Counted<'_> {
+    type Item = io::Result<Triangle>;
+
+    fn next(&mut self) -> Option<Self::Item> {
+        let next = self.inner.next();
+        self.read += usize::from(matches!(next, Some(Ok(_))));
+        next
+    }
 }
+
+impl TriangleIterator for Counted<'_> {}

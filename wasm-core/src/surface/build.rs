@@ -100,5 +100,6 @@ fn is_degenerate([a, b, c]: [DVec3; 3]) -> bool {
         .max((c - b).length_squared())
         .max((a - c).length_squared());
     let twice_area = (b - a).cross(c - a).length();
-    !(twice_area > DEGENERATE_SINE * longest)
+    // NaN counts as degenerate.
+    twice_area.is_nan() || twice_area <= DEGENERATE_SINE * longest
 }

@@ -59,7 +59,7 @@ pub(crate) fn barycentric_gradients(a: DVec3, b: DVec3, c: DVec3) -> [DVec3; 3] 
     let e2 = c - a;
     let n = e1.cross(e2);
     let n2 = n.length_squared();
-    if !(n2 > 0.0) {
+    if n2.is_nan() || n2 <= 0.0 {
         return [DVec3::ZERO; 3];
     }
     let g1 = e2.cross(n) / n2;

@@ -1,7 +1,7 @@
 //! The geometry of going downhill: heights, a face's downhill direction,
 //! slopes, and which side of an edge or corner a direction points to.
 
-use crate::surface::tolerance::{DIRECTION_SINE, SLOPE_CAP};
+use crate::surface::tolerance::{DIRECTION_SINE, FLAT_SLOPE, SLOPE_CAP};
 use crate::surface::{Edge, Surface};
 use glam::DVec3;
 
@@ -21,7 +21,10 @@ pub(super) fn face_flow(surface: &Surface, gravity: DVec3, face: u32) -> DVec3 {
 /// k = tan(dip) of a face, capped at `SLOPE_CAP` (vertical faces).
 pub(super) fn face_slope(surface: &Surface, gravity: DVec3, face: u32) -> f64 {
     let n = surface.face_normal(face);
-    capped_ratio(face_flow(surface, gravity, face).length(), gravity.dot(n).abs())
+    capped_ratio(
+        face_flow(surface, gravity, face).length(),
+        gravity.dot(n).abs(),
+    )
 }
 
 /// k = vertical drop / horizontal run of the straight move a → b, capped.
@@ -31,8 +34,18 @@ pub(super) fn move_slope(gravity: DVec3, a: DVec3, b: DVec3) -> f64 {
     capped_ratio(drop.abs(), (u - gravity * drop).length())
 }
 
+/// Sine of a dip (or descent rate) clearly above horizontal; false for NaN.
+pub(super) fn is_sloped(rate: f64) -> bool {
+    rate > FLAT_SLOPE
+}
+
+/// Positive and not NaN.
+fn positive(x: f64) -> bool {
+    x > 0.0
+}
+
 fn capped_ratio(rise: f64, run: f64) -> f64 {
-    if !(rise > 0.0) {
+    if !positive(rise) {
         0.0
     } else if rise >= SLOPE_CAP * run {
         SLOPE_CAP
@@ -58,7 +71,7 @@ pub(super) fn side(flow: DVec3, a: DVec3, b: DVec3, o: DVec3) -> Side {
     let u = (b - a).normalize_or_zero();
     let inward = ((o - a) - u * (o - a).dot(u)).normalize_or_zero();
     let length = flow.length();
-    if !(length > 0.0) {
+    if !positive(length) {
         return Side::Along;
     }
     let sine = flow.dot(inward) / length;
@@ -73,7 +86,10 @@ pub(super) fn side(flow: DVec3, a: DVec3, b: DVec3, o: DVec3) -> Side {
 
 /// The corner of `face` that is not on `edge`.
 pub(super) fn opposite_corner(surface: &Surface, face: u32, edge: &Edge) -> Option<usize> {
-    surface.triangle(face).iter().position(|v| !edge.vertices.contains(v))
+    surface
+        .triangle(face)
+        .iter()
+        .position(|v| !edge.vertices.contains(v))
 }
 
 /// Does `direction`, started at corner `v` of triangle v-a-b, run inside the
@@ -82,7 +98,7 @@ pub(super) fn in_wedge(v: DVec3, a: DVec3, b: DVec3, direction: DVec3) -> bool {
     let (e1, e2) = (a - v, b - v);
     let n = e1.cross(e2);
     let scale = direction.length() * n.length();
-    if !(scale > 0.0) {
+    if !positive(scale) {
         return false;
     }
     let past_first = e1.cross(direction).dot(n) / (scale * e1.length());

@@ -2,10 +2,9 @@
 //! points away from the edge; else flow along the edge (a valley or crease),
 //! or drip off if the flow crosses an edge with no face across it.
 
-use super::descent::{face_flow, move_slope, opposite_corner, side, Side};
+use super::descent::{face_flow, is_sloped, move_slope, opposite_corner, side, Side};
 use super::face::{bary_in_face, cross_face};
 use super::{Carrier, Move, Stop};
-use crate::surface::tolerance::FLAT_SLOPE;
 use crate::surface::{Surface, SurfacePoint, NO_FACE};
 use glam::DVec3;
 
@@ -26,17 +25,19 @@ pub(super) fn leave_edge(
         }
         let flow = face_flow(surface, gravity, f);
         let rate = flow.length();
-        let Some(corner) = opposite_corner(surface, f, &edge) else { continue };
-        if !(rate > FLAT_SLOPE) {
+        let Some(corner) = opposite_corner(surface, f, &edge) else {
+            continue;
+        };
+        if !is_sloped(rate) {
             continue;
         }
         let o = surface.position(surface.triangle(f)[corner]);
         match side(flow, a, b, o) {
             // Never straight back into the face we just left (no ping-pong).
-            Side::Into if came_from != Some(Carrier::Face(f)) => {
-                if best.is_none_or(|(r, _, _)| rate > r) {
-                    best = Some((rate, f, corner));
-                }
+            Side::Into
+                if came_from != Some(Carrier::Face(f)) && best.is_none_or(|(r, _, _)| rate > r) =>
+            {
+                best = Some((rate, f, corner));
             }
             Side::Out => flows_over = true,
             _ => {}
@@ -56,10 +57,14 @@ pub(super) fn leave_edge(
     }
     let along = b - a;
     let rate = along.dot(gravity) / along.length();
-    if !(rate.abs() > FLAT_SLOPE) {
+    if !is_sloped(rate.abs()) {
         return Err(Stop::Flat);
     }
-    let (from, to, end) = if rate > 0.0 { (a, b, edge.vertices[1]) } else { (b, a, edge.vertices[0]) };
+    let (from, to, end) = if rate > 0.0 {
+        (a, b, edge.vertices[1])
+    } else {
+        (b, a, edge.vertices[0])
+    };
     Ok(Move {
         carrier: Carrier::Edge(edge_id),
         slope: move_slope(gravity, from, to),
@@ -78,10 +83,12 @@ pub(super) fn carries_flow(surface: &Surface, gravity: DVec3, edge_id: u32) -> b
     let [a, b] = edge.vertices.map(|v| surface.position(v));
     edge.faces.iter().filter(|&&f| f != NO_FACE).all(|&f| {
         let flow = face_flow(surface, gravity, f);
-        if !(flow.length() > FLAT_SLOPE) {
+        if !is_sloped(flow.length()) {
             return true;
         }
-        let Some(corner) = opposite_corner(surface, f, &edge) else { return false };
+        let Some(corner) = opposite_corner(surface, f, &edge) else {
+            return false;
+        };
         let o = surface.position(surface.triangle(f)[corner]);
         match side(flow, a, b, o) {
             Side::Into => false,

@@ -1,9 +1,8 @@
 //! Inside a face: follow the face's downhill direction to where it leaves the
 //! triangle, in barycentric coordinates (no line–line intersections).
 
-use super::descent::{face_flow, face_slope};
+use super::descent::{face_flow, face_slope, is_sloped};
 use super::{Carrier, Move};
-use crate::surface::tolerance::FLAT_SLOPE;
 use crate::surface::{Surface, SurfacePoint};
 use crate::walk::Stop;
 use glam::DVec3;
@@ -20,7 +19,7 @@ pub(super) fn cross_face(
     exits: [bool; 3],
 ) -> Result<Move, Stop> {
     let flow = face_flow(surface, gravity, face);
-    if !(flow.length() > FLAT_SLOPE) {
+    if !is_sloped(flow.length()) {
         return Err(Stop::Flat);
     }
     let rate = surface.barycentric_direction(face, flow);
@@ -34,11 +33,19 @@ pub(super) fn cross_face(
         }
     }
     // No allowed exit ahead: only possible for a direction rounding made parallel.
-    let Some((i, t)) = exit else { return Err(Stop::Flat) };
+    let Some((i, t)) = exit else {
+        return Err(Stop::Flat);
+    };
     let mut end = bary + rate * t;
     end[i] = 0.0;
-    let end = surface.snap(SurfacePoint::Face { face, bary: end }).ok_or(Stop::Flat)?;
-    Ok(Move { carrier: Carrier::Face(face), slope: face_slope(surface, gravity, face), end })
+    let end = surface
+        .snap(SurfacePoint::Face { face, bary: end })
+        .ok_or(Stop::Flat)?;
+    Ok(Move {
+        carrier: Carrier::Face(face),
+        slope: face_slope(surface, gravity, face),
+        end,
+    })
 }
 
 /// Barycentric coordinates in `face` of a point on its boundary or inside it.

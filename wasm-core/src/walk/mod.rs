@@ -192,7 +192,10 @@ impl Walker {
             }
             self.hops += 1;
             self.hop_length += before.distance(after);
-            if self.hops > MAX_HOPS || !(self.hop_length <= self.max_hop_length) {
+            if self.hops > MAX_HOPS
+                || self.hop_length > self.max_hop_length
+                || self.hop_length.is_nan()
+            {
                 self.finish(Stop::Flat);
             }
         }
@@ -226,4 +229,3 @@ pub struct Track {
     pub stop: Stop,
     pub steps: u32,
 }
-

@@ -7,11 +7,15 @@ pub fn trace(surface: &Surface, start: SurfacePoint, options: &WalkOptions) -> T
     let mut walker = Walker::new(surface, start, options.gravity, options.max_steps);
     let start = surface.point_position(&walker.point());
     // NaN means no limit; a limit of 0 or less ends the walk before it starts.
-    let max_length = if options.max_length.is_nan() { f64::INFINITY } else { options.max_length };
+    let max_length = if options.max_length.is_nan() {
+        f64::INFINITY
+    } else {
+        options.max_length
+    };
     let mut segments = Vec::new();
     let mut length = 0.0;
     let stop = loop {
-        if !(length < max_length) {
+        if length >= max_length {
             break Stop::MaxLength;
         }
         match walker.next(surface) {
@@ -27,21 +31,36 @@ pub fn trace(surface: &Surface, start: SurfacePoint, options: &WalkOptions) -> T
             }
         }
     };
-    Track { start, segments, stop, steps: walker.steps() }
+    Track {
+        start,
+        segments,
+        stop,
+        steps: walker.steps(),
+    }
 }
 
 /// The first `fraction` of a segment, ending on its carrier.
 fn cut(surface: &Surface, segment: &Segment, fraction: f64) -> Segment {
     let to = segment.from.lerp(segment.to, fraction.clamp(0.0, 1.0));
     let end = match segment.carrier {
-        Carrier::Face(face) => SurfacePoint::Face { face, bary: surface.barycentric(face, to) },
+        Carrier::Face(face) => SurfacePoint::Face {
+            face,
+            bary: surface.barycentric(face, to),
+        },
         Carrier::Edge(edge) => {
             let [a, b] = surface.edge(edge).vertices.map(|v| surface.position(v));
             let t = (to - a).dot(b - a) / (b - a).length_squared();
-            SurfacePoint::Edge { edge, t: t.clamp(0.0, 1.0) }
+            SurfacePoint::Edge {
+                edge,
+                t: t.clamp(0.0, 1.0),
+            }
         }
     };
     // `to` is exact (the length adds up); `end` is the surface point there.
     let end = surface.snap(end).unwrap_or(segment.end);
-    Segment { to, end, ..*segment }
+    Segment {
+        to,
+        end,
+        ..*segment
+    }
 }

@@ -1,11 +1,10 @@
 //! At a vertex: take the steepest way down among the faces whose downhill
 //! direction starts inside their corner, and the valley edges going down.
 
-use super::descent::{face_flow, in_wedge, move_slope};
+use super::descent::{face_flow, in_wedge, is_sloped, move_slope};
 use super::edge::carries_flow;
 use super::face::cross_face;
 use super::{Carrier, Move, Stop};
-use crate::surface::tolerance::FLAT_SLOPE;
 use crate::surface::{Surface, SurfacePoint};
 use glam::DVec3;
 
@@ -33,13 +32,15 @@ pub(super) fn leave_vertex(
     for &face in surface.vertex_faces(v) {
         let flow = face_flow(surface, gravity, face);
         let rate = flow.length();
-        if !(rate > FLAT_SLOPE) {
+        if !is_sloped(rate) {
             any_flat = true;
             continue;
         }
         any_sloped = true;
         let tri = surface.triangle(face);
-        let Some(corner) = tri.iter().position(|&c| c == v) else { continue };
+        let Some(corner) = tri.iter().position(|&c| c == v) else {
+            continue;
+        };
         let a = surface.position(tri[(corner + 1) % 3]);
         let b = surface.position(tri[(corner + 2) % 3]);
         if came_from != Some(Carrier::Face(face)) && in_wedge(p, a, b, flow) {
@@ -56,7 +57,7 @@ pub(super) fn leave_vertex(
         let to = if e0 == v { e1 } else { e0 };
         let along = surface.position(to) - p;
         let rate = along.dot(gravity) / along.length();
-        if !(rate > FLAT_SLOPE) {
+        if !is_sloped(rate) {
             continue;
         }
         let way = Way::Edge { edge, to };

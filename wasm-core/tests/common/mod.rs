@@ -26,7 +26,11 @@ impl Rng {
     }
     pub fn direction(&mut self) -> DVec3 {
         loop {
-            let v = DVec3::new(self.range(-1.0, 1.0), self.range(-1.0, 1.0), self.range(-1.0, 1.0));
+            let v = DVec3::new(
+                self.range(-1.0, 1.0),
+                self.range(-1.0, 1.0),
+                self.range(-1.0, 1.0),
+            );
             if v.length() > 0.1 && v.length() <= 1.0 {
                 return v.normalize();
             }
@@ -109,13 +113,33 @@ pub fn split_vertices(s: &TriangleSoup) -> TriangleSoup {
         positions.extend(t.iter().map(|&v| s.positions[v as usize]));
         triangles.push([base, base + 1, base + 2]);
     }
-    TriangleSoup { positions, triangles, stats: s.stats }
+    TriangleSoup {
+        positions,
+        triangles,
+        stats: s.stats,
+    }
 }
 
 /// A unit sphere (subdivided octahedron) with radial noise of relative size `noise`.
 pub fn blob(subdivisions: u32, noise: f64, rng: &mut Rng) -> TriangleSoup {
-    let octa = [DVec3::X, DVec3::NEG_X, DVec3::Y, DVec3::NEG_Y, DVec3::Z, DVec3::NEG_Z];
-    let faces = [[0, 2, 4], [2, 1, 4], [1, 3, 4], [3, 0, 4], [2, 0, 5], [1, 2, 5], [3, 1, 5], [0, 3, 5]];
+    let octa = [
+        DVec3::X,
+        DVec3::NEG_X,
+        DVec3::Y,
+        DVec3::NEG_Y,
+        DVec3::Z,
+        DVec3::NEG_Z,
+    ];
+    let faces = [
+        [0, 2, 4],
+        [2, 1, 4],
+        [1, 3, 4],
+        [3, 0, 4],
+        [2, 0, 5],
+        [1, 2, 5],
+        [3, 1, 5],
+        [0, 3, 5],
+    ];
     let k = subdivisions.max(1);
     let mut positions = Vec::new();
     let mut triangles = Vec::new();
@@ -128,13 +152,15 @@ pub fn blob(subdivisions: u32, noise: f64, rng: &mut Rng) -> TriangleSoup {
         })
     };
     for [a, b, c] in faces.map(|f| f.map(|i| octa[i])) {
-        let at = |i: u32, j: u32| a + (b - a) * (i as f64 / k as f64) + (c - a) * (j as f64 / k as f64);
+        let at =
+            |i: u32, j: u32| a + (b - a) * (i as f64 / k as f64) + (c - a) * (j as f64 / k as f64);
         for i in 0..k {
             for j in 0..k - i {
                 let p = [at(i, j), at(i + 1, j), at(i, j + 1)].map(|p| vertex(p, &mut positions));
                 triangles.push(p);
                 if i + j + 1 < k {
-                    let q = [at(i + 1, j), at(i + 1, j + 1), at(i, j + 1)].map(|p| vertex(p, &mut positions));
+                    let q = [at(i + 1, j), at(i + 1, j + 1), at(i, j + 1)]
+                        .map(|p| vertex(p, &mut positions));
                     triangles.push(q);
                 }
             }
@@ -156,20 +182,37 @@ pub fn check_track(surface: &Surface, track: &Track, gravity: DVec3) {
     let tolerance = 1e-9 * surface.scale();
     let mut at = track.start;
     for (i, s) in track.segments.iter().enumerate() {
-        assert!(s.from.distance(at) <= tolerance, "segment {i} starts away from the last end");
+        assert!(
+            s.from.distance(at) <= tolerance,
+            "segment {i} starts away from the last end"
+        );
         assert!(
             height(gravity, s.to) < height(gravity, s.from),
             "segment {i} does not go down: {} → {}",
             height(gravity, s.from),
             height(gravity, s.to)
         );
-        assert!(s.slope.is_finite() && s.slope >= 0.0, "segment {i} slope {}", s.slope);
+        assert!(
+            s.slope.is_finite() && s.slope >= 0.0,
+            "segment {i} slope {}",
+            s.slope
+        );
         let on = surface.point_position(&surface.closest_point(s.to));
-        assert!(s.to.distance(on) <= tolerance, "segment {i} ends off the surface");
-        assert!(surface.point_position(&s.end).distance(s.to) <= tolerance, "segment {i} end point");
+        assert!(
+            s.to.distance(on) <= tolerance,
+            "segment {i} ends off the surface"
+        );
+        assert!(
+            surface.point_position(&s.end).distance(s.to) <= tolerance,
+            "segment {i} end point"
+        );
         at = s.to;
     }
-    assert!(track.stop != Stop::MaxSteps, "walk did not terminate in {} steps", track.steps);
+    assert!(
+        track.stop != Stop::MaxSteps,
+        "walk did not terminate in {} steps",
+        track.steps
+    );
 }
 
 pub fn end_of(track: &Track) -> DVec3 {

@@ -7,8 +7,10 @@ export interface BleedingOptions extends SpeedOptions {
   gravity?: Vec3;
   /** Groove ball radius, meters. */
   ballRadius?: number;
-  /** Distance between groove balls, at most ballRadius / 3. */
+  /** Distance between groove balls, at most ballRadius / 3 (default ballRadius / 4). */
   ballSpacing?: number;
+  /** Front droplet radius, meters (default 1.6 × ballRadius). */
+  dropletRadius?: number;
   maxSteps?: number;
 }
 
@@ -19,6 +21,8 @@ export interface DropletState {
   speed: number;
   /** Smooth surface normal under the droplet. */
   normal: Vec3;
+  /** Front droplet radius, meters. */
+  radius: number;
   /** Track length so far, meters. */
   travelled: number;
   /** Why it stopped, or null while it moves. */
@@ -74,6 +78,7 @@ export class Bleeding {
       normal: [d[7], d[8], d[9]],
       travelled: d[10],
       stop: STOPS[d[11]] ?? null,
+      radius: d[12],
     };
   }
 

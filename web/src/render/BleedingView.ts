@@ -53,9 +53,11 @@ export interface BleedingViewOptions {
   cellsPerRadius?: number;
   /** Field samples per tile edge (default 24: a tile draws 21 cells, 6 radii at 3.5 cells/r). */
   tileCells?: number;
-  /** Ball centres sit this fraction of r above the surface along its normal (default 0.35). */
+  /** Ball centres sit this fraction of the groove's height above the surface along its normal (default 0.35). */
   normalOffset?: number;
-  /** Front droplet radius / r (default 1.6). */
+  /** Groove height / width: < 1 squashes the tube along the normal into a flatter rivulet (default 0.7). */
+  flatten?: number;
+  /** Front droplet radius / r when the core does not give one (default 1.6). */
   dropletScale?: number;
   /** How much the droplet elongates at `referenceSpeed` (default 0.9: 1.9× as long). */
   elongation?: number;
@@ -167,6 +169,7 @@ export class BleedingView extends Object3D {
       cellsPerRadius: options.cellsPerRadius ?? 3.5,
       tileCells: options.tileCells ?? 24,
       normalOffset: options.normalOffset ?? 0.35,
+      flatten: Math.min(1, Math.max(0.2, options.flatten ?? 0.7)),
       dropletScale: options.dropletScale ?? 1.6,
       elongation: options.elongation ?? 0.9,
       referenceSpeed: options.referenceSpeed ?? 0.04,
@@ -319,8 +322,18 @@ export class BleedingView extends Object3D {
         : nominal;
       source.last = p;
       if (spacing <= 0) continue;
-      const c = offsetAlongNormal(p, n, this.normalOffset * r);
-      this.grid.addBall({ x: c[0], y: c[1], z: c[2], radius: GROOVE_SUPPORT * r, weight: grooveWeight(spacing, r) });
+      // Squashed along the normal (stretch < 1): the groove is r wide either side, flatten·r high.
+      const flatten = this.options.flatten;
+      const c = offsetAlongNormal(p, n, this.normalOffset * flatten * r);
+      this.grid.addBall({
+        x: c[0],
+        y: c[1],
+        z: c[2],
+        radius: GROOVE_SUPPORT * r,
+        weight: grooveWeight(spacing, r),
+        axis: normalized(n),
+        stretch: flatten,
+      });
       this.ballCount++;
     }
   }
@@ -336,7 +349,7 @@ export class BleedingView extends Object3D {
     stretch = Math.max(1, stretch);
     const size = 1 + wobble * Math.sin(2 * Math.PI * 4.3 * t + source.phase);
     // Keep the volume: the longer it gets, the thinner.
-    const iso = (o.dropletScale * this.ballRadius * size) / Math.sqrt(stretch);
+    const iso = (this.dropletRadius(d) * size) / Math.sqrt(stretch);
     const support = 1.6 * iso;
     const v = d.velocity;
     const speed = Math.hypot(v[0], v[1], v[2]);
@@ -355,10 +368,15 @@ export class BleedingView extends Object3D {
     };
   }
 
+  /** The core's front droplet radius when it gives one, else dropletScale · r. */
+  private dropletRadius(d: DropletState): number {
+    return Number.isFinite(d.radius) && d.radius > 0 ? d.radius : this.options.dropletScale * this.ballRadius;
+  }
+
   private onStop(source: SourceState, d: DropletState): void {
     source.stop = d.stop;
     // The droplet comes to rest: it becomes a static ball, so its tiles can freeze.
-    const iso = this.options.dropletScale * this.ballRadius;
+    const iso = this.dropletRadius(d);
     const support = 1.6 * iso;
     const c = offsetAlongNormal(d.position, d.normal, this.normalOffset * iso);
     this.grid.addBall({ x: c[0], y: c[1], z: c[2], radius: support, weight: blobWeight(iso, support) });
@@ -477,7 +495,8 @@ export class BleedingView extends Object3D {
   }
 
   private acquireCubes(): MarchingCubes {
-    const cubes = this.freeCubes.pop() ?? new MarchingCubes(this.grid.size, this.material, false, false, this.maxPolyCount);
+    const cubes =
+      this.freeCubes.pop() ?? new MarchingCubes(this.grid.size, this.material, false, false, this.maxPolyCount);
     cubes.isolation = ISOLATION;
     cubes.name = "tile";
     // The block spans local [-1, 1]³; the default bounding sphere (radius 1) would cull its corners.

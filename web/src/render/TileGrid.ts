@@ -113,9 +113,10 @@ export class TileGrid {
     const c = this.cellSize;
     const s = this.stride;
     const n = this.size;
+    // `+ 0` turns -0 into 0, so tile indices print and compare plainly.
     const range = (p: number): [number, number] => [
-      Math.ceil(((p - rb) / c - n + 2) / s),
-      Math.floor(((p + rb) / c + 1) / s),
+      Math.ceil(((p - rb) / c - n + 2) / s) + 0,
+      Math.floor(((p + rb) / c + 1) / s) + 0,
     ];
     const [x0, x1] = range(ball.x);
     const [y0, y1] = range(ball.y);

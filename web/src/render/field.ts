@@ -25,7 +25,7 @@ export interface FieldBall {
   weight: number;
   /** Unit axis of elongation, with `stretch`. */
   axis?: Vec3;
-  /** ≥ 1: the support is `stretch · radius` along `axis`. */
+  /** Scale along `axis`: > 1 elongates (support `stretch · radius` there), < 1 flattens. */
   stretch?: number;
 }
 

@@ -12,14 +12,14 @@ export interface TissueMaterialOptions {
 /** Wet organ tissue: a clear-coated, reddish-pink body with a soft red sheen. */
 export function createTissueMaterial(options: TissueMaterialOptions = {}): MeshPhysicalMaterial {
   return new MeshPhysicalMaterial({
-    color: new Color(options.color ?? 0xd9908a),
-    roughness: 0.5,
+    color: new Color(options.color ?? 0xc46a60),
+    roughness: 0.45,
     metalness: 0,
-    clearcoat: 0.7,
+    clearcoat: 0.8,
     clearcoatRoughness: 0.18,
     sheen: 0.8,
     sheenRoughness: 0.45,
-    sheenColor: new Color(options.sheenColor ?? 0xff8a7a),
+    sheenColor: new Color(options.sheenColor ?? 0xff6e5e),
     emissive: new Color(0x2a0604),
     specularIntensity: 0.6,
     side: DoubleSide,

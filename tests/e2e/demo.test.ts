@@ -1,0 +1,163 @@
+// The demo end to end, in headless Chromium with software WebGL (SwiftShader): cut the
+// organ, watch blood appear at the cut and run downhill, cut again, no console errors.
+import { afterAll, beforeAll, describe, expect, inject, it } from "vitest";
+import { chromium, type BrowserContext, type Page } from "playwright-core";
+import { mkdirSync, mkdtempSync, rmSync, writeFileSync } from "node:fs";
+import { tmpdir } from "node:os";
+import { join } from "node:path";
+import { fileURLToPath } from "node:url";
+import { bloodPixels } from "./pixels.js";
+import type { BloodstreamHook } from "../../web/src/demo/main.js";
+
+const OUTPUT = fileURLToPath(new URL("../output/", import.meta.url));
+const CHROMIUM_ARGS = [
+  "--headless",
+  "--no-sandbox",
+  "--disable-gpu",
+  "--disable-quic",
+  "--no-first-run",
+  "--disable-background-networking",
+  "--disable-component-update",
+  "--disable-sync",
+  "--use-angle=swiftshader",
+  "--enable-unsafe-swiftshader",
+];
+
+declare global {
+  interface Window {
+    bloodstream?: BloodstreamHook;
+  }
+}
+
+let profile: string;
+let context: BrowserContext;
+let page: Page;
+const problems: string[] = [];
+
+async function shot(name: string): Promise<Buffer> {
+  const png = await page.screenshot();
+  writeFileSync(join(OUTPUT, `${name}.png`), png);
+  return png;
+}
+
+/** Lets the page run for `ms` of wall time (software rendering is slow, so be generous). */
+const wait = (ms: number) => page.waitForTimeout(ms);
+
+beforeAll(async () => {
+  mkdirSync(OUTPUT, { recursive: true });
+  profile = mkdtempSync(join(tmpdir(), "bloodstream-e2e-"));
+  context = await chromium.launchPersistentContext(profile, {
+    executablePath: "/usr/bin/chromium",
+    args: CHROMIUM_ARGS,
+    viewport: { width: 960, height: 640 },
+    deviceScaleFactor: 1,
+  });
+  page = context.pages()[0] ?? (await context.newPage());
+  page.on("console", (m) => {
+    if (m.type() === "error") problems.push(`console error: ${m.text()}`);
+  });
+  page.on("pageerror", (e) => problems.push(`page error: ${e.message}`));
+});
+
+afterAll(async () => {
+  await context?.close();
+  if (profile) rmSync(profile, { recursive: true, force: true });
+});
+
+describe("demo page", () => {
+  it("has working WebGL (SwiftShader) in headless Chromium", async () => {
+    await page.goto("about:blank");
+    const gl = await page.evaluate(() => {
+      const c = document.createElement("canvas").getContext("webgl2");
+      if (!c) return null;
+      const info = c.getExtension("WEBGL_debug_renderer_info");
+      return info ? String(c.getParameter(info.UNMASKED_RENDERER_WEBGL)) : "webgl2 (renderer hidden)";
+    });
+    expect(gl).not.toBeNull();
+    console.log(`WebGL renderer: ${gl}`);
+  });
+
+  it("loads the default organ ready to cut", async () => {
+    await page.goto(inject("baseUrl"));
+    await page.waitForFunction(() => window.bloodstream?.ready === true, null, { timeout: 180_000 });
+    expect(await page.evaluate(() => window.bloodstream!.error)).toBeNull();
+    expect(await page.evaluate(() => window.bloodstream!.sourceCount())).toBe(0);
+    expect(await page.locator("#hint").textContent()).toBe("click the organ to make a cut");
+  });
+
+  it("bleeds from a click, downhill over time, and a second click starts a second stream", async () => {
+    const centre = await page.evaluate(() => window.bloodstream!.organScreenCenter());
+    const box = await page.evaluate(() => window.bloodstream!.organScreenBox());
+    expect(centre).not.toBeNull();
+    expect(box).not.toBeNull();
+    const first = { x: Math.round(centre!.x), y: Math.round(centre!.y - 0.1 * (box!.bottom - box!.top)) };
+    expect(await page.evaluate(({ x, y }) => window.bloodstream!.hits(x, y), first)).toBe(true);
+
+    const before = await bloodPixels(page, await shot("e2e-0-before"), [first]);
+    await page.mouse.click(first.x, first.y);
+    await page.waitForFunction(() => window.bloodstream!.sourceCount() === 1, null, { timeout: 30_000 });
+
+    await wait(5_000);
+    const early = await bloodPixels(page, await shot("e2e-1-early"), [first]);
+    await wait(12_000);
+    const late = await bloodPixels(page, await shot("e2e-2-late"), [first]);
+    console.log("blood pixels", { before, early, late });
+
+    // Blood appears at the cut…
+    expect(early.count).toBeGreaterThan(before.count + 40);
+    expect(early.near[0]).toBeGreaterThan(15);
+    // …and extends downhill (down the screen) as time goes on.
+    expect(late.count).toBeGreaterThan(early.count * 1.2);
+    expect(late.bottom).toBeGreaterThan(early.bottom + 5);
+    expect(late.cy).toBeGreaterThan(early.cy);
+    expect(late.bottom).toBeGreaterThan(first.y + 10);
+
+    // A second cut, to the left of the first, starts its own stream.
+    const second = { x: Math.round(first.x - 0.22 * (box!.right - box!.left)), y: first.y + 10 };
+    expect(await page.evaluate(({ x, y }) => window.bloodstream!.hits(x, y), second)).toBe(true);
+    const beforeSecond = await bloodPixels(page, await shot("e2e-3-before-second"), [second]);
+    await page.mouse.click(second.x, second.y);
+    await page.waitForFunction(() => window.bloodstream!.sourceCount() === 2, null, { timeout: 30_000 });
+    await wait(8_000);
+    const after = await bloodPixels(page, await shot("e2e-4-two-streams"), [first, second]);
+    console.log("second stream", { beforeSecond, after });
+    expect(beforeSecond.near[0]).toBeLessThan(10);
+    expect(after.near[1]).toBeGreaterThan(15);
+    expect(after.near[0]).toBeGreaterThan(15);
+    expect(after.count).toBeGreaterThan(late.count);
+
+    const stats = await page.evaluate(() => window.bloodstream!.stats());
+    console.log("stats", stats);
+    expect(stats.sources).toBe(2);
+    // The groove is static: most tiles are frozen, only a few are redrawn per frame.
+    expect(stats.frozenTiles).toBeGreaterThan(stats.tiles / 2);
+  });
+
+  it("dragging (orbiting) does not cut", async () => {
+    const centre = (await page.evaluate(() => window.bloodstream!.organScreenCenter()))!;
+    await page.mouse.move(centre.x + 40, centre.y + 30);
+    await page.mouse.down();
+    await page.mouse.move(centre.x + 80, centre.y + 40, { steps: 5 });
+    await page.mouse.up();
+    await wait(500);
+    expect(await page.evaluate(() => window.bloodstream!.sourceCount())).toBe(2);
+  });
+
+  it("shows a bad file as a readable message and keeps the organ", async () => {
+    await page.setInputFiles("#file", {
+      name: "broken.glb",
+      mimeType: "model/gltf-binary",
+      buffer: Buffer.from("nope"),
+    });
+    await page.waitForFunction(() => window.bloodstream!.error !== null, null, { timeout: 30_000 });
+    const message = await page.locator("#error").textContent();
+    expect(message).toContain("broken.glb");
+    expect(await page.locator("#error").isVisible()).toBe(true);
+    expect(await page.evaluate(() => window.bloodstream!.sourceCount())).toBe(2);
+    await shot("e2e-5-bad-file");
+  });
+
+  it("logged no console errors", () => {
+    expect(problems).toEqual([]);
+  });
+});

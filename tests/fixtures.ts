@@ -1,0 +1,53 @@
+// Small handmade glTF files, each broken in one way, for the bad-input tests.
+
+interface Fixture {
+  positions?: number[];
+  indices?: number[];
+  /** Claimed POSITION count (defaults to the real one). */
+  positionCount?: number;
+  extensionsRequired?: string[];
+}
+
+const TRIANGLE = [0, 0, 0, 1, 0, 0, 0, 1, 0];
+
+/** A one-buffer .gltf with positions (f32) and u16 indices in a data: URI. */
+export function gltfJson({ positions = TRIANGLE, indices = [0, 1, 2], positionCount, extensionsRequired }: Fixture) {
+  const floats = new Float32Array(positions);
+  const shorts = new Uint16Array(indices.length + (indices.length % 2)); // pad to 4 bytes
+  shorts.set(indices);
+  const bytes = new Uint8Array(floats.byteLength + shorts.byteLength);
+  bytes.set(new Uint8Array(floats.buffer), 0);
+  bytes.set(new Uint8Array(shorts.buffer), floats.byteLength);
+  const json = {
+    asset: { version: "2.0" },
+    ...(extensionsRequired ? { extensionsUsed: extensionsRequired, extensionsRequired } : {}),
+    scene: 0,
+    scenes: [{ nodes: [0] }],
+    nodes: [{ mesh: 0 }],
+    meshes: [{ primitives: [{ attributes: { POSITION: 0 }, indices: 1 }] }],
+    buffers: [{ byteLength: bytes.length, uri: `data:application/octet-stream;base64,${base64(bytes)}` }],
+    bufferViews: [
+      { buffer: 0, byteOffset: 0, byteLength: floats.byteLength },
+      { buffer: 0, byteOffset: floats.byteLength, byteLength: indices.length * 2 },
+    ],
+    accessors: [
+      { bufferView: 0, componentType: 5126, count: positionCount ?? positions.length / 3, type: "VEC3" },
+      { bufferView: 1, componentType: 5123, count: indices.length, type: "SCALAR" },
+    ],
+  };
+  return new TextEncoder().encode(JSON.stringify(json));
+}
+
+function base64(bytes: Uint8Array): string {
+  return Buffer.from(bytes).toString("base64");
+}
+
+/** Every class of bad glTF input, with the message it must produce. */
+export const BAD_GLTF: [string, Uint8Array, RegExp][] = [
+  ["an index out of range", gltfJson({ indices: [0, 1, 9] }), /index 9 out of range/],
+  ["a NaN position", gltfJson({ positions: [0, 0, 0, NaN, 0, 0, 0, 1, 0] }), /not finite/],
+  ["an accessor past its buffer", gltfJson({ positionCount: 50 }), /past the end/],
+  ["a Draco requirement", gltfJson({ extensionsRequired: ["KHR_draco_mesh_compression"] }), /KHR_draco_mesh_compression/],
+  ["JSON that is not glTF", new TextEncoder().encode('{"hello": 1}'), /glTF|asset/i],
+  ["truncated JSON", gltfJson({}).subarray(0, 40), /JSON|glTF/i],
+];
