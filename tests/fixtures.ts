@@ -47,7 +47,11 @@ export const BAD_GLTF: [string, Uint8Array, RegExp][] = [
   ["an index out of range", gltfJson({ indices: [0, 1, 9] }), /index 9 out of range/],
   ["a NaN position", gltfJson({ positions: [0, 0, 0, NaN, 0, 0, 0, 1, 0] }), /not finite/],
   ["an accessor past its buffer", gltfJson({ positionCount: 50 }), /past the end/],
-  ["a Draco requirement", gltfJson({ extensionsRequired: ["KHR_draco_mesh_compression"] }), /KHR_draco_mesh_compression/],
+  [
+    "a Draco requirement",
+    gltfJson({ extensionsRequired: ["KHR_draco_mesh_compression"] }),
+    /KHR_draco_mesh_compression/,
+  ],
   ["JSON that is not glTF", new TextEncoder().encode('{"hello": 1}'), /glTF|asset/i],
   ["truncated JSON", gltfJson({}).subarray(0, 40), /JSON|glTF/i],
 ];

@@ -105,7 +105,11 @@ describe("bloodstream on broken files", () => {
     return path;
   };
   const broken: [string, string, RegExp][] = [
-    ...BAD_GLTF.map(([name, bytes, message], i): [string, string, RegExp] => [name, write(`bad${i}.gltf`, bytes), message]),
+    ...BAD_GLTF.map(([name, bytes, message], i): [string, string, RegExp] => [
+      name,
+      write(`bad${i}.gltf`, bytes),
+      message,
+    ]),
     ["a truncated GLB", write("cut.glb", corpusBytes("khronos/Box/glTF-Binary/Box.glb").subarray(0, 700)), /./],
     ["a glTF 1.0 GLB", corpusPath("cesium-3d-tiles-tools/glTF1GlbWithoutBin.glb"), /glTF 1|version 1/i],
     ["points only", corpusPath("asset-generator/Mesh_PrimitiveMode/Mesh_PrimitiveMode_00.gltf"), /no triangles/],

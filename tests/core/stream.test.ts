@@ -78,6 +78,18 @@ describe("Bleeding", () => {
       bleeding.free();
     }));
 
+  it("reports its resolved options with defaults derived from the ball radius", () =>
+    withSurface(bowl(), (surface) => {
+      const bleeding = new Bleeding(surface, { ballRadius: 0.004, c2: 1.2 });
+      const options = bleeding.options;
+      expect(options).toMatchObject({ ballRadius: 0.004, c2: 1.2, c1: 0.04, speedModel: "closed-form" });
+      expect(options.ballSpacing).toBeCloseTo(0.001, 15);
+      expect(options.dropletRadius).toBeCloseTo(0.0064, 15);
+      bleeding.setGravity([1, -1, 0]);
+      expect(bleeding.options.gravity).toEqual([1, -1, 0]);
+      bleeding.free();
+    }));
+
   it("refuses bad input with messages and keeps working", () =>
     withSurface(bowl(), (surface) => {
       expect(() => new Bleeding(surface, { ballRadius: 0.003, ballSpacing: 0.002 })).toThrow(/ballSpacing/);

@@ -176,6 +176,12 @@ impl RawBleeding {
         })
     }
 
+    /// The resolved options (defaults filled in), as `BleedingOptions` JSON.
+    #[wasm_bindgen(js_name = optionsJson)]
+    pub fn options_json(&self) -> String {
+        JsOptions::from(self.inner.options()).to_json()
+    }
+
     #[wasm_bindgen(js_name = addSource)]
     pub fn add_source(&mut self, x: f64, y: f64, z: f64) -> JsResult<u32> {
         Ok(self

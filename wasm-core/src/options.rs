@@ -6,9 +6,9 @@ use crate::speed::{SpeedLaw, SpeedModel};
 use crate::stream::{StreamOptions, DROPLET_SCALE};
 use crate::walk::WalkOptions;
 use glam::DVec3;
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 
-#[derive(Debug, Default, Deserialize)]
+#[derive(Debug, Default, Deserialize, Serialize)]
 #[serde(rename_all = "camelCase", deny_unknown_fields)]
 pub struct JsOptions {
     pub c1: Option<f64>,
@@ -83,5 +83,33 @@ impl JsOptions {
         };
         options.validate()?;
         Ok(options)
+    }
+}
+
+impl From<&StreamOptions> for JsOptions {
+    fn from(o: &StreamOptions) -> Self {
+        Self {
+            c1: Some(o.speed.c1),
+            c2: Some(o.speed.c2),
+            speed_model: Some(o.speed.model),
+            drag: Some(o.speed.drag),
+            gravity: Some(o.gravity.to_array()),
+            max_steps: Some(o.max_steps),
+            ball_radius: Some(o.ball_radius),
+            ball_spacing: Some(o.ball_spacing),
+            droplet_radius: Some(o.droplet_radius),
+            ..Self::default()
+        }
+    }
+}
+
+impl JsOptions {
+    /// Only the fields that are set.
+    pub fn to_json(&self) -> String {
+        let mut value = serde_json::to_value(self).unwrap_or_default();
+        if let Some(map) = value.as_object_mut() {
+            map.retain(|_, v| !v.is_null());
+        }
+        value.to_string()
     }
 }

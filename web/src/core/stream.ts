@@ -45,6 +45,11 @@ export class Bleeding {
     this.raw = new raw.RawBleeding(surface.raw, JSON.stringify(options));
   }
 
+  /** The options in force, defaults filled in (gravity as last set). */
+  get options(): Required<BleedingOptions> {
+    return JSON.parse(this.raw.optionsJson());
+  }
+
   /** Starts a bleed at the surface point closest to `at`; returns its id. */
   addSource(at: Vec3): number {
     return this.raw.addSource(at[0], at[1], at[2]);

@@ -1,16 +1,23 @@
 // <bloodstream-organ src="organ.glb"></bloodstream-organ>: an organ you can orbit and cut,
-// in any page. Reuses BleedingView; one WebGL canvas per element.
+// in any page. Reuses BleedingView; one WebGL canvas per element, in its shadow root.
 //
 //   import { defineBloodstreamOrgan } from "./widget/BloodstreamOrgan.js";
 //   defineBloodstreamOrgan();   // registers the tag (idempotent)
 //
-// Attributes: src (model URL, default "organ.glb"), ball-radius (meters, default 0.002).
-// Dispatches "bloodstream-error" (detail: message) when loading or bleeding fails.
+// Attributes: src (model URL relative to the page, default "organ.glb"), ball-radius
+// (meters, default 0.002). Changing either reloads the organ (all blood is cleared).
+// Size it with CSS like any block (default 100% × 360px); the canvas follows.
+// Click (press and release without moving) cuts; drag orbits, wheel zooms.
+// Events (bubbling, composed): "bloodstream-ready" once an organ is shown and cuts work;
+// "bloodstream-error" (detail: the message) when loading or bleeding fails. The message is
+// also shown inside the element; the page is never left with an uncaught exception.
+// Removing the element frees everything: the WebGL context, geometries, materials and the
+// WASM Bleeding and Surface. Drawing pauses while the element is scrolled out of view.
 import {
   Color,
   DirectionalLight,
-  Group,
   HemisphereLight,
+  Group,
   Mesh,
   PerspectiveCamera,
   Raycaster,
@@ -20,146 +27,384 @@ import {
   Vector2,
   Vector3,
   WebGLRenderer,
+  type MeshPhysicalMaterial,
 } from "three";
 import { OrbitControls } from "three/examples/jsm/controls/OrbitControls.js";
 import { initCore } from "../core/wasm.js";
 import { fetchSurface } from "../core/fetch.js";
 import { Bleeding } from "../core/stream.js";
 import type { Surface } from "../core/surface.js";
-import { BleedingView } from "../render/BleedingView.js";
+import type { Vec3 } from "../core/types.js";
+import { BleedingView, type BleedingViewStats } from "../render/BleedingView.js";
 import { createTissueMaterial } from "../render/materials.js";
 import { geometryFromMesh } from "../render/surfaceGeometry.js";
 
+/** Pointer travel (CSS px) between down and up below which a press is a cut, not an orbit. */
+const CLICK_SLOP = 5;
+const DEFAULT_SRC = "organ.glb";
+const DEFAULT_BALL_RADIUS = 0.002;
+
+const STYLE = `
+  :host {
+    display: block;
+    position: relative;
+    height: 360px;
+    overflow: hidden;
+    background: #16191d;
+    color: #e8e2dc;
+    font: 14px/1.4 system-ui, sans-serif;
+  }
+  :host([hidden]) { display: none; }
+  canvas { position: absolute; inset: 0; display: block; width: 100%; height: 100%; touch-action: none; }
+  .status { position: absolute; left: 10px; top: 8px; color: #a9a39d; pointer-events: none; }
+  .error {
+    position: absolute;
+    left: 10px;
+    right: 10px;
+    bottom: 10px;
+    padding: 8px 12px;
+    background: #5a1717;
+    border: 1px solid #a33;
+    border-radius: 4px;
+    white-space: pre-wrap;
+    overflow-wrap: anywhere;
+  }
+  [hidden] { display: none; }
+`;
+
+/** What one loaded model owns; freed together. */
+interface Organ {
+  surface: Surface;
+  bleeding: Bleeding;
+  view: BleedingView;
+  tissue: Mesh;
+  material: MeshPhysicalMaterial;
+  /** Bleeding threw: it stops, the organ stays shown. */
+  failed: boolean;
+}
+
+function errorMessage(e: unknown): string {
+  return e instanceof Error ? e.message : String(e);
+}
+
 export class BloodstreamOrgan extends HTMLElement {
-  private renderer: WebGLRenderer | null = null;
-  private surface: Surface | null = null;
-  private bleeding: Bleeding | null = null;
-  private view: BleedingView | null = null;
-  private tissue: Mesh | null = null;
+  static readonly observedAttributes = ["src", "ball-radius"];
+
   private readonly scene = new Scene();
   private readonly camera = new PerspectiveCamera(35, 1, 0.001, 10);
   private readonly model = new Group();
   private readonly timer = new Timer();
+  private readonly raycaster = new Raycaster();
+  private readonly statusEl: HTMLDivElement;
+  private readonly errorEl: HTMLDivElement;
+  private renderer: WebGLRenderer | null = null;
   private controls: OrbitControls | null = null;
   private resizeObserver: ResizeObserver | null = null;
-  private down: { x: number; y: number } | null = null;
+  private visibilityObserver: IntersectionObserver | null = null;
+  private organ: Organ | null = null;
+  /** Bumped by every load and by disconnect: a load that finishes late sees it changed and frees what it got. */
+  private generation = 0;
+  private visible = false;
+  private looping = false;
+  private down: { id: number; x: number; y: number } | null = null;
+  private errorText: string | null = null;
 
-  connectedCallback(): void {
-    if (this.renderer) return;
-    if (!this.style.display) this.style.display = "block";
-    const renderer = new WebGLRenderer({ antialias: true });
-    renderer.outputColorSpace = SRGBColorSpace;
-    renderer.domElement.style.width = "100%";
-    renderer.domElement.style.height = "100%";
-    this.appendChild(renderer.domElement);
-    this.renderer = renderer;
+  constructor() {
+    super();
+    const root = this.attachShadow({ mode: "open" });
+    const style = document.createElement("style");
+    style.textContent = STYLE;
+    this.statusEl = document.createElement("div");
+    this.statusEl.className = "status";
+    this.statusEl.setAttribute("part", "status");
+    this.errorEl = document.createElement("div");
+    this.errorEl.className = "error";
+    this.errorEl.setAttribute("part", "error");
+    this.errorEl.setAttribute("role", "alert");
+    this.errorEl.hidden = true;
+    root.append(style, this.statusEl, this.errorEl);
+
     this.scene.background = new Color(0x16191d);
     const key = new DirectionalLight(0xffffff, 2);
     key.position.set(-0.5, 1, 0.8);
+    this.model.name = "model";
     this.scene.add(new HemisphereLight(0xfff4ee, 0x3a1c18, 0.8), key, this.model);
-    this.controls = new OrbitControls(this.camera, renderer.domElement);
-    renderer.domElement.addEventListener("pointerdown", (e) => (this.down = { x: e.clientX, y: e.clientY }));
-    renderer.domElement.addEventListener("pointerup", (e) => {
-      if (this.down && Math.hypot(e.clientX - this.down.x, e.clientY - this.down.y) < 5) this.cut(e.clientX, e.clientY);
-      this.down = null;
+  }
+
+  /** The model URL (the `src` attribute, default "organ.glb"). Setting it reloads. */
+  get src(): string {
+    return this.getAttribute("src") ?? DEFAULT_SRC;
+  }
+  set src(value: string) {
+    this.setAttribute("src", value);
+  }
+
+  /** An organ is shown and clicks cut it. */
+  get ready(): boolean {
+    return this.organ !== null;
+  }
+
+  /** The message shown in the element, or null. */
+  get error(): string | null {
+    return this.errorText;
+  }
+
+  /** Cuts made since the organ was loaded. */
+  get sourceCount(): number {
+    return this.organ?.bleeding.sourceCount ?? 0;
+  }
+
+  /** The blood's tiles and balls (see BleedingView), or null before an organ is shown. */
+  stats(): BleedingViewStats | null {
+    return this.organ?.view.stats() ?? null;
+  }
+
+  connectedCallback(): void {
+    if (this.renderer) return;
+    let renderer: WebGLRenderer;
+    try {
+      renderer = new WebGLRenderer({ antialias: true });
+    } catch (e) {
+      this.fail(`WebGL is not available: ${errorMessage(e)}`);
+      return;
+    }
+    renderer.outputColorSpace = SRGBColorSpace;
+    this.renderer = renderer;
+    const canvas = renderer.domElement;
+    this.shadowRoot!.prepend(canvas);
+
+    this.controls = new OrbitControls(this.camera, canvas);
+    canvas.addEventListener("pointerdown", (e) => {
+      // A second finger (pinch) makes the gesture a zoom, not a cut.
+      this.down = e.button === 0 && !this.down ? { id: e.pointerId, x: e.clientX, y: e.clientY } : null;
     });
+    canvas.addEventListener("pointerup", (e) => {
+      const down = this.down;
+      this.down = null;
+      if (!down || down.id !== e.pointerId) return;
+      if (Math.hypot(e.clientX - down.x, e.clientY - down.y) < CLICK_SLOP) this.cutAt(e.clientX, e.clientY);
+    });
+    canvas.addEventListener("pointercancel", () => (this.down = null));
+
     this.resizeObserver = new ResizeObserver(() => this.resize());
     this.resizeObserver.observe(this);
-    renderer.setAnimationLoop(() => this.frame());
-    void this.load(this.getAttribute("src") ?? "organ.glb");
+    this.visibilityObserver = new IntersectionObserver((entries) => {
+      this.visible = entries[entries.length - 1].isIntersecting;
+      this.updateLoop();
+    });
+    this.visibilityObserver.observe(this);
+    this.resize();
+    void this.load();
   }
 
   disconnectedCallback(): void {
-    this.renderer?.setAnimationLoop(null);
+    this.generation++; // a load still in flight frees what it gets
+    this.clearOrgan();
     this.resizeObserver?.disconnect();
-    this.view?.dispose();
-    this.bleeding?.free();
-    this.surface?.free();
-    this.tissue?.geometry.dispose();
-    (this.tissue?.material as { dispose?: () => void } | undefined)?.dispose?.();
+    this.visibilityObserver?.disconnect();
+    this.resizeObserver = null;
+    this.visibilityObserver = null;
     this.controls?.dispose();
-    this.renderer?.dispose();
-    this.renderer?.domElement.remove();
-    this.renderer = null;
-    this.view = null;
-    this.bleeding = null;
-    this.surface = null;
-    this.tissue = null;
-  }
-
-  private async load(src: string): Promise<void> {
-    try {
-      await initCore();
-      const surface = await fetchSurface(new URL(src, document.baseURI));
-      const ballRadius = Number(this.getAttribute("ball-radius") ?? 0.002);
-      this.surface = surface;
-      this.bleeding = new Bleeding(surface, { ballRadius });
-      this.view = new BleedingView(this.bleeding, { surface, ballRadius });
-      this.tissue = new Mesh(geometryFromMesh(surface.mesh()), createTissueMaterial());
-      this.model.add(this.tissue, this.view);
-      const box = this.tissue.geometry.boundingBox!;
-      this.model.position.copy(box.getCenter(new Vector3()).negate());
-      const radius = box.getSize(new Vector3()).length() / 2;
-      const distance = (radius / Math.sin((this.camera.fov * Math.PI) / 360)) * 0.9;
-      this.camera.position.set(0, distance * 0.42, distance * 0.91);
-      this.camera.near = distance / 100;
-      this.camera.far = distance * 10;
-      this.camera.updateProjectionMatrix();
-      this.controls?.update();
-    } catch (e) {
-      this.fail(e);
+    this.controls = null;
+    if (this.renderer) {
+      this.renderer.setAnimationLoop(null);
+      this.renderer.dispose();
+      this.renderer.forceContextLoss(); // browsers allow only a few live WebGL contexts per page
+      this.renderer.domElement.remove();
+      this.renderer = null;
     }
+    this.looping = false;
+    this.visible = false;
+    this.down = null;
   }
 
-  private cut(clientX: number, clientY: number): void {
-    if (!this.tissue || !this.view || !this.renderer) return;
+  attributeChangedCallback(_name: string, oldValue: string | null, newValue: string | null): void {
+    if (this.renderer && oldValue !== newValue) void this.load();
+  }
+
+  /** The point of the organ under a client (CSS px) point, in model coordinates, or null. */
+  pick(clientX: number, clientY: number): Vec3 | null {
+    if (!this.organ || !this.renderer) return null;
     const rect = this.renderer.domElement.getBoundingClientRect();
+    if (rect.width === 0 || rect.height === 0) return null;
     const ndc = new Vector2(
       ((clientX - rect.left) / rect.width) * 2 - 1,
       -((clientY - rect.top) / rect.height) * 2 + 1,
     );
-    const raycaster = new Raycaster();
-    raycaster.setFromCamera(ndc, this.camera);
-    const hit = raycaster.intersectObject(this.tissue, false)[0];
-    if (!hit) return;
+    this.raycaster.setFromCamera(ndc, this.camera);
+    const hit = this.raycaster.intersectObject(this.organ.tissue, false)[0];
+    if (!hit) return null;
     const local = this.model.worldToLocal(hit.point.clone());
+    return [local.x, local.y, local.z];
+  }
+
+  /** Cuts where a client (CSS px) point lands on the organ, as a click does; returns whether it hit. */
+  cutAt(clientX: number, clientY: number): boolean {
+    const at = this.pick(clientX, clientY);
+    if (!at || !this.organ || this.organ.failed) return false;
     try {
-      this.view.addSource([local.x, local.y, local.z]);
+      this.organ.view.addSource(at);
     } catch (e) {
-      this.fail(e);
+      this.fail(`could not start a bleed: ${errorMessage(e)}`);
+    }
+    return true;
+  }
+
+  private async load(): Promise<void> {
+    const generation = ++this.generation;
+    const src = this.src;
+    this.clearOrgan();
+    this.showError(null);
+    this.statusEl.textContent = "loading…";
+    this.statusEl.hidden = false;
+    try {
+      const ballRadius = Number(this.getAttribute("ball-radius") ?? DEFAULT_BALL_RADIUS);
+      if (!(ballRadius > 0 && Number.isFinite(ballRadius))) {
+        throw new Error(`ball-radius must be a positive number of meters, got "${this.getAttribute("ball-radius")}"`);
+      }
+      await initCore();
+      const surface = await fetchSurface(new URL(src, document.baseURI));
+      if (generation !== this.generation) {
+        surface.free(); // disconnected or reloaded meanwhile
+        return;
+      }
+      this.showOrgan(surface, ballRadius);
+    } catch (e) {
+      if (generation !== this.generation) return;
+      this.statusEl.hidden = true;
+      this.fail(`could not load ${src}: ${errorMessage(e)}`);
+      return;
+    }
+    this.statusEl.hidden = true;
+    this.dispatchEvent(new CustomEvent("bloodstream-ready", { bubbles: true, composed: true }));
+  }
+
+  /** Takes ownership of `surface` (freed here if anything fails). */
+  private showOrgan(surface: Surface, ballRadius: number): void {
+    let bleeding: Bleeding | null = null;
+    let view: BleedingView | null = null;
+    try {
+      bleeding = new Bleeding(surface, { ballRadius });
+      view = new BleedingView(bleeding, { surface, ballRadius });
+      const material = createTissueMaterial();
+      const tissue = new Mesh(geometryFromMesh(surface.mesh()), material);
+      tissue.name = "tissue";
+      this.organ = { surface, bleeding, view, tissue, material, failed: false };
+    } catch (e) {
+      view?.dispose();
+      bleeding?.free();
+      surface.free();
+      throw e;
+    }
+    this.model.add(this.organ.tissue, view);
+    const box = this.organ.tissue.geometry.boundingBox!;
+    this.model.position.copy(box.getCenter(new Vector3()).negate());
+    this.frameCamera(box.getSize(new Vector3()).length() / 2);
+    this.updateLoop();
+  }
+
+  /** Frees the organ and its blood (GPU and WASM memory). */
+  private clearOrgan(): void {
+    const organ = this.organ;
+    if (!organ) return;
+    this.organ = null;
+    organ.view.dispose();
+    organ.tissue.removeFromParent();
+    organ.tissue.geometry.dispose();
+    organ.material.dispose();
+    organ.bleeding.free();
+    organ.surface.free();
+    this.updateLoop();
+  }
+
+  private frameCamera(radius: number): void {
+    const distance = (radius / Math.sin((this.camera.fov * Math.PI) / 360)) * 0.9;
+    this.camera.position.set(0, distance * 0.42, distance * 0.91);
+    this.camera.near = distance / 100;
+    this.camera.far = distance * 10;
+    this.camera.updateProjectionMatrix();
+    if (this.controls) {
+      this.controls.target.set(0, 0, 0);
+      this.controls.minDistance = radius * 0.3;
+      this.controls.maxDistance = distance * 4;
+      this.controls.update();
     }
   }
 
-  private frame(): void {
-    if (!this.renderer) return;
-    this.timer.update();
-    this.controls?.update();
-    try {
-      this.view?.update(this.timer.getDelta());
-    } catch (e) {
-      this.view = null; // stop bleeding, keep the element alive
-      this.fail(e);
+  /** Animates only while an organ is shown and the element is on screen. */
+  private updateLoop(): void {
+    const renderer = this.renderer;
+    if (!renderer) return;
+    const run = this.visible && this.organ !== null;
+    if (run === this.looping) return;
+    this.looping = run;
+    if (run) {
+      this.timer.reset(); // time off screen does not count
+      renderer.setAnimationLoop((t) => this.frame(t));
+    } else {
+      renderer.setAnimationLoop(null);
+      this.render();
     }
-    this.renderer.render(this.scene, this.camera);
+  }
+
+  private frame(time: number): void {
+    this.timer.update(time);
+    this.controls?.update();
+    const organ = this.organ;
+    if (organ && !organ.failed) {
+      try {
+        organ.view.update(this.timer.getDelta());
+      } catch (e) {
+        organ.failed = true; // stop bleeding, keep the organ and the page alive
+        this.fail(`bleeding stopped: ${errorMessage(e)}`);
+      }
+    }
+    this.render();
+  }
+
+  private render(): void {
+    try {
+      this.renderer?.render(this.scene, this.camera);
+    } catch (e) {
+      this.renderer?.setAnimationLoop(null);
+      this.looping = false;
+      this.fail(`drawing failed: ${errorMessage(e)}`);
+    }
   }
 
   private resize(): void {
     if (!this.renderer) return;
     const w = Math.max(1, this.clientWidth);
-    const h = Math.max(1, this.clientHeight || 360);
+    const h = Math.max(1, this.clientHeight);
     this.renderer.setPixelRatio(Math.min(window.devicePixelRatio, 2));
-    this.renderer.setSize(w, h, false);
+    this.renderer.setSize(w, h, false); // the canvas is sized by CSS to fill the element
     this.camera.aspect = w / h;
     this.camera.updateProjectionMatrix();
+    if (!this.looping) this.render();
   }
 
-  private fail(e: unknown): void {
-    const message = e instanceof Error ? e.message : String(e);
-    this.dispatchEvent(new CustomEvent("bloodstream-error", { detail: message, bubbles: true }));
+  private showError(message: string | null): void {
+    this.errorText = message;
+    this.errorEl.textContent = message ?? "";
+    this.errorEl.hidden = message === null;
+  }
+
+  private fail(message: string): void {
+    this.showError(message);
+    this.dispatchEvent(new CustomEvent("bloodstream-error", { detail: message, bubbles: true, composed: true }));
   }
 }
 
-/** Registers <bloodstream-organ> once. */
+declare global {
+  interface HTMLElementTagNameMap {
+    "bloodstream-organ": BloodstreamOrgan;
+  }
+}
+
+/** Registers <bloodstream-organ> (or `tag`) once; any number of tags may be registered. */
 export function defineBloodstreamOrgan(tag = "bloodstream-organ"): void {
-  if (!customElements.get(tag)) customElements.define(tag, BloodstreamOrgan);
+  if (customElements.get(tag)) return;
+  // A constructor can back only one tag: further tags get a subclass.
+  const taken = customElements.getName(BloodstreamOrgan) !== null;
+  customElements.define(tag, taken ? class extends BloodstreamOrgan {} : BloodstreamOrgan);
 }
