@@ -1,27 +1,10 @@
 // The demo end to end, in headless Chromium with software WebGL (SwiftShader): cut the
 // organ, watch blood appear at the cut and run downhill, cut again, no console errors.
 import { afterAll, beforeAll, describe, expect, inject, it } from "vitest";
-import { chromium, type BrowserContext, type Page } from "playwright-core";
-import { mkdirSync, mkdtempSync, rmSync, writeFileSync } from "node:fs";
-import { tmpdir } from "node:os";
-import { join } from "node:path";
-import { fileURLToPath } from "node:url";
+import type { Page } from "playwright-core";
+import { launch, webglRenderer, type Browser } from "./browser.js";
 import { bloodPixels } from "./pixels.js";
 import type { BloodstreamHook } from "../../web/src/demo/main.js";
-
-const OUTPUT = fileURLToPath(new URL("../output/", import.meta.url));
-const CHROMIUM_ARGS = [
-  "--headless",
-  "--no-sandbox",
-  "--disable-gpu",
-  "--disable-quic",
-  "--no-first-run",
-  "--disable-background-networking",
-  "--disable-component-update",
-  "--disable-sync",
-  "--use-angle=swiftshader",
-  "--enable-unsafe-swiftshader",
-];
 
 declare global {
   interface Window {
@@ -29,50 +12,24 @@ declare global {
   }
 }
 
-let profile: string;
-let context: BrowserContext;
+let browser: Browser;
 let page: Page;
-const problems: string[] = [];
-
-async function shot(name: string): Promise<Buffer> {
-  const png = await page.screenshot();
-  writeFileSync(join(OUTPUT, `${name}.png`), png);
-  return png;
-}
-
-/** Lets the page run for `ms` of wall time (software rendering is slow, so be generous). */
-const wait = (ms: number) => page.waitForTimeout(ms);
+const shot = (name: string) => browser.shot(name);
+const wait = (ms: number) => browser.wait(ms);
 
 beforeAll(async () => {
-  mkdirSync(OUTPUT, { recursive: true });
-  profile = mkdtempSync(join(tmpdir(), "bloodstream-e2e-"));
-  context = await chromium.launchPersistentContext(profile, {
-    executablePath: "/usr/bin/chromium",
-    args: CHROMIUM_ARGS,
-    viewport: { width: 960, height: 640 },
-    deviceScaleFactor: 1,
-  });
-  page = context.pages()[0] ?? (await context.newPage());
-  page.on("console", (m) => {
-    if (m.type() === "error") problems.push(`console error: ${m.text()}`);
-  });
-  page.on("pageerror", (e) => problems.push(`page error: ${e.message}`));
+  browser = await launch();
+  page = browser.page;
 });
 
 afterAll(async () => {
-  await context?.close();
-  if (profile) rmSync(profile, { recursive: true, force: true });
+  await browser?.close();
 });
 
 describe("demo page", () => {
   it("has working WebGL (SwiftShader) in headless Chromium", async () => {
     await page.goto("about:blank");
-    const gl = await page.evaluate(() => {
-      const c = document.createElement("canvas").getContext("webgl2");
-      if (!c) return null;
-      const info = c.getExtension("WEBGL_debug_renderer_info");
-      return info ? String(c.getParameter(info.UNMASKED_RENDERER_WEBGL)) : "webgl2 (renderer hidden)";
-    });
+    const gl = await webglRenderer(page);
     expect(gl).not.toBeNull();
     console.log(`WebGL renderer: ${gl}`);
   });
@@ -158,6 +115,6 @@ describe("demo page", () => {
   });
 
   it("logged no console errors", () => {
-    expect(problems).toEqual([]);
+    expect(browser.problems).toEqual([]);
   });
 });

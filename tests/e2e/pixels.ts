@@ -16,32 +16,59 @@ export interface BloodPixels {
   near: number[];
 }
 
+/** A screen box, CSS px (as playwright's `boundingBox()` gives). */
+export interface Region {
+  x: number;
+  y: number;
+  width: number;
+  height: number;
+}
+
+export interface BloodPixelOptions {
+  /** Probe radius, CSS px (default 30). */
+  radius?: number;
+  /** Count only pixels inside this box (default: the whole screenshot). Results stay in screenshot px. */
+  region?: Region;
+  /**
+   * A screenshot of the same view before: pixels that were blood-coloured there already
+   * (dark, grazing-angle tissue at the silhouette) are not counted. The camera must not move.
+   */
+  baseline?: Buffer;
+}
+
 export async function bloodPixels(
   page: Page,
   png: Buffer,
   probes: { x: number; y: number }[] = [],
-  radius = 30,
+  { radius = 30, region, baseline }: BloodPixelOptions = {},
 ): Promise<BloodPixels> {
   return page.evaluate(
-    async ({ b64, probes, radius, t }) => {
-      const bytes = Uint8Array.from(atob(b64), (c) => c.charCodeAt(0));
-      const bitmap = await createImageBitmap(new Blob([bytes], { type: "image/png" }));
-      const canvas = new OffscreenCanvas(bitmap.width, bitmap.height);
-      const ctx = canvas.getContext("2d")!;
-      ctx.drawImage(bitmap, 0, 0);
-      const { data, width, height } = ctx.getImageData(0, 0, bitmap.width, bitmap.height);
+    async ({ b64, before64, probes, radius, region, t }) => {
+      const decode = async (png: string) => {
+        const bytes = Uint8Array.from(atob(png), (c) => c.charCodeAt(0));
+        const bitmap = await createImageBitmap(new Blob([bytes], { type: "image/png" }));
+        const canvas = new OffscreenCanvas(bitmap.width, bitmap.height);
+        const ctx = canvas.getContext("2d")!;
+        ctx.drawImage(bitmap, 0, 0);
+        return ctx.getImageData(0, 0, bitmap.width, bitmap.height);
+      };
+      const { data, width, height } = await decode(b64);
+      const before = before64 ? (await decode(before64)).data : null;
+      const isBlood = (d: Uint8ClampedArray, i: number) =>
+        d[i] > t.minRed && d[i + 1] < t.maxGreen && d[i + 2] < t.maxBlue;
       let count = 0;
       let sx = 0;
       let sy = 0;
       const rows = new Uint32Array(height);
       const near = probes.map(() => 0);
-      for (let y = 0; y < height; y++) {
-        for (let x = 0; x < width; x++) {
+      const x0 = region ? Math.max(0, Math.ceil(region.x)) : 0;
+      const y0 = region ? Math.max(0, Math.ceil(region.y)) : 0;
+      const x1 = region ? Math.min(width, Math.floor(region.x + region.width)) : width;
+      const y1 = region ? Math.min(height, Math.floor(region.y + region.height)) : height;
+      for (let y = y0; y < y1; y++) {
+        for (let x = x0; x < x1; x++) {
           const i = (y * width + x) * 4;
-          const r = data[i];
-          const g = data[i + 1];
-          const b = data[i + 2];
-          if (r > t.minRed && g < t.maxGreen && b < t.maxBlue) {
+          if (isBlood(data, i) && !(before && isBlood(before, i))) {
             count++;
             sx += x;
             sy += y;
@@ -73,6 +100,13 @@ export async function bloodPixels(
       }
       return { count, cx: count ? sx / count : NaN, cy: count ? sy / count : NaN, bottom, top, near };
     },
-    { b64: png.toString("base64"), probes, radius, t: BLOOD },
+    {
+      b64: png.toString("base64"),
+      before64: baseline?.toString("base64") ?? null,
+      probes,
+      radius,
+      region: region ?? null,
+      t: BLOOD,
+    },
   );
 }

@@ -3,7 +3,7 @@
 
 use bloodstream_core::load::TriangleSoup;
 use bloodstream_core::speed::{SpeedLaw, SpeedModel};
-use bloodstream_core::stream::{timed_trace, Bleeding, StreamOptions};
+use bloodstream_core::stream::{timed_trace, Bleeding, Droplet, StreamOptions};
 use bloodstream_core::surface::{Surface, SurfaceOptions};
 use bloodstream_core::walk::{Stop, WalkOptions};
 use glam::{DVec3, Vec3};
@@ -50,10 +50,9 @@ fn bleeding(options: StreamOptions) -> Bleeding {
     Bleeding::new(options).expect("valid options")
 }
 
-#[test]
-fn sixty_small_steps_and_one_big_step_agree_within_a_ball_spacing() {
+/// The front after 60 steps of 1/60 s, and after one step of 1 s.
+fn sixty_frames_and_one(options: StreamOptions) -> (Droplet, Droplet) {
     let surface = tilted_plane(24);
-    let options = StreamOptions::default();
     let (mut fine, mut coarse) = (bleeding(options), bleeding(options));
     fine.add_source(&surface, START).unwrap();
     coarse.add_source(&surface, START).unwrap();
@@ -61,7 +60,13 @@ fn sixty_small_steps_and_one_big_step_agree_within_a_ball_spacing() {
         fine.step(&surface, 1.0 / 60.0).unwrap();
     }
     coarse.step(&surface, 1.0).unwrap();
-    let (a, b) = (fine.droplet(0).unwrap(), coarse.droplet(0).unwrap());
+    (fine.droplet(0).unwrap(), coarse.droplet(0).unwrap())
+}
+
+#[test]
+fn sixty_small_steps_and_one_big_step_agree_within_a_ball_spacing() {
+    let options = StreamOptions::default();
+    let (a, b) = sixty_frames_and_one(options);
     assert!(
         (a.position - b.position).length() < options.ball_spacing,
         "{a:?} vs {b:?}"
@@ -71,7 +76,6 @@ fn sixty_small_steps_and_one_big_step_agree_within_a_ball_spacing() {
 
 #[test]
 fn inertial_model_is_frame_rate_independent_too() {
-    let surface = tilted_plane(24);
     let speed = SpeedLaw {
         model: SpeedModel::Inertial,
         ..SpeedLaw::default()
@@ -80,14 +84,7 @@ fn inertial_model_is_frame_rate_independent_too() {
         speed,
         ..StreamOptions::default()
     };
-    let (mut fine, mut coarse) = (bleeding(options), bleeding(options));
-    fine.add_source(&surface, START).unwrap();
-    coarse.add_source(&surface, START).unwrap();
-    for _ in 0..60 {
-        fine.step(&surface, 1.0 / 60.0).unwrap();
-    }
-    coarse.step(&surface, 1.0).unwrap();
-    let (a, b) = (fine.droplet(0).unwrap(), coarse.droplet(0).unwrap());
+    let (a, b) = sixty_frames_and_one(options);
     assert!(
         (a.travelled - b.travelled).abs() < 1e-9,
         "{} vs {}",

@@ -1,3 +1,3 @@
-import { ensureBuilt } from "./toolchain.mjs";
+import { ensureBuilt, main } from "./toolchain.mjs";
 
-ensureBuilt();
+main("build", ensureBuilt);

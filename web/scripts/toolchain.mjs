@@ -106,3 +106,13 @@ export function ensureBuilt() {
   buildWasm();
   buildCli();
 }
+
+/** Runs a script's body; a failure is one `error:` line, not a stack trace. */
+export function main(name, body) {
+  try {
+    body();
+  } catch (error) {
+    console.error(`error: ${name}: ${error.message}`);
+    process.exit(1);
+  }
+}

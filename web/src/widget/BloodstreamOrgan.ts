@@ -141,7 +141,7 @@ export class BloodstreamOrgan extends HTMLElement {
 
   /** An organ is shown and clicks cut it. */
   get ready(): boolean {
-    return this.organ !== null;
+    return this.organ !== null && !this.organ.failed;
   }
 
   /** The message shown in the element, or null. */
@@ -176,7 +176,8 @@ export class BloodstreamOrgan extends HTMLElement {
     this.controls = new OrbitControls(this.camera, canvas);
     canvas.addEventListener("pointerdown", (e) => {
       // A second finger (pinch) makes the gesture a zoom, not a cut.
-      this.down = e.button === 0 && !this.down ? { id: e.pointerId, x: e.clientX, y: e.clientY } : null;
+      const second = this.down !== null && this.down.id !== e.pointerId;
+      this.down = e.button === 0 && !second ? { id: e.pointerId, x: e.clientX, y: e.clientY } : null;
     });
     canvas.addEventListener("pointerup", (e) => {
       const down = this.down;
@@ -199,6 +200,8 @@ export class BloodstreamOrgan extends HTMLElement {
 
   disconnectedCallback(): void {
     this.generation++; // a load still in flight frees what it gets
+    this.renderer?.setAnimationLoop(null);
+    this.looping = false;
     this.clearOrgan();
     this.resizeObserver?.disconnect();
     this.visibilityObserver?.disconnect();
@@ -207,13 +210,11 @@ export class BloodstreamOrgan extends HTMLElement {
     this.controls?.dispose();
     this.controls = null;
     if (this.renderer) {
-      this.renderer.setAnimationLoop(null);
       this.renderer.dispose();
       this.renderer.forceContextLoss(); // browsers allow only a few live WebGL contexts per page
       this.renderer.domElement.remove();
       this.renderer = null;
     }
-    this.looping = false;
     this.visible = false;
     this.down = null;
   }

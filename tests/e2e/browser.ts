@@ -1,0 +1,88 @@
+// Headless Debian Chromium for the end-to-end tests, driven by playwright-core: software
+// WebGL (SwiftShader), a throw-away profile, every console error, page error and failed
+// HTTP response recorded, and screenshots saved to tests/output/.
+import { chromium, type BrowserContext, type Page } from "playwright-core";
+import { mkdirSync, mkdtempSync, rmSync, writeFileSync } from "node:fs";
+import { tmpdir } from "node:os";
+import { join } from "node:path";
+import { fileURLToPath } from "node:url";
+
+export const OUTPUT = fileURLToPath(new URL("../output/", import.meta.url));
+export const CHROMIUM = "/usr/bin/chromium";
+export const CHROMIUM_ARGS = [
+  "--headless",
+  "--no-sandbox",
+  "--disable-gpu",
+  "--disable-quic",
+  "--no-first-run",
+  "--disable-background-networking",
+  "--disable-component-update",
+  "--disable-sync",
+  "--use-angle=swiftshader",
+  "--enable-unsafe-swiftshader",
+];
+
+/** Something the page reported that a test did not ask for. */
+export interface Problem {
+  kind: "console error" | "page error" | "http error";
+  text: string;
+  /** The resource or script the message is about ("" when the browser gives none). */
+  url: string;
+}
+
+export interface Browser {
+  context: BrowserContext;
+  page: Page;
+  /** In the order they happened, since launch. */
+  problems: Problem[];
+  /** Saves a screenshot of the viewport to tests/output/NAME.png and returns it. */
+  shot(name: string): Promise<Buffer>;
+  /** Lets the page run for `ms` of wall time (software rendering is slow: be generous). */
+  wait(ms: number): Promise<void>;
+  close(): Promise<void>;
+}
+
+export async function launch(viewport = { width: 960, height: 640 }): Promise<Browser> {
+  mkdirSync(OUTPUT, { recursive: true });
+  const profile = mkdtempSync(join(tmpdir(), "bloodstream-e2e-"));
+  const context = await chromium.launchPersistentContext(profile, {
+    executablePath: CHROMIUM,
+    args: CHROMIUM_ARGS,
+    viewport,
+    deviceScaleFactor: 1,
+  });
+  const page = context.pages()[0] ?? (await context.newPage());
+  const problems: Problem[] = [];
+  page.on("console", (m) => {
+    if (m.type() === "error") problems.push({ kind: "console error", text: m.text(), url: m.location().url });
+  });
+  page.on("pageerror", (e) => problems.push({ kind: "page error", text: e.message, url: "" }));
+  page.on("response", (r) => {
+    if (r.status() >= 400) problems.push({ kind: "http error", text: `HTTP ${r.status()}`, url: r.url() });
+  });
+  return {
+    context,
+    page,
+    problems,
+    async shot(name) {
+      const png = await page.screenshot();
+      writeFileSync(join(OUTPUT, `${name}.png`), png);
+      return png;
+    },
+    wait: (ms) => page.waitForTimeout(ms),
+    async close() {
+      await context.close();
+      rmSync(profile, { recursive: true, force: true });
+    },
+  };
+}
+
+/** The WebGL 2 renderer's name in this browser, or null without WebGL 2. */
+export async function webglRenderer(page: Page): Promise<string | null> {
+  return page.evaluate(() => {
+    const c = document.createElement("canvas").getContext("webgl2");
+    if (!c) return null;
+    const info = c.getExtension("WEBGL_debug_renderer_info");
+    return info ? String(c.getParameter(info.UNMASKED_RENDERER_WEBGL)) : "webgl2 (renderer hidden)";
+  });
+}
