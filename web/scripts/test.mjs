@@ -1,4 +1,6 @@
-// `npm test`: builds what is missing, then runs every check and test in order.
+// `npm test`: builds what is missing, then runs every check and test in order,
+// and closes with the total count of tests that ran.
+import { spawn } from "node:child_process";
 import { existsSync } from "node:fs";
 import { join } from "node:path";
 import { CORE, ROOT, ensureBuilt, npmBin, run } from "./toolchain.mjs";
@@ -13,25 +15,61 @@ function ensureChromium() {
   run("apt-get", ["install", "-y", "--no-install-recommends", "chromium"]);
 }
 
+const totals = { passed: 0, failed: 0 };
+
+/** Runs a test runner, echoing its output, and adds up what it says it ran. */
+function runCounted(cmd, args, options = {}) {
+  return new Promise((resolve, reject) => {
+    const child = spawn(cmd, args, { cwd: ROOT, stdio: ["ignore", "pipe", "inherit"], ...options });
+    let text = "";
+    child.stdout.on("data", (chunk) => {
+      process.stdout.write(chunk);
+      text += chunk;
+    });
+    child.on("error", reject);
+    child.on("close", (status) => {
+      count(text.replace(/\x1b\[[0-9;]*m/g, ""));
+      if (status === 0) resolve();
+      else reject(new Error(`failed (exit ${status}): ${cmd} ${args.join(" ")}`));
+    });
+  });
+}
+
+function count(text) {
+  for (const m of text.matchAll(/test result: \w+\. (\d+) passed; (\d+) failed/g)) {
+    totals.passed += Number(m[1]);
+    totals.failed += Number(m[2]);
+  }
+  const vitest = text.match(/Tests\s+(?:(\d+) failed \| )?(\d+) passed/);
+  if (vitest) {
+    totals.failed += Number(vitest[1] ?? 0);
+    totals.passed += Number(vitest[2]);
+  }
+}
+
+const vitest = (config) => runCounted(npmBin("vitest"), ["run", "--config", join(ROOT, "tests", ...config)]);
+
 const stages = [
   ["build", () => ensureBuilt()],
   ["cargo fmt", () => run("cargo", ["fmt", "--check"], { cwd: CORE })],
   ["cargo clippy", () => run("cargo", ["clippy", "--all-targets", "--", "-D", "warnings"], { cwd: CORE })],
-  ["cargo test", () => run("cargo", ["test"], { cwd: CORE })],
+  ["cargo test", () => runCounted("cargo", ["test"], { cwd: CORE })],
   ["tsc", () => run(npmBin("tsc"), ["--noEmit", "-p", join(ROOT, "tsconfig.json")])],
   ["prettier", () => run(npmBin("prettier"), ["--check", "web", "tests"])],
-  ["vitest (node)", () => run(npmBin("vitest"), ["run", "--config", join(ROOT, "tests", "vitest.config.ts")])],
+  ["vitest (node)", () => vitest(["vitest.config.ts"])],
   ["chromium", () => ensureChromium()],
-  ["vitest (e2e)", () => run(npmBin("vitest"), ["run", "--config", join(ROOT, "tests", "e2e", "vitest.config.ts")])],
+  ["vitest (e2e)", () => vitest(["e2e", "vitest.config.ts"])],
 ];
 
 for (const [name, stage] of stages) {
   console.log(`\n=== ${name} ===`);
   try {
-    stage();
+    await stage();
   } catch (error) {
     console.error(`\nnpm test failed at "${name}": ${error.message}`);
+    console.log(`total: ${totals.passed} passed, ${Math.max(1, totals.failed)} failed`);
     process.exit(1);
   }
 }
 console.log(`\nall ${stages.length} stages passed`);
+console.log(`total: ${totals.passed} passed, ${totals.failed} failed`);

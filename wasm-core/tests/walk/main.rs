@@ -6,6 +6,7 @@ mod common;
 mod corpus;
 mod invariance;
 mod limits;
+mod nodes;
 mod robustness;
 mod shapes;
 
