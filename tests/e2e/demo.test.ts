@@ -4,6 +4,7 @@ import { afterAll, beforeAll, describe, expect, inject, it } from "vitest";
 import type { Page } from "playwright-core";
 import { launch, webglRenderer, type Browser } from "./browser.js";
 import { bloodPixels } from "./pixels.js";
+import { corpusPath } from "../corpus.js";
 import type { BloodstreamHook } from "../../web/src/demo/main.js";
 
 declare global {
@@ -50,14 +51,17 @@ describe("demo page", () => {
     const first = { x: Math.round(centre!.x), y: Math.round(centre!.y - 0.1 * (box!.bottom - box!.top)) };
     expect(await page.evaluate(({ x, y }) => window.bloodstream!.hits(x, y), first)).toBe(true);
 
-    const before = await bloodPixels(page, await shot("e2e-0-before"), [first]);
+    const beforeShot = await shot("e2e-0-before");
+    const before = await bloodPixels(page, beforeShot, [first]);
+    // Count only new blood: dark tissue at the silhouette is blood-coloured already (the camera stays put).
+    const options = { baseline: beforeShot };
     await page.mouse.click(first.x, first.y);
     await page.waitForFunction(() => window.bloodstream!.sourceCount() === 1, null, { timeout: 30_000 });
 
     await wait(5_000);
-    const early = await bloodPixels(page, await shot("e2e-1-early"), [first]);
+    const early = await bloodPixels(page, await shot("e2e-1-early"), [first], options);
     await wait(12_000);
-    const late = await bloodPixels(page, await shot("e2e-2-late"), [first]);
+    const late = await bloodPixels(page, await shot("e2e-2-late"), [first], options);
     console.log("blood pixels", { before, early, late });
 
     // Blood appears at the cut…
@@ -72,11 +76,11 @@ describe("demo page", () => {
     // A second cut, to the left of the first, starts its own stream.
     const second = { x: Math.round(first.x - 0.22 * (box!.right - box!.left)), y: first.y + 10 };
     expect(await page.evaluate(({ x, y }) => window.bloodstream!.hits(x, y), second)).toBe(true);
-    const beforeSecond = await bloodPixels(page, await shot("e2e-3-before-second"), [second]);
+    const beforeSecond = await bloodPixels(page, await shot("e2e-3-before-second"), [second], options);
     await page.mouse.click(second.x, second.y);
     await page.waitForFunction(() => window.bloodstream!.sourceCount() === 2, null, { timeout: 30_000 });
     await wait(8_000);
-    const after = await bloodPixels(page, await shot("e2e-4-two-streams"), [first, second]);
+    const after = await bloodPixels(page, await shot("e2e-4-two-streams"), [first, second], options);
     console.log("second stream", { beforeSecond, after });
     expect(beforeSecond.near[0]).toBeLessThan(10);
     expect(after.near[1]).toBeGreaterThan(15);
@@ -112,6 +116,25 @@ describe("demo page", () => {
     expect(await page.locator("#error").isVisible()).toBe(true);
     expect(await page.evaluate(() => window.bloodstream!.sourceCount())).toBe(2);
     await shot("e2e-5-bad-file");
+  });
+
+  it("reads a CT organ in millimetres (Liver.stl) as such: blood shows at a click", async () => {
+    await page.setInputFiles("#file", corpusPath("organs/openhelp/Liver.stl"));
+    await page.waitForFunction(() => window.bloodstream!.sourceCount() === 0, null, { timeout: 60_000 });
+    await page.waitForFunction(() => document.getElementById("status")!.textContent!.includes("Liver.stl (mm model)"));
+    expect(await page.evaluate(() => window.bloodstream!.error)).toBeNull();
+    const centre = (await page.evaluate(() => window.bloodstream!.organScreenCenter()))!;
+    expect(centre).not.toBeNull();
+    const cut = { x: Math.round(centre.x), y: Math.round(centre.y) };
+    const before = await shot("e2e-6-mm-before");
+    await page.mouse.click(cut.x, cut.y);
+    await page.waitForFunction(() => window.bloodstream!.sourceCount() === 1, null, { timeout: 30_000 });
+    // 2 mm balls every 0.5 mm, as on an organ in meters: wait for 6 mm of track.
+    await page.waitForFunction(() => window.bloodstream!.stats().balls >= 12, null, { timeout: 90_000 });
+    const blood = await bloodPixels(page, await shot("e2e-7-mm-blood"), [cut], { baseline: before });
+    console.log("mm model blood pixels", blood);
+    expect(blood.count).toBeGreaterThan(40);
+    expect(blood.near[0]).toBeGreaterThan(15);
   });
 
   it("logged no console errors", () => {

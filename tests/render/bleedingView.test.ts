@@ -9,7 +9,10 @@ import { BleedingView } from "../../web/src/render/BleedingView.js";
 
 const r = 0.002;
 
-/** Fronts that run straight down the plane z = 0 at `speed`, laying balls every r/4, stopping after `length`. */
+/**
+ * Fronts that run straight down the plane z = 0 at `speed`, laying balls every r/4, stopping
+ * after `length`; `unit` model units per meter (1000: the same, in millimetres).
+ */
 class ScriptedBleeding {
   sources: { start: Vec3; travelled: number; sent: number; stop: StopReason | null }[] = [];
   gravity: Vec3 = [0, -1, 0];
@@ -17,6 +20,7 @@ class ScriptedBleeding {
     readonly length: number,
     readonly stopAs: StopReason,
     readonly speed = 0.04,
+    readonly unit = 1,
   ) {}
   addSource(at: Vec3): number {
     this.sources.push({ start: [at[0], at[1], 0], travelled: 0, sent: 0, stop: null });
@@ -37,7 +41,7 @@ class ScriptedBleeding {
   }
   takeNewBalls(id: number): Float32Array {
     const s = this.sources[id];
-    const spacing = r / 4;
+    const spacing = (r * this.unit) / 4;
     const out: number[] = [];
     while ((s.sent + 1) * spacing <= s.travelled + 1e-12) {
       s.sent++;
@@ -53,7 +57,7 @@ class ScriptedBleeding {
       velocity: moving ? [0, -this.speed, 0] : [0, 0, 0],
       speed: moving ? this.speed : 0,
       normal: [0, 0, 1],
-      radius: 1.6 * r,
+      radius: 1.6 * r * this.unit,
       travelled: s.travelled,
       stop: s.stop,
     };
@@ -66,6 +70,13 @@ class ScriptedBleeding {
 function makeView(length: number, stop: StopReason) {
   const bleeding = new ScriptedBleeding(length, stop);
   const view = new BleedingView(bleeding as unknown as Bleeding, { ballRadius: r, bleedRate: 2e-8 });
+  return { bleeding, view };
+}
+
+/** The same bleeding in a model of `unit` units per meter, with the view's defaults. */
+function makeScaledView(length: number, stop: StopReason, unit: number) {
+  const bleeding = new ScriptedBleeding(length * unit, stop, 0.04 * unit, unit);
+  const view = new BleedingView(bleeding as unknown as Bleeding, { unitsPerMeter: unit });
   return { bleeding, view };
 }
 
@@ -160,6 +171,34 @@ describe("BleedingView", () => {
     expect(view.stats().tiles).toBe(0);
     expect(countInstances(view)).toEqual({ cubes: 0, frozen: 0, wounds: 0, drops: 0 });
     view.dispose();
+  });
+
+  it("bleeds a model in millimetres as it bleeds the same model in meters", () => {
+    for (const stop of ["minimum", "boundary"] as const) {
+      const meters = makeScaledView(0.01, stop, 1);
+      const mm = makeScaledView(0.01, stop, 1000);
+      meters.view.addSource([0, 0, 0]);
+      mm.view.addSource([0, 0, 0]);
+      let drops = 0;
+      for (let i = 0; i < 600; i++) {
+        meters.view.update(1 / 20);
+        mm.view.update(1 / 20);
+        const a = meters.view.stats();
+        const b = mm.view.stats();
+        // The same but for rounding: a pool ball or a drop may come one frame apart.
+        expect({ moving: b.moving, pools: b.pools }).toEqual({ moving: a.moving, pools: a.pools });
+        expect(Math.abs(b.balls - a.balls)).toBeLessThanOrEqual(1);
+        expect(Math.abs(b.drops - a.drops)).toBeLessThanOrEqual(1);
+        expect(Math.abs(b.tiles - a.tiles)).toBeLessThanOrEqual(2);
+        drops = Math.max(drops, b.drops);
+      }
+      const end = mm.view.stats();
+      expect(end.pools).toBe(stop === "minimum" ? 1 : 0);
+      expect(end.balls).toBeGreaterThan(stop === "minimum" ? 50 : 20);
+      if (stop === "boundary") expect(drops).toBeGreaterThan(0);
+      meters.view.dispose();
+      mm.view.dispose();
+    }
   });
 
   it("clamps the step: one huge frame moves the blood by at most maxStep", () => {

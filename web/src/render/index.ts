@@ -8,3 +8,4 @@ export { PoolGrowth, DripTimer, tangentFrame } from "./pool.js";
 export type { PoolGrowthOptions } from "./pool.js";
 export { createTissueMaterial, createBloodMaterial, createWoundMaterial } from "./materials.js";
 export { geometryFromMesh } from "./surfaceGeometry.js";
+export { unitsPerMeter, bleedingOptionsIn, MAX_ORGAN_METERS } from "./units.js";

@@ -6,6 +6,7 @@
 //
 // Attributes: src (model URL relative to the page, default "organ.glb"), ball-radius
 // (meters, default 0.002). Changing either reloads the organ (all blood is cleared).
+// A model over 5 units across is taken to be in millimetres (render/units.ts).
 // Size it with CSS like any block (default 100% × 360px); the canvas follows.
 // Click (press and release without moving) cuts; drag orbits, wheel zooms.
 // Events (bubbling, composed): "bloodstream-ready" once an organ is shown and cuts work;
@@ -14,20 +15,15 @@
 // Removing the element frees everything: the WebGL context, geometries, materials and the
 // WASM Bleeding and Surface. Drawing pauses while the element is scrolled out of view.
 import {
-  Color,
-  DirectionalLight,
-  HemisphereLight,
   Group,
   Mesh,
   PerspectiveCamera,
   Raycaster,
   Scene,
-  SRGBColorSpace,
   Timer,
-  Vector2,
   Vector3,
-  WebGLRenderer,
   type MeshPhysicalMaterial,
+  type WebGLRenderer,
 } from "three";
 import { OrbitControls } from "three/examples/jsm/controls/OrbitControls.js";
 import { initCore } from "../core/wasm.js";
@@ -36,11 +32,13 @@ import { Bleeding } from "../core/stream.js";
 import type { Surface } from "../core/surface.js";
 import type { Vec3 } from "../core/types.js";
 import { BleedingView, type BleedingViewStats } from "../render/BleedingView.js";
+import { listenForClicks } from "../render/clicks.js";
 import { createTissueMaterial } from "../render/materials.js";
+import { pickAt } from "../render/screen.js";
+import { createRenderer, frameCamera, lightScene } from "../render/stage.js";
 import { geometryFromMesh } from "../render/surfaceGeometry.js";
+import { bleedingOptionsIn, unitsPerMeter } from "../render/units.js";
 
-/** Pointer travel (CSS px) between down and up below which a press is a cut, not an orbit. */
-const CLICK_SLOP = 5;
 const DEFAULT_SRC = "organ.glb";
 const DEFAULT_BALL_RADIUS = 0.002;
 
@@ -101,12 +99,12 @@ export class BloodstreamOrgan extends HTMLElement {
   private controls: OrbitControls | null = null;
   private resizeObserver: ResizeObserver | null = null;
   private visibilityObserver: IntersectionObserver | null = null;
+  private stopClicks: (() => void) | null = null;
   private organ: Organ | null = null;
   /** Bumped by every load and by disconnect: a load that finishes late sees it changed and frees what it got. */
   private generation = 0;
   private visible = false;
   private looping = false;
-  private down: { id: number; x: number; y: number } | null = null;
   private errorText: string | null = null;
 
   constructor() {
@@ -123,12 +121,9 @@ export class BloodstreamOrgan extends HTMLElement {
     this.errorEl.setAttribute("role", "alert");
     this.errorEl.hidden = true;
     root.append(style, this.statusEl, this.errorEl);
-
-    this.scene.background = new Color(0x16191d);
-    const key = new DirectionalLight(0xffffff, 2);
-    key.position.set(-0.5, 1, 0.8);
+    lightScene(this.scene, "simple");
     this.model.name = "model";
-    this.scene.add(new HemisphereLight(0xfff4ee, 0x3a1c18, 0.8), key, this.model);
+    this.scene.add(this.model);
   }
 
   /** The model URL (the `src` attribute, default "organ.glb"). Setting it reloads. */
@@ -163,29 +158,17 @@ export class BloodstreamOrgan extends HTMLElement {
     if (this.renderer) return;
     let renderer: WebGLRenderer;
     try {
-      renderer = new WebGLRenderer({ antialias: true });
+      renderer = createRenderer("simple");
     } catch (e) {
       this.fail(`WebGL is not available: ${errorMessage(e)}`);
       return;
     }
-    renderer.outputColorSpace = SRGBColorSpace;
     this.renderer = renderer;
     const canvas = renderer.domElement;
     this.shadowRoot!.prepend(canvas);
 
     this.controls = new OrbitControls(this.camera, canvas);
-    canvas.addEventListener("pointerdown", (e) => {
-      // A second finger (pinch) makes the gesture a zoom, not a cut.
-      const second = this.down !== null && this.down.id !== e.pointerId;
-      this.down = e.button === 0 && !second ? { id: e.pointerId, x: e.clientX, y: e.clientY } : null;
-    });
-    canvas.addEventListener("pointerup", (e) => {
-      const down = this.down;
-      this.down = null;
-      if (!down || down.id !== e.pointerId) return;
-      if (Math.hypot(e.clientX - down.x, e.clientY - down.y) < CLICK_SLOP) this.cutAt(e.clientX, e.clientY);
-    });
-    canvas.addEventListener("pointercancel", () => (this.down = null));
+    this.stopClicks = listenForClicks(canvas, (x, y) => this.cutAt(x, y));
 
     this.resizeObserver = new ResizeObserver(() => this.resize());
     this.resizeObserver.observe(this);
@@ -209,6 +192,8 @@ export class BloodstreamOrgan extends HTMLElement {
     this.visibilityObserver = null;
     this.controls?.dispose();
     this.controls = null;
+    this.stopClicks?.();
+    this.stopClicks = null;
     if (this.renderer) {
       this.renderer.dispose();
       this.renderer.forceContextLoss(); // browsers allow only a few live WebGL contexts per page
@@ -216,7 +201,6 @@ export class BloodstreamOrgan extends HTMLElement {
       this.renderer = null;
     }
     this.visible = false;
-    this.down = null;
   }
 
   attributeChangedCallback(_name: string, oldValue: string | null, newValue: string | null): void {
@@ -226,16 +210,10 @@ export class BloodstreamOrgan extends HTMLElement {
   /** The point of the organ under a client (CSS px) point, in model coordinates, or null. */
   pick(clientX: number, clientY: number): Vec3 | null {
     if (!this.organ || !this.renderer) return null;
-    const rect = this.renderer.domElement.getBoundingClientRect();
-    if (rect.width === 0 || rect.height === 0) return null;
-    const ndc = new Vector2(
-      ((clientX - rect.left) / rect.width) * 2 - 1,
-      -((clientY - rect.top) / rect.height) * 2 + 1,
-    );
-    this.raycaster.setFromCamera(ndc, this.camera);
-    const hit = this.raycaster.intersectObject(this.organ.tissue, false)[0];
-    if (!hit) return null;
-    const local = this.model.worldToLocal(hit.point.clone());
+    const canvas = this.renderer.domElement;
+    const world = pickAt(this.raycaster, this.camera, canvas, this.organ.tissue, { x: clientX, y: clientY });
+    if (!world) return null;
+    const local = this.model.worldToLocal(world);
     return [local.x, local.y, local.z];
   }
 
@@ -285,8 +263,11 @@ export class BloodstreamOrgan extends HTMLElement {
     let bleeding: Bleeding | null = null;
     let view: BleedingView | null = null;
     try {
-      bleeding = new Bleeding(surface, { ballRadius });
-      view = new BleedingView(bleeding, { surface, ballRadius });
+      // Attributes are in meters; a model in millimetres gets them scaled (see units.ts).
+      const u = unitsPerMeter(surface.info().bbox);
+      const options = bleedingOptionsIn(u, { ballRadius });
+      bleeding = new Bleeding(surface, options);
+      view = new BleedingView(bleeding, { surface, unitsPerMeter: u, ballRadius: options.ballRadius });
       const material = createTissueMaterial();
       const tissue = new Mesh(geometryFromMesh(surface.mesh()), material);
       tissue.name = "tissue";
@@ -300,7 +281,7 @@ export class BloodstreamOrgan extends HTMLElement {
     this.model.add(this.organ.tissue, view);
     const box = this.organ.tissue.geometry.boundingBox!;
     this.model.position.copy(box.getCenter(new Vector3()).negate());
-    this.frameCamera(box.getSize(new Vector3()).length() / 2);
+    frameCamera(this.camera, this.controls, box.getSize(new Vector3()).length() / 2);
     this.updateLoop();
   }
 
@@ -316,20 +297,6 @@ export class BloodstreamOrgan extends HTMLElement {
     organ.bleeding.free();
     organ.surface.free();
     this.updateLoop();
-  }
-
-  private frameCamera(radius: number): void {
-    const distance = (radius / Math.sin((this.camera.fov * Math.PI) / 360)) * 0.9;
-    this.camera.position.set(0, distance * 0.42, distance * 0.91);
-    this.camera.near = distance / 100;
-    this.camera.far = distance * 10;
-    this.camera.updateProjectionMatrix();
-    if (this.controls) {
-      this.controls.target.set(0, 0, 0);
-      this.controls.minDistance = radius * 0.3;
-      this.controls.maxDistance = distance * 4;
-      this.controls.update();
-    }
   }
 
   /** Animates only while an organ is shown and the element is on screen. */
