@@ -1,5 +1,5 @@
 import { beforeAll, describe, expect, it } from "vitest";
-import { BALL_STRIDE, Bleeding, initNode, Surface } from "../../web/src/core/node.js";
+import { BALL_STRIDE, Bleeding, defaultBleedingOptions, initNode, Surface } from "../../web/src/core/node.js";
 import { bowl, onBowl, slope } from "../meshes.js";
 
 beforeAll(initNode);
@@ -87,6 +87,14 @@ describe("Bleeding", () => {
       expect(options.dropletRadius).toBeCloseTo(0.0064, 15);
       bleeding.setGravity([1, -1, 0]);
       expect(bleeding.options.gravity).toEqual([1, -1, 0]);
+      bleeding.free();
+    }));
+
+  it("publishes the defaults a Bleeding made without options uses", () =>
+    withSurface(bowl(), (surface) => {
+      const bleeding = new Bleeding(surface);
+      expect(defaultBleedingOptions()).toEqual(bleeding.options);
+      expect(defaultBleedingOptions()).toMatchObject({ c1: 0.04, c2: 0.8, ballRadius: 0.002, gravity: [0, -1, 0] });
       bleeding.free();
     }));
 

@@ -1,6 +1,6 @@
 // Model units: a model over 5 units across is in millimetres, and the bleeding's lengths follow.
-import { describe, expect, it } from "vitest";
-import type { Vec3 } from "../../web/src/core/types.js";
+import { beforeAll, describe, expect, it } from "vitest";
+import { initNode, type Vec3 } from "../../web/src/core/node.js";
 import { bleedingOptionsIn, unitsPerMeter } from "../../web/src/render/units.js";
 
 const box = (size: Vec3) => ({ min: [0, 0, 0] as Vec3, max: size });
@@ -18,6 +18,7 @@ describe("unitsPerMeter", () => {
 });
 
 describe("bleedingOptionsIn", () => {
+  beforeAll(initNode); // the defaults come from the core
   it("leaves options for a model in meters as they are", () => {
     const options = { ballRadius: 0.003, c2: 0.5 };
     expect(bleedingOptionsIn(1, options)).toBe(options);

@@ -4,7 +4,7 @@
 use crate::error::Error;
 use crate::load;
 use crate::options::JsOptions;
-use crate::stream::{timed_trace, Bleeding, Droplet, TimedTrack};
+use crate::stream::{timed_trace, Bleeding, Droplet, StreamOptions, TimedTrack};
 use crate::surface::{Surface, SurfaceOptions};
 use crate::walk::Stop;
 use glam::DVec3;
@@ -157,6 +157,12 @@ impl From<&TimedTrack> for TraceJson {
             steps: track.steps,
         }
     }
+}
+
+/// The default `BleedingOptions`, as JSON: one source of truth for the defaults.
+#[wasm_bindgen(js_name = defaultBleedingOptionsJson)]
+pub fn default_bleeding_options_json() -> String {
+    JsOptions::from(&StreamOptions::default()).to_json()
 }
 
 #[wasm_bindgen]

@@ -29,6 +29,11 @@ export interface DropletState {
   stop: StopReason | null;
 }
 
+/** The core's defaults for every option (meters, seconds). */
+export function defaultBleedingOptions(): Required<BleedingOptions> {
+  return JSON.parse(raw.defaultBleedingOptionsJson());
+}
+
 /** Floats per ball in `takeNewBalls`: centre xyz, surface normal xyz. */
 export const BALL_STRIDE = 6;
 
