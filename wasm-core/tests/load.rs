@@ -181,6 +181,21 @@ const TRI: [f32; 9] = [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0];
 
 // ---------- glTF from the corpus ----------
 
+/// The one-triangle glTF as JSON, for a test to break one field of.
+fn triangle_doc() -> Value {
+    serde_json::from_slice(&triangle_gltf(
+        &TRI,
+        &[0, 1, 2],
+        json!([{ "mesh": 0 }]),
+        json!([0]),
+    ))
+    .unwrap()
+}
+
+fn load_doc(doc: &Value) -> Result<TriangleSoup, Error> {
+    load_bytes(&serde_json::to_vec(doc).unwrap())
+}
+
 #[test]
 fn box_glb_gltf_and_embedded_give_identical_world_triangles() {
     let variants = [
@@ -564,7 +579,7 @@ fn scene_property_selects_the_default_scene() {
         serde_json::from_slice(&triangle_gltf(&TRI, &[0, 1, 2], nodes, json!([0]))).unwrap();
     doc["scenes"] = json!([{ "nodes": [0] }, { "nodes": [1] }]);
     doc["scene"] = json!(1);
-    let soup = load_bytes(&serde_json::to_vec(&doc).unwrap()).unwrap();
+    let soup = load_doc(&doc).unwrap();
     assert_eq!(soup.triangles.len(), 1);
     assert_eq!(soup.positions[0], Vec3::new(6.0, 0.0, 0.0));
 }
@@ -600,23 +615,17 @@ fn gltf_nan_position_is_reported() {
 
 #[test]
 fn gltf_accessor_past_its_buffer_view_is_reported() {
-    let mut doc: Value = serde_json::from_slice(&triangle_gltf(
-        &TRI,
-        &[0, 1, 2],
-        json!([{ "mesh": 0 }]),
-        json!([0]),
-    ))
-    .unwrap();
+    let mut doc = triangle_doc();
     doc["accessors"][0]["count"] = json!(4);
     assert_err(
-        load_bytes(&serde_json::to_vec(&doc).unwrap()),
+        load_doc(&doc),
         ErrorKind::Invalid,
         "glTF accessor 0 reads past the end of buffer view 0",
     );
     doc["accessors"][0]["count"] = json!(3);
     doc["bufferViews"][1]["byteLength"] = json!(1000);
     assert_err(
-        load_bytes(&serde_json::to_vec(&doc).unwrap()),
+        load_doc(&doc),
         ErrorKind::Invalid,
         "glTF buffer view 1 reads past the end of buffer 0",
     );
@@ -722,22 +731,16 @@ fn sparse_accessor_without_buffer_view_starts_from_zeros() {
 
 #[test]
 fn unknown_required_extension_is_refused_but_harmless_ones_load() {
-    let mut doc: Value = serde_json::from_slice(&triangle_gltf(
-        &TRI,
-        &[0, 1, 2],
-        json!([{ "mesh": 0 }]),
-        json!([0]),
-    ))
-    .unwrap();
+    let mut doc = triangle_doc();
     doc["extensionsRequired"] = json!([
         "KHR_materials_unlit",
         "KHR_texture_transform",
         "KHR_lights_punctual"
     ]);
-    assert!(load_bytes(&serde_json::to_vec(&doc).unwrap()).is_ok());
+    assert!(load_doc(&doc).is_ok());
     doc["extensionsRequired"] = json!(["KHR_texture_basisu", "EXT_mesh_gpu_instancing"]);
     assert_err(
-        load_bytes(&serde_json::to_vec(&doc).unwrap()),
+        load_doc(&doc),
         ErrorKind::Unsupported,
         "model requires extension EXT_mesh_gpu_instancing, which bloodstream cannot decode",
     );
