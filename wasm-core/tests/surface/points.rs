@@ -66,13 +66,7 @@ fn brute_force_triangle_distance(p: DVec3, a: DVec3, b: DVec3, c: DVec3) -> f64 
 
 #[test]
 fn closest_point_outside_the_mesh_lands_on_its_edge_or_vertex() {
-    let positions = [
-        v(0.0, 0.0, 0.0),
-        v(1.0, 0.0, 0.0),
-        v(1.0, 0.0, 1.0),
-        v(0.0, 0.0, 1.0),
-    ];
-    let s = surface(&soup(&positions, &[[0, 1, 2], [0, 2, 3]]));
+    let s = unit_square();
     assert_eq!(s.closest_point(v(-1.0, 0.5, -1.0)), SurfacePoint::Vertex(0));
     match s.closest_point(v(0.5, 0.3, -2.0)) {
         SurfacePoint::Edge { edge, t } => {

@@ -27,13 +27,7 @@ fn three_faces_on_one_edge_make_it_non_manifold() {
 
 #[test]
 fn open_square_has_four_boundary_edges_and_one_shared() {
-    let positions = [
-        v(0.0, 0.0, 0.0),
-        v(1.0, 0.0, 0.0),
-        v(1.0, 0.0, 1.0),
-        v(0.0, 0.0, 1.0),
-    ];
-    let s = surface(&soup(&positions, &[[0, 1, 2], [0, 2, 3]]));
+    let s = unit_square();
     assert_eq!(
         (s.info().boundary_edges, s.info().non_manifold_edges),
         (4, 0)
