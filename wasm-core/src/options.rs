@@ -3,7 +3,7 @@
 
 use crate::error::{Error, Result};
 use crate::speed::{SpeedLaw, SpeedModel};
-use crate::stream::{StreamOptions, DROPLET_SCALE};
+use crate::stream::StreamOptions;
 use crate::walk::WalkOptions;
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
@@ -50,13 +50,12 @@ impl JsOptions {
                 "maxLength must be positive, got {max_length}"
             )));
         }
-        let options = WalkOptions {
+        // Gravity is checked where it is used: `timed_trace` and `StreamOptions::validate`.
+        Ok(WalkOptions {
             gravity: self.gravity.map(DVec3::from).unwrap_or(d.gravity),
             max_steps: self.max_steps.unwrap_or(d.max_steps),
             max_length,
-        };
-        crate::stream::check_gravity(options.gravity)?;
-        Ok(options)
+        })
     }
 
     pub fn max_time(&self) -> Result<f64> {
@@ -70,16 +69,18 @@ impl JsOptions {
     }
 
     pub fn stream(&self) -> Result<StreamOptions> {
-        let d = StreamOptions::default();
         let walk = self.walk()?;
-        let ball_radius = self.ball_radius.unwrap_or(d.ball_radius);
+        let d = StreamOptions::with_ball_radius(
+            self.ball_radius
+                .unwrap_or(StreamOptions::default().ball_radius),
+        );
         let options = StreamOptions {
             speed: self.speed()?,
             gravity: walk.gravity,
-            ball_radius,
-            ball_spacing: self.ball_spacing.unwrap_or(ball_radius / 4.0),
-            droplet_radius: self.droplet_radius.unwrap_or(ball_radius * DROPLET_SCALE),
+            ball_spacing: self.ball_spacing.unwrap_or(d.ball_spacing),
+            droplet_radius: self.droplet_radius.unwrap_or(d.droplet_radius),
             max_steps: walk.max_steps,
+            ..d
         };
         options.validate()?;
         Ok(options)

@@ -22,11 +22,17 @@ pub struct StreamOptions {
 }
 
 /// Default front droplet radius, in groove ball radii.
-pub const DROPLET_SCALE: f64 = 1.6;
+const DROPLET_SCALE: f64 = 1.6;
 
 impl Default for StreamOptions {
     fn default() -> Self {
-        let ball_radius = 0.002;
+        Self::with_ball_radius(0.002)
+    }
+}
+
+impl StreamOptions {
+    /// Defaults for balls of `ball_radius`: spacing r/4, front droplet 1.6 r.
+    pub fn with_ball_radius(ball_radius: f64) -> Self {
         Self {
             speed: SpeedLaw::default(),
             gravity: WalkOptions::default().gravity,
@@ -36,9 +42,7 @@ impl Default for StreamOptions {
             max_steps: WalkOptions::default().max_steps,
         }
     }
-}
 
-impl StreamOptions {
     pub fn validate(&self) -> Result<()> {
         if !(self.ball_radius.is_finite() && self.ball_radius > 0.0) {
             return Err(Error::argument(format!(
