@@ -1,4 +1,5 @@
 export { initCore } from "./wasm.js";
+export { errorMessage } from "./errors.js";
 export { Surface } from "./surface.js";
 export type { SurfaceInfo, SurfaceOptions, SurfaceHit, MeshArrays } from "./surface.js";
 export { trace } from "./walk.js";

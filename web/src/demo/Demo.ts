@@ -25,7 +25,7 @@ import { clientBox, pickAt, toClient, type ClientBox, type ClientPoint } from ".
 import { addReflections, createRenderer, frameCamera, lightScene } from "../render/stage.js";
 import { geometryFromMesh } from "../render/surfaceGeometry.js";
 import { bleedingOptionsIn, unitsPerMeter } from "../render/units.js";
-import { errorMessage } from "./files.js";
+import { errorMessage } from "../core/errors.js";
 import { FrameRate } from "./frameRate.js";
 import { Layers, type LayerSettings } from "./Layers.js";
 

@@ -7,7 +7,7 @@ import { Bleeding, type BleedingOptions } from "../core/stream.js";
 import type { Surface } from "../core/surface.js";
 import type { Vec3 } from "../core/types.js";
 import { BleedingView, type BleedingViewOptions, type BleedingViewStats } from "../render/BleedingView.js";
-import { errorMessage } from "./files.js";
+import { errorMessage } from "../core/errors.js";
 
 /** What a new layer is made with. */
 export interface LayerSettings {

@@ -38,20 +38,6 @@ export async function surfaceFromFiles(files: readonly File[]): Promise<LoadedMo
     throw new Error(`${main.name} needs ${missing.join(", ")}: pick or drop it together with the .gltf`);
   }
   const resolve = (uri: string) => others.get(uri) ?? others.get(uriFileName(uri));
-  const surface = Surface.fromBytes(bytes, { resolve }); // throws the core's readable message
-  if (surface.info().triangles === 0) {
-    surface.free();
-    throw new Error(`${main.name} has no triangles`);
-  }
-  return { surface, name: main.name };
-}
-
-export function errorMessage(e: unknown): string {
-  if (e instanceof Error) return e.message;
-  if (typeof e === "string") return e;
-  try {
-    return JSON.stringify(e);
-  } catch {
-    return String(e);
-  }
+  // Throws the core's readable message, "model has no triangles" included.
+  return { surface: Surface.fromBytes(bytes, { resolve }), name: main.name };
 }

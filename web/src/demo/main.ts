@@ -4,7 +4,8 @@ import GUI from "lil-gui";
 import { initCore } from "../core/wasm.js";
 import { fetchSurface } from "../core/fetch.js";
 import { Demo, DEFAULT_PARAMS } from "./Demo.js";
-import { errorMessage, surfaceFromFiles } from "./files.js";
+import { errorMessage } from "../core/errors.js";
+import { surfaceFromFiles } from "./files.js";
 
 /**
  * Test hook for the end-to-end test, on `window.bloodstream`:

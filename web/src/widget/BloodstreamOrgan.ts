@@ -27,6 +27,7 @@ import {
 } from "three";
 import { OrbitControls } from "three/examples/jsm/controls/OrbitControls.js";
 import { initCore } from "../core/wasm.js";
+import { errorMessage } from "../core/errors.js";
 import { fetchSurface } from "../core/fetch.js";
 import { Bleeding } from "../core/stream.js";
 import type { Surface } from "../core/surface.js";
@@ -79,10 +80,6 @@ interface Organ {
   material: MeshPhysicalMaterial;
   /** Bleeding threw: it stops, the organ stays shown. */
   failed: boolean;
-}
-
-function errorMessage(e: unknown): string {
-  return e instanceof Error ? e.message : String(e);
 }
 
 export class BloodstreamOrgan extends HTMLElement {
