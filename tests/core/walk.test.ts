@@ -55,13 +55,17 @@ describe("trace", () => {
     surface.free();
   });
 
-  it("refuses bad options with a message", () => {
+  it("refuses bad options with a message and traces the same afterwards", () => {
     const surface = Surface.fromBytes(corpusBytes("khronos/Box/glTF-Binary/Box.glb"));
+    // Down the box's +x side from 0.2 m up to its bottom edge.
+    const before = trace(surface, [0.6, 0.2, 0.1]);
+    expect(before.points.length).toBeGreaterThan(1);
+    expect(before.points.at(-1)?.[1]).toBeCloseTo(-0.5, 9);
     expect(() => trace(surface, [0, 1, 0], { gravity: [0, 0, 0] })).toThrow(/gravity/);
     expect(() => trace(surface, [0, 1, 0], { c1: -2 })).toThrow(/c1/);
     expect(() => trace(surface, [NaN, 1, 0])).toThrow(/finite/);
     expect(() => trace(surface, [0, 1, 0], { maxSteps: 1.5 })).toThrow(/options/);
-    expect(trace(surface, [0.2, 1, 0.1]).points.length).toBeGreaterThan(0);
+    expect(trace(surface, [0.6, 0.2, 0.1])).toEqual(before);
     surface.free();
   });
 });

@@ -2,59 +2,93 @@
 //! every `Error` into a JavaScript exception carrying its message.
 
 use crate::error::Error;
-use crate::load;
-use crate::options::JsOptions;
+use crate::load::{self, BufferRequest};
+use crate::options::{JsOptions, JsSurfaceOptions};
 use crate::stream::{timed_trace, Bleeding, Droplet, StreamOptions, TimedTrack};
-use crate::surface::{Surface, SurfaceOptions};
+use crate::surface::Surface;
 use crate::walk::Stop;
 use glam::DVec3;
 use std::rc::Rc;
 use wasm_bindgen::prelude::*;
 
+/// A JavaScript `Error` with the message and a `kind` ("format", "unsupported",
+/// "invalid", "argument" or "limit") that callers can branch on.
 impl From<Error> for JsValue {
     fn from(error: Error) -> JsValue {
-        js_sys::Error::new(&error.message).into()
+        let js = js_sys::Error::new(&error.message);
+        js.set_name("BloodstreamError");
+        let kind = JsValue::from_str(error.kind.name());
+        // Setting a property on a fresh Error cannot fail; if it did, the message stays.
+        let _ = js_sys::Reflect::set(&js, &JsValue::from_str("kind"), &kind);
+        js.into()
     }
 }
 
 type JsResult<T> = std::result::Result<T, JsValue>;
+
+/// A JavaScript number that must be a source id: a whole number in u32's range.
+fn source_id(id: f64) -> JsResult<u32> {
+    if id.fract() == 0.0 && (0.0..=f64::from(u32::MAX)).contains(&id) {
+        return Ok(id as u32);
+    }
+    Err(Error::argument(format!("source id must be a whole number >= 0, got {id}")).into())
+}
+
+/// Calls the page's resolver for one external buffer: undefined or null means
+/// "no such file"; a throw is reported with its own message.
+fn call_resolver(
+    resolve: &js_sys::Function,
+    request: BufferRequest,
+) -> Result<Option<Vec<u8>>, String> {
+    let path = JsValue::from_str(request.path);
+    let length = JsValue::from_f64(request.byte_length as f64);
+    let value = resolve
+        .call2(&JsValue::NULL, &path, &length)
+        .map_err(|e| thrown_message(&e))?;
+    if value.is_undefined() || value.is_null() {
+        return Ok(None);
+    }
+    if let Some(array) = value.dyn_ref::<js_sys::Uint8Array>() {
+        return Ok(Some(array.to_vec()));
+    }
+    if let Some(buffer) = value.dyn_ref::<js_sys::ArrayBuffer>() {
+        return Ok(Some(js_sys::Uint8Array::new(buffer).to_vec()));
+    }
+    Err(format!(
+        "the resolver returned {}, not a Uint8Array",
+        value.js_typeof().as_string().unwrap_or_default()
+    ))
+}
+
+fn thrown_message(thrown: &JsValue) -> String {
+    match thrown.dyn_ref::<js_sys::Error>() {
+        Some(e) => String::from(e.message()),
+        None => thrown
+            .as_string()
+            .unwrap_or_else(|| "the resolver threw".into()),
+    }
+}
 
 #[wasm_bindgen]
 pub struct RawSurface {
     inner: Rc<Surface>,
 }
 
-fn surface_options(weld_tolerance: f64) -> JsResult<SurfaceOptions> {
-    if !(weld_tolerance.is_finite() && weld_tolerance >= 0.0) {
-        return Err(
-            Error::argument(format!("weldTolerance must be >= 0, got {weld_tolerance}")).into(),
-        );
-    }
-    Ok(SurfaceOptions { weld_tolerance })
-}
-
 #[wasm_bindgen]
 impl RawSurface {
-    /// Model bytes; `resolve(uri)` returns an external glTF buffer's bytes or undefined.
+    /// Model bytes; `resolve(path, byteLength)` returns an external glTF buffer's
+    /// bytes, or undefined. `options_json`: `JsSurfaceOptions`.
     #[wasm_bindgen(js_name = fromBytes)]
     pub fn from_bytes(
         bytes: &[u8],
         resolve: &js_sys::Function,
-        weld_tolerance: f64,
+        options_json: &str,
     ) -> JsResult<RawSurface> {
-        let options = surface_options(weld_tolerance)?;
-        let resolver = |uri: &str| -> Option<Vec<u8>> {
-            let value = resolve
-                .call1(&JsValue::NULL, &JsValue::from_str(uri))
-                .ok()?;
-            value
-                .dyn_into::<js_sys::Uint8Array>()
-                .ok()
-                .map(|a| a.to_vec())
-        };
-        let soup = load::load(bytes, &resolver)?;
+        let options = JsSurfaceOptions::parse(options_json)?;
+        let resolver = |request: BufferRequest| call_resolver(resolve, request);
+        let soup = load::load(bytes, &resolver, &options.limits()?)?;
         Ok(RawSurface {
-            inner: Rc::new(Surface::new(&soup, &options)?),
+            inner: Rc::new(Surface::new(&soup, &options.surface()?)?),
         })
     }
 
@@ -62,12 +96,13 @@ impl RawSurface {
     pub fn from_arrays(
         positions: &[f32],
         indices: &[u32],
-        weld_tolerance: f64,
+        options_json: &str,
     ) -> JsResult<RawSurface> {
-        let options = surface_options(weld_tolerance)?;
+        let options = JsSurfaceOptions::parse(options_json)?;
         let soup = load::from_arrays(positions, indices)?;
+        load::check_size(soup.triangles.len(), &options.limits()?)?;
         Ok(RawSurface {
-            inner: Rc::new(Surface::new(&soup, &options)?),
+            inner: Rc::new(Surface::new(&soup, &options.surface()?)?),
         })
     }
 
@@ -159,6 +194,20 @@ impl From<&TimedTrack> for TraceJson {
     }
 }
 
+/// `[{uri, path, byteLength}]` of the external buffers a glTF names, as JSON:
+/// hosts fetch exactly these paths, decoded once, here.
+#[wasm_bindgen(js_name = externalBuffersJson)]
+pub fn external_buffers_json(bytes: &[u8]) -> JsResult<String> {
+    let buffers = load::external_buffers(bytes)?;
+    Ok(serde_json::to_string(&buffers).unwrap_or_default())
+}
+
+/// The default surface options (`weldTolerance`, `maxTriangles`), as JSON.
+#[wasm_bindgen(js_name = defaultSurfaceOptionsJson)]
+pub fn default_surface_options_json() -> String {
+    JsSurfaceOptions::defaults_json()
+}
+
 /// The default `BleedingOptions`, as JSON: one source of truth for the defaults.
 #[wasm_bindgen(js_name = defaultBleedingOptionsJson)]
 pub fn default_bleeding_options_json() -> String {
@@ -211,8 +260,8 @@ impl RawBleeding {
 
     /// New balls of one source: centre xyz and normal xyz each.
     #[wasm_bindgen(js_name = takeNewBalls)]
-    pub fn take_new_balls(&mut self, source: u32) -> JsResult<Vec<f32>> {
-        let balls = self.inner.take_new_balls(source)?;
+    pub fn take_new_balls(&mut self, source: f64) -> JsResult<Vec<f32>> {
+        let balls = self.inner.take_new_balls(source_id(source)?)?;
         Ok(balls
             .iter()
             .flat_map(|b| [b.centre.as_vec3().to_array(), b.normal.as_vec3().to_array()].concat())
@@ -220,8 +269,14 @@ impl RawBleeding {
     }
 
     /// `[x, y, z, vx, vy, vz, speed, nx, ny, nz, travelled, stopCode, radius]`.
-    pub fn droplet(&self, source: u32) -> JsResult<Vec<f64>> {
-        Ok(droplet_array(&self.inner.droplet(source)?))
+    pub fn droplet(&self, source: f64) -> JsResult<Vec<f64>> {
+        Ok(droplet_array(&self.inner.droplet(source_id(source)?)?))
+    }
+
+    /// Balls held by all sources together.
+    #[wasm_bindgen(js_name = ballCount)]
+    pub fn ball_count(&self) -> u32 {
+        self.inner.ball_count() as u32
     }
 
     pub fn clear(&mut self) {

@@ -19,6 +19,21 @@ pub enum ErrorKind {
     Invalid,
     /// A caller passed a bad argument (unknown source id, negative radius).
     Argument,
+    /// The input is valid but asks for more than a documented limit allows.
+    Limit,
+}
+
+impl ErrorKind {
+    /// The name JavaScript sees as `error.kind`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Format => "format",
+            Self::Unsupported => "unsupported",
+            Self::Invalid => "invalid",
+            Self::Argument => "argument",
+            Self::Limit => "limit",
+        }
+    }
 }
 
 pub type Result<T> = std::result::Result<T, Error>;
@@ -35,6 +50,9 @@ impl Error {
     }
     pub fn argument(message: impl Into<String>) -> Self {
         Self::new(ErrorKind::Argument, message)
+    }
+    pub fn limit(message: impl Into<String>) -> Self {
+        Self::new(ErrorKind::Limit, message)
     }
     fn new(kind: ErrorKind, message: impl Into<String>) -> Self {
         Self {

@@ -1,12 +1,19 @@
 //! Options as JavaScript passes them (camelCase JSON, every field optional),
 //! turned into the core's typed, validated options.
+//!
+//! Absent means default; anything present must be valid. `null` (what JSON
+//! makes of NaN and Infinity) is an error naming the option, and so is an
+//! option the object being made does not use.
 
 use crate::error::{Error, Result};
+use crate::load::LoadLimits;
 use crate::speed::{SpeedLaw, SpeedModel};
-use crate::stream::StreamOptions;
+use crate::stream::{StreamLimits, StreamOptions};
+use crate::surface::SurfaceOptions;
 use crate::walk::WalkOptions;
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
+use serde_json::Value;
 
 #[derive(Debug, Default, Deserialize, Serialize)]
 #[serde(rename_all = "camelCase", deny_unknown_fields)]
@@ -22,14 +29,109 @@ pub struct JsOptions {
     pub ball_radius: Option<f64>,
     pub ball_spacing: Option<f64>,
     pub droplet_radius: Option<f64>,
+    pub max_balls_per_step: Option<u32>,
+    pub max_balls: Option<u32>,
 }
+
+/// Options of `Surface.fromBytes` / `fromArrays`.
+#[derive(Debug, Default, Deserialize)]
+#[serde(rename_all = "camelCase", deny_unknown_fields)]
+pub struct JsSurfaceOptions {
+    pub weld_tolerance: Option<f64>,
+    pub max_triangles: Option<u32>,
+}
+
+/// Parses an options object, refusing `null` anywhere with the option's name.
+fn parse_object<T: for<'de> Deserialize<'de> + Default>(json: &str, what: &str) -> Result<T> {
+    if json.trim().is_empty() {
+        return Ok(T::default());
+    }
+    let value: Value = serde_json::from_str(json)
+        .map_err(|e| Error::argument(format!("bad {what} options: {e}")))?;
+    let Value::Object(map) = &value else {
+        return Err(Error::argument(format!("{what} options must be an object")));
+    };
+    for (name, v) in map {
+        let is_null = |v: &Value| v.is_null();
+        if v.is_null() || v.as_array().is_some_and(|a| a.iter().any(is_null)) {
+            return Err(Error::argument(format!(
+                "option {name} is not a finite value (NaN, Infinity, null or undefined in an array)"
+            )));
+        }
+    }
+    serde_json::from_value(value).map_err(|e| Error::argument(format!("bad {what} options: {e}")))
+}
+
+impl JsSurfaceOptions {
+    pub fn parse(json: &str) -> Result<Self> {
+        parse_object(json, "surface")
+    }
+
+    pub fn defaults_json() -> String {
+        serde_json::json!({
+            "weldTolerance": SurfaceOptions::default().weld_tolerance,
+            "maxTriangles": LoadLimits::default().max_triangles,
+        })
+        .to_string()
+    }
+
+    pub fn surface(&self) -> Result<SurfaceOptions> {
+        let weld_tolerance = self
+            .weld_tolerance
+            .unwrap_or(SurfaceOptions::default().weld_tolerance);
+        if !(weld_tolerance.is_finite() && weld_tolerance >= 0.0) {
+            return Err(Error::argument(format!(
+                "weldTolerance must be >= 0, got {weld_tolerance}"
+            )));
+        }
+        Ok(SurfaceOptions { weld_tolerance })
+    }
+
+    pub fn limits(&self) -> Result<LoadLimits> {
+        let d = LoadLimits::default();
+        let max_triangles = self.max_triangles.map_or(d.max_triangles, |m| m as usize);
+        if max_triangles == 0 {
+            return Err(Error::argument("maxTriangles must be at least 1"));
+        }
+        Ok(LoadLimits { max_triangles })
+    }
+}
+
+/// Options only `Bleeding` uses, and options only `trace` uses.
+const BLEEDING_ONLY: [&str; 5] = [
+    "ballRadius",
+    "ballSpacing",
+    "dropletRadius",
+    "maxBallsPerStep",
+    "maxBalls",
+];
+const TRACE_ONLY: [&str; 2] = ["maxLength", "maxTime"];
 
 impl JsOptions {
     pub fn parse(json: &str) -> Result<Self> {
-        if json.trim().is_empty() {
-            return Ok(Self::default());
+        parse_object(json, "")
+    }
+
+    /// Names of the fields that are set.
+    fn set_fields(&self) -> Vec<String> {
+        match serde_json::to_value(self) {
+            Ok(Value::Object(map)) => map
+                .into_iter()
+                .filter(|(_, v)| !v.is_null())
+                .map(|(k, _)| k)
+                .collect(),
+            _ => Vec::new(),
         }
-        serde_json::from_str(json).map_err(|e| Error::argument(format!("bad options: {e}")))
+    }
+
+    fn refuse(&self, names: &[&str], user: &str, owner: &str) -> Result<()> {
+        let set = self.set_fields();
+        match names.iter().find(|n| set.iter().any(|s| s == *n)) {
+            Some(name) => Err(Error::argument(format!(
+                "option {name} is not used by {user} (it is an option of {owner})"
+            ))),
+            None => Ok(()),
+        }
     }
 
     pub fn speed(&self) -> Result<SpeedLaw> {
@@ -42,7 +144,13 @@ impl JsOptions {
         )
     }
 
+    /// The options of `trace` (refusing those only `Bleeding` uses).
     pub fn walk(&self) -> Result<WalkOptions> {
+        self.refuse(&BLEEDING_ONLY, "trace", "Bleeding")?;
+        self.walk_common()
+    }
+
+    fn walk_common(&self) -> Result<WalkOptions> {
         let d = WalkOptions::default();
         let max_length = self.max_length.unwrap_or(d.max_length);
         if max_length.is_nan() || max_length <= 0.0 {
@@ -68,18 +176,27 @@ impl JsOptions {
         Ok(max_time)
     }
 
+    /// The options of `Bleeding` (refusing those only `trace` uses).
     pub fn stream(&self) -> Result<StreamOptions> {
-        let walk = self.walk()?;
+        self.refuse(&TRACE_ONLY, "Bleeding", "trace")?;
+        let walk = self.walk_common()?;
         let d = StreamOptions::with_ball_radius(
             self.ball_radius
                 .unwrap_or(StreamOptions::default().ball_radius),
         );
+        let limits = StreamLimits {
+            max_balls_per_step: self
+                .max_balls_per_step
+                .unwrap_or(d.limits.max_balls_per_step),
+            max_balls: self.max_balls.unwrap_or(d.limits.max_balls),
+        };
         let options = StreamOptions {
             speed: self.speed()?,
             gravity: walk.gravity,
             ball_spacing: self.ball_spacing.unwrap_or(d.ball_spacing),
             droplet_radius: self.droplet_radius.unwrap_or(d.droplet_radius),
             max_steps: walk.max_steps,
+            limits,
             ..d
         };
         options.validate()?;
@@ -99,6 +216,8 @@ impl From<&StreamOptions> for JsOptions {
             ball_radius: Some(o.ball_radius),
             ball_spacing: Some(o.ball_spacing),
             droplet_radius: Some(o.droplet_radius),
+            max_balls_per_step: Some(o.limits.max_balls_per_step),
+            max_balls: Some(o.limits.max_balls),
             ..Self::default()
         }
     }

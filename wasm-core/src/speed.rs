@@ -37,20 +37,22 @@ impl Default for SpeedLaw {
 }
 
 impl SpeedLaw {
+    /// Bounded so that every speed is positive and every time finite: c1 in
+    /// [1e-9, 1000] m/s, c2 in [0, 100], drag in (0, 1e6] 1/s.
     pub fn new(c1: f64, c2: f64, model: SpeedModel, drag: f64) -> Result<Self> {
-        if !(c1.is_finite() && c1 > 0.0) {
+        if !(1e-9..=1000.0).contains(&c1) {
             return Err(Error::argument(format!(
-                "c1 must be a positive speed in m/s, got {c1}"
+                "c1 must be a speed in [1e-9, 1000] m/s, got {c1}"
             )));
         }
-        if !(c2.is_finite() && c2 >= 0.0) {
+        if !(0.0..=100.0).contains(&c2) {
             return Err(Error::argument(format!(
-                "c2 must be zero or positive, got {c2}"
+                "c2 must be in [0, 100] (larger stops blood on every slope), got {c2}"
             )));
         }
-        if !(drag.is_finite() && drag > 0.0) {
+        if !(drag > 0.0 && drag <= 1e6) {
             return Err(Error::argument(format!(
-                "drag must be positive (1/s), got {drag}"
+                "drag must be in (0, 1e6] 1/s, got {drag}"
             )));
         }
         Ok(Self {

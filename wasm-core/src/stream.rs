@@ -4,7 +4,7 @@
 use crate::error::{Error, Result};
 use crate::speed::SpeedLaw;
 use crate::surface::Surface;
-use crate::walk::{Segment, Step, Stop, WalkOptions, Walker};
+use crate::walk::{unit_direction, Keep, Segment, Step, Stop, WalkOptions, Walker};
 use glam::DVec3;
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -19,6 +19,25 @@ pub struct StreamOptions {
     /// The front droplet is larger than the groove balls (paper §1.3).
     pub droplet_radius: f64,
     pub max_steps: u32,
+    pub limits: StreamLimits,
+}
+
+/// Sizes the options and the caller's steps control, checked before allocating.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct StreamLimits {
+    /// Balls one `step` may lay across all sources (default 100,000).
+    pub max_balls_per_step: u32,
+    /// Balls held in total across all sources (default 2,000,000: about 96 MB).
+    pub max_balls: u32,
+}
+
+impl Default for StreamLimits {
+    fn default() -> Self {
+        Self {
+            max_balls_per_step: 100_000,
+            max_balls: 2_000_000,
+        }
+    }
 }
 
 /// Default front droplet radius, in groove ball radii.
@@ -40,6 +59,7 @@ impl StreamOptions {
             ball_spacing: ball_radius / 4.0,
             droplet_radius: ball_radius * DROPLET_SCALE,
             max_steps: WalkOptions::default().max_steps,
+            limits: StreamLimits::default(),
         }
     }
 
@@ -57,6 +77,11 @@ impl StreamOptions {
                 self.ball_spacing
             )));
         }
+        if self.limits.max_balls_per_step == 0 || self.limits.max_balls == 0 {
+            return Err(Error::argument(
+                "maxBallsPerStep and maxBalls must be at least 1",
+            ));
+        }
         if !(self.droplet_radius.is_finite() && self.droplet_radius > 0.0) {
             return Err(Error::argument(format!(
                 "dropletRadius must be positive, got {}",
@@ -68,7 +93,7 @@ impl StreamOptions {
 }
 
 pub fn check_gravity(g: DVec3) -> Result<()> {
-    if !(g.is_finite() && g.length() > 1e-12) {
+    if unit_direction(g).is_none() {
         return Err(Error::argument(format!(
             "gravity must be a nonzero finite vector, got {g:?}"
         )));
@@ -148,6 +173,8 @@ struct Source {
 pub struct Bleeding {
     options: StreamOptions,
     sources: Vec<Source>,
+    /// Balls held by all sources together (what `limits.max_balls` caps).
+    balls: usize,
 }
 
 impl Bleeding {
@@ -156,6 +183,7 @@ impl Bleeding {
         Ok(Self {
             options,
             sources: Vec::new(),
+            balls: 0,
         })
     }
 
@@ -174,6 +202,7 @@ impl Bleeding {
                 "bleed position must be finite, got {at:?}"
             )));
         }
+        self.check_room(1)?;
         let start = surface.closest_point(at);
         let rest = Ball {
             centre: surface.point_position(&start),
@@ -189,13 +218,15 @@ impl Bleeding {
             balls: vec![rest],
             sent: 0,
         });
+        self.balls += 1;
         Ok(self.sources.len() as u32 - 1)
     }
 
     /// New gravity for new sources and for fronts still moving (they re-walk from where they are).
     pub fn set_gravity(&mut self, surface: &Surface, gravity: DVec3) -> Result<()> {
         check_gravity(gravity)?;
-        if gravity.normalize().dot(self.options.gravity.normalize()) > 1.0 - 1e-12 {
+        let unit = |g| unit_direction(g).unwrap_or(DVec3::NEG_Y);
+        if unit(gravity).dot(unit(self.options.gravity)) > 1.0 - 1e-12 {
             return Ok(());
         }
         self.options.gravity = gravity;
@@ -216,8 +247,44 @@ impl Bleeding {
                 "dt must be a finite time >= 0, got {dt}"
             )));
         }
+        let most = self.most_balls_in(dt);
+        let limit = self.options.limits.max_balls_per_step;
+        if most > f64::from(limit) {
+            return Err(Error::limit(format!(
+                "a step of {dt} s could lay up to {most:.0} balls, more than maxBallsPerStep \
+                 ({limit}); step in smaller dt, or use a larger ballSpacing"
+            )));
+        }
+        self.check_room(most as usize)?;
+        let mut balls = 0;
         for source in &mut self.sources {
             source.advance(surface, &self.options, dt);
+            balls += source.balls.len();
+        }
+        self.balls = balls;
+        Ok(())
+    }
+
+    /// An upper bound on the balls a step of `dt` lays: no front is faster than
+    /// c1 (or its current speed), and a ball is laid every `ball_spacing`.
+    fn most_balls_in(&self, dt: f64) -> f64 {
+        let o = &self.options;
+        self.sources
+            .iter()
+            .filter(|s| s.stop.is_none())
+            .map(|s| (s.speed.max(o.speed.c1) * dt / o.ball_spacing).ceil() + 1.0)
+            .sum()
+    }
+
+    /// Refuses to grow past `limits.max_balls`.
+    fn check_room(&self, more: usize) -> Result<()> {
+        let limit = self.options.limits.max_balls;
+        if self.balls.saturating_add(more) > limit as usize {
+            return Err(Error::limit(format!(
+                "the bleeding holds {} balls and could need {more} more, past maxBalls ({limit}); \
+                 clear it or raise maxBalls",
+                self.balls
+            )));
         }
         Ok(())
     }
@@ -257,6 +324,12 @@ impl Bleeding {
 
     pub fn clear(&mut self) {
         self.sources.clear();
+        self.balls = 0;
+    }
+
+    /// Balls held by all sources together.
+    pub fn ball_count(&self) -> usize {
+        self.balls
     }
 
     fn source(&self, id: u32) -> Result<&Source> {
@@ -342,16 +415,19 @@ impl Source {
 pub struct TimedTrack {
     pub start: DVec3,
     pub points: Vec<DVec3>,
-    /// Terminal speed on each segment, m/s.
+    /// Mean speed on each segment, m/s (the terminal speed in the closed form;
+    /// the inertial droplet starts at rest and relaxes toward it).
     pub speeds: Vec<f64>,
     pub length: f64,
     /// Sum of segment length / speed, seconds.
     pub time: f64,
     pub stop: Stop,
+    /// Moves of the walk up to where it stopped (a `max_time` cut included).
     pub steps: u32,
 }
 
-/// Walks from the surface point closest to `at`, stopping early past `max_time` seconds.
+/// Walks from the surface point closest to `at` at the speed law's pace, from
+/// rest, stopping early past `max_time` seconds.
 pub fn timed_trace(
     surface: &Surface,
     at: DVec3,
@@ -365,7 +441,10 @@ pub fn timed_trace(
             "trace start must be finite, got {at:?}"
         )));
     }
-    let track = crate::walk::trace(surface, surface.closest_point(at), walk);
+    let mut clock = Clock::default();
+    let track = crate::walk::trace_with(surface, surface.closest_point(at), walk, |segment| {
+        clock.keep(law, segment, max_time)
+    });
     let mut timed = TimedTrack {
         start: track.start,
         points: vec![track.start],
@@ -375,22 +454,53 @@ pub fn timed_trace(
         stop: track.stop,
         steps: track.steps,
     };
+    let mut clock = Clock::default();
     for segment in &track.segments {
-        let speed = law.terminal(segment.slope);
-        let duration = segment.length() / speed;
-        if timed.time + duration > max_time {
-            let fraction = ((max_time - timed.time) / duration).clamp(0.0, 1.0);
-            timed.push(
-                segment.from.lerp(segment.to, fraction),
-                speed,
-                max_time - timed.time,
-            );
-            timed.stop = Stop::MaxTime;
-            break;
-        }
+        let length = segment.length();
+        let duration = clock.advance(law, segment.slope, length);
+        let speed = if duration > 0.0 {
+            length / duration
+        } else {
+            law.terminal(segment.slope)
+        };
         timed.push(segment.to, speed, duration);
     }
     Ok(timed)
+}
+
+/// Time and speed along a walk, segment by segment.
+#[derive(Debug, Default, Clone, Copy)]
+struct Clock {
+    time: f64,
+    speed: f64,
+}
+
+impl Clock {
+    /// Seconds to cover `length` at `slope`, entering at the current speed.
+    /// Infinite when the law never gets there.
+    fn advance(&mut self, law: &SpeedLaw, slope: f64, length: f64) -> f64 {
+        let terminal = law.terminal(slope);
+        let duration = law
+            .time_to_cover(self.speed, terminal, length)
+            .unwrap_or(f64::INFINITY);
+        self.speed = law.speed_after(self.speed, terminal, duration);
+        self.time += duration;
+        duration
+    }
+
+    /// All of `segment`, or the part covered before `max_time`.
+    fn keep(&mut self, law: &SpeedLaw, segment: &Segment, max_time: f64) -> Keep {
+        let (start, entry) = (self.time, self.speed);
+        let length = segment.length();
+        self.advance(law, segment.slope, length);
+        if self.time <= max_time {
+            return Keep::Whole;
+        }
+        let terminal = law.terminal(segment.slope);
+        let covered = law.distance_after(entry, terminal, max_time - start);
+        let fraction = if length > 0.0 { covered / length } else { 0.0 };
+        Keep::Part(fraction.clamp(0.0, 1.0), Stop::MaxTime)
+    }
 }
 
 impl TimedTrack {

@@ -1,9 +1,11 @@
 //! Loading tests on the real corpus (shared/corpus) and on small models built here.
 
 use bloodstream_core::error::ErrorKind;
-use bloodstream_core::load::{detect_format, from_arrays, load, Format, TriangleSoup};
+use bloodstream_core::load::{
+    detect_format, from_arrays, BufferRequest, Format, LoadLimits, TriangleSoup,
+};
 use bloodstream_core::Error;
-use glam::Vec3;
+use glam::DVec3 as Vec3;
 use serde_json::{json, Value};
 use std::path::{Path, PathBuf};
 
@@ -49,6 +51,12 @@ fn no_files(_: &str) -> Option<Vec<u8>> {
     None
 }
 
+/// The library's loader with default limits and a resolver by path.
+fn load(bytes: &[u8], resolver: &dyn Fn(&str) -> Option<Vec<u8>>) -> Result<TriangleSoup, Error> {
+    let by_path = |request: BufferRequest| Ok(resolver(request.path));
+    bloodstream_core::load::load(bytes, &by_path, &LoadLimits::default())
+}
+
 fn load_bytes(bytes: &[u8]) -> Result<TriangleSoup, Error> {
     load(bytes, &no_files)
 }
@@ -86,15 +94,15 @@ fn bbox(s: &TriangleSoup) -> (Vec3, Vec3) {
     let min = s
         .positions
         .iter()
-        .fold(Vec3::splat(f32::INFINITY), |m, &p| m.min(p));
+        .fold(Vec3::splat(f64::INFINITY), |m, &p| m.min(p));
     let max = s
         .positions
         .iter()
-        .fold(Vec3::splat(f32::NEG_INFINITY), |m, &p| m.max(p));
+        .fold(Vec3::splat(f64::NEG_INFINITY), |m, &p| m.max(p));
     (min, max)
 }
 
-fn assert_near(a: Vec3, b: Vec3, tol: f32) {
+fn assert_near(a: Vec3, b: Vec3, tol: f64) {
     assert!(
         (a - b).abs().max_element() <= tol,
         "{a} is not within {tol} of {b}"
@@ -222,7 +230,10 @@ fn box_root_matrix_is_applied() {
     let local: Vec<f32> = (0..3)
         .map(|k| f32::from_le_bytes(bin[at + 4 * k..at + 4 * k + 4].try_into().unwrap()))
         .collect();
-    assert_eq!(s.positions[0], Vec3::new(local[0], local[2], -local[1]));
+    assert_eq!(
+        s.positions[0],
+        Vec3::new(local[0].into(), local[2].into(), (-local[1]).into())
+    );
 }
 
 #[test]
@@ -412,7 +423,7 @@ fn strips_fans_and_triangles_give_two_front_facing_triangles() {
         let s = ok(&mode_file(n));
         let tris = corners(&s);
         assert_eq!(tris.len(), 2, "mode file {n}");
-        let area: f32 = tris.iter().map(|&t| normal(t).z / 2.0).sum();
+        let area: f64 = tris.iter().map(|&t| normal(t).z / 2.0).sum();
         for &t in &tris {
             assert!(normal(t).z > 0.0, "mode file {n}: back-facing {t:?}");
         }

@@ -6,7 +6,7 @@ use bloodstream_core::speed::{SpeedLaw, SpeedModel};
 use bloodstream_core::stream::{timed_trace, Bleeding, Droplet, StreamOptions};
 use bloodstream_core::surface::{Surface, SurfaceOptions};
 use bloodstream_core::walk::{Stop, WalkOptions};
-use glam::{DVec3, Vec3};
+use glam::DVec3;
 
 const SLOPE: f64 = 0.5;
 
@@ -20,12 +20,12 @@ fn tilted_plane(n: u32) -> Surface {
                 if a == 0 || a == n {
                     0.0
                 } else {
-                    0.3 * ((a * 7 + b * 13) % 10) as f32 / 10.0 - 0.15
+                    0.3 * ((a * 7 + b * 13) % 10) as f64 / 10.0 - 0.15
                 }
             };
-            let x = -0.1 + 0.2 * (i as f32 + jitter(i, j)) / n as f32;
-            let z = -0.1 + 0.2 * (j as f32 + jitter(j, i)) / n as f32;
-            positions.push(Vec3::new(x, -(SLOPE as f32) * z, z));
+            let x = -0.1 + 0.2 * (i as f64 + jitter(i, j)) / n as f64;
+            let z = -0.1 + 0.2 * (j as f64 + jitter(j, i)) / n as f64;
+            positions.push(DVec3::new(x, -SLOPE * z, z));
         }
     }
     let mut triangles = Vec::new();
@@ -39,7 +39,7 @@ fn tilted_plane(n: u32) -> Surface {
     let soup = TriangleSoup {
         positions,
         triangles,
-        stats: Default::default(),
+        ..Default::default()
     };
     Surface::new(&soup, &SurfaceOptions::default()).expect("plane builds")
 }

@@ -153,25 +153,34 @@ fn check_sparse(
     let (buffer, range, stride) =
         span(buffers, index, what, iview.value(), ioffset, n, size as u64)?;
     let bytes = buffers.bytes(buffer).get(range).unwrap_or_default();
-    let increasing = match icomp.0 {
-        DataType::U8 => increasing::<u8>(bytes, stride),
-        DataType::U16 => increasing::<u16>(bytes, stride),
-        _ => increasing::<u32>(bytes, stride),
+    let last = match icomp.0 {
+        DataType::U8 => last_increasing::<u8>(bytes, stride),
+        DataType::U16 => last_increasing::<u16>(bytes, stride),
+        _ => last_increasing::<u32>(bytes, stride),
     };
-    if !increasing {
-        return Err(Error::invalid(format!(
+    match last {
+        None => Err(Error::invalid(format!(
             "glTF accessor {index}'s sparse indices do not strictly increase"
-        )));
+        ))),
+        Some(last) if u64::from(last) >= count => Err(Error::invalid(format!(
+            "glTF accessor {index} has sparse index {last}, out of range (it has {count} elements)"
+        ))),
+        Some(_) => Ok(()),
     }
-    Ok(())
 }
 
-fn increasing<T: Item + Into<u32>>(bytes: &[u8], stride: usize) -> bool {
+/// The last of indices that strictly increase, or None if they do not.
+fn last_increasing<T: Item + Into<u32>>(bytes: &[u8], stride: usize) -> Option<u32> {
     let mut last: Option<u32> = None;
-    ItemIter::<T>::new(bytes, stride).all(|i| {
+    let increasing = ItemIter::<T>::new(bytes, stride).all(|i| {
         let i = i.into();
         last.replace(i).is_none_or(|l| l < i)
-    })
+    });
+    if increasing {
+        last
+    } else {
+        None
+    }
 }
 
 /// Checks that `count` elements of `elem` bytes at `offset` lie inside buffer view

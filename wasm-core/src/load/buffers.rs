@@ -4,7 +4,7 @@
 //! decodes images, so it is not used.)
 
 use super::uri;
-use super::Resolver;
+use super::{BufferRequest, Resolver};
 use crate::error::{Error, Result};
 use gltf::buffer::Source;
 use std::borrow::Cow;
@@ -49,6 +49,15 @@ impl<'a> Buffers<'a> {
         if let Some(data) = self.loaded.get(i).ok_or_else(missing)? {
             return Ok(data.len());
         }
+        // Read from the JSON, not `decl.length()`, which truncates on 32-bit targets.
+        let declared = self
+            .doc
+            .as_json()
+            .buffers
+            .get(i)
+            .ok_or_else(missing)?
+            .byte_length
+            .0;
         let data: Cow<[u8]> = match decl.source() {
             Source::Bin => match self.bin {
                 Some(bin) if i == 0 => Cow::Borrowed(bin),
@@ -63,18 +72,8 @@ impl<'a> Buffers<'a> {
                     Error::format(format!("glTF buffer {i} has a malformed data: URI"))
                 })?)
             }
-            Source::Uri(u) => {
-                let name = uri::percent_decode(u);
-                Cow::Owned((self.resolver)(&name).ok_or_else(|| {
-                    Error::unsupported(format!(
-                        "glTF buffer {i} is in the external file \"{name}\", which was not provided \
-                         (open the .glb, or give the .bin together with the .gltf)"
-                    ))
-                })?)
-            }
+            Source::Uri(u) => Cow::Owned(self.external(i, u, declared)?),
         };
-        // Read from the JSON, not `decl.length()`, which truncates on 32-bit targets.
-        let declared = self.doc.as_json().buffers[i].byte_length.0;
         if (data.len() as u64) < declared {
             return Err(Error::invalid(format!(
                 "glTF buffer {i} has {} bytes but declares byteLength {declared}",
@@ -82,14 +81,40 @@ impl<'a> Buffers<'a> {
             )));
         }
         let data = match data {
-            Cow::Borrowed(b) => Cow::Borrowed(&b[..declared as usize]),
+            Cow::Borrowed(b) => Cow::Borrowed(b.get(..declared as usize).unwrap_or(b)),
             Cow::Owned(mut b) => {
                 b.truncate(declared as usize);
                 Cow::Owned(b)
             }
         };
         let len = data.len();
-        self.loaded[i] = Some(data);
+        if let Some(slot) = self.loaded.get_mut(i) {
+            *slot = Some(data);
+        }
         Ok(len)
+    }
+
+    /// An external file, asked of the resolver only once its URI is known to
+    /// name a file inside the model's folder.
+    fn external(&self, i: usize, uri: &str, declared: u64) -> Result<Vec<u8>> {
+        let path = uri::external_path(uri).map_err(|why| {
+            Error::invalid(format!(
+                "glTF buffer {i} has the URI \"{uri}\", which is not read: {why}"
+            ))
+        })?;
+        let request = BufferRequest {
+            path: &path,
+            byte_length: declared,
+        };
+        match (self.resolver)(request) {
+            Ok(Some(bytes)) => Ok(bytes),
+            Ok(None) => Err(Error::unsupported(format!(
+                "glTF buffer {i} is in the external file \"{path}\", which was not provided \
+                 (open the .glb, or give the .bin together with the .gltf)"
+            ))),
+            Err(cause) => Err(Error::unsupported(format!(
+                "glTF buffer {i}: the external file \"{path}\" could not be read: {cause}"
+            ))),
+        }
     }
 }

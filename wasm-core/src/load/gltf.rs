@@ -6,14 +6,14 @@
 //! parts we use are checked where they are used (gltf_scene, accessor).
 
 use super::buffers::Buffers;
-use super::{gltf_mesh, gltf_scene, Resolver, TriangleSoup};
+use super::{gltf_mesh, gltf_scene, LoadLimits, Resolver, TriangleSoup};
 use crate::error::{Error, Result};
 use gltf::binary::{ChunkType, Error as GlbError};
 use gltf::json::Root;
 use serde_json::Value;
 use std::borrow::Cow;
 
-pub(super) fn load(bytes: &[u8], resolver: Resolver) -> Result<TriangleSoup> {
+pub(super) fn load(bytes: &[u8], resolver: Resolver, limits: &LoadLimits) -> Result<TriangleSoup> {
     let (json, bin) = if bytes.starts_with(b"glTF") {
         split_glb(bytes)?
     } else {
@@ -24,11 +24,60 @@ pub(super) fn load(bytes: &[u8], resolver: Resolver) -> Result<TriangleSoup> {
     let doc = gltf::Document::from_json_without_validation(root);
 
     let mut buffers = Buffers::new(&doc, bin.as_deref(), resolver);
+    let mut meshes = gltf_mesh::Meshes::new(&mut buffers, limits);
     let mut soup = TriangleSoup::default();
     for (mesh, world) in gltf_scene::instances(&doc)? {
-        gltf_mesh::add(&mut buffers, &mesh, world, &mut soup)?;
+        meshes.add(&mesh, world, &mut soup)?;
     }
     Ok(soup)
+}
+
+/// An external buffer file a glTF names, for hosts that fetch files first.
+#[derive(Debug, Clone, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "camelCase")]
+pub struct ExternalBuffer {
+    /// As written in the file.
+    pub uri: String,
+    /// Decoded and checked (`uri::external_path`): what the resolver is asked for.
+    pub path: String,
+    pub byte_length: u64,
+}
+
+/// The external buffer files of a .gltf/.glb (none for other formats, or for
+/// JSON the loader will refuse anyway); an error for a URI that may not be read.
+pub fn external_buffers(bytes: &[u8]) -> Result<Vec<ExternalBuffer>> {
+    let json = match super::detect_format(bytes) {
+        Ok(super::Format::Glb) => split_glb(bytes)?.0,
+        Ok(super::Format::GltfJson) => Cow::Borrowed(bytes),
+        _ => return Ok(Vec::new()),
+    };
+    let Ok(value) = serde_json::from_slice::<Value>(trim_json(&json)) else {
+        return Ok(Vec::new());
+    };
+    let buffers = value.get("buffers").and_then(Value::as_array);
+    let mut out = Vec::new();
+    for (i, buffer) in buffers.into_iter().flatten().enumerate() {
+        let Some(uri) = buffer.get("uri").and_then(Value::as_str) else {
+            continue;
+        };
+        if uri.starts_with("data:") {
+            continue;
+        }
+        let path = super::uri::external_path(uri).map_err(|why| {
+            Error::invalid(format!(
+                "glTF buffer {i} has the URI \"{uri}\", which is not read: {why}"
+            ))
+        })?;
+        let byte_length = buffer.get("byteLength").and_then(Value::as_u64);
+        let byte_length = byte_length
+            .ok_or_else(|| Error::invalid(format!("glTF buffer {i} has no valid byteLength")))?;
+        out.push(ExternalBuffer {
+            uri: uri.to_string(),
+            path,
+            byte_length,
+        });
+    }
+    Ok(out)
 }
 
 type Chunk<'a> = Cow<'a, [u8]>;

@@ -1,103 +1,168 @@
-//! One glTF mesh instance → world-space triangles appended to the soup.
+//! glTF mesh instances → world-space triangles appended to the soup.
 
 use super::accessor;
 use super::buffers::Buffers;
-use super::TriangleSoup;
+use super::{check_size, LoadLimits, TriangleSoup};
 use crate::error::{Error, Result};
-use glam::Mat4;
+use glam::{DMat4, Vec3};
 use gltf::json::validation::Checked::Valid;
 use gltf::mesh::{Mode, Semantic};
+use std::collections::HashMap;
+use std::rc::Rc;
 
-/// Instancing can multiply a small file's geometry; stop well before memory runs out.
-const MAX_ELEMENTS: usize = 1 << 25;
-
-/// Appends `mesh`'s triangle primitives, transformed by `world`.
-pub(super) fn add(
-    buffers: &mut Buffers,
-    mesh: &gltf::Mesh,
-    world: Mat4,
-    soup: &mut TriangleSoup,
-) -> Result<()> {
-    let m = mesh.index();
-    let json = &buffers.doc.as_json().meshes[m];
-    // A mirroring transform turns faces inside out; swapping two corners keeps them outward.
-    let flip = world.determinant() < 0.0;
-    for (p, prim) in json.primitives.iter().enumerate() {
-        let what = || format!("glTF mesh {m} primitive {p}");
-        // gltf's `Primitive::mode` unwraps; an unknown mode number is an error here instead.
-        let Valid(mode) = prim.mode else {
-            return Err(Error::invalid(format!("{} has an unknown mode", what())));
-        };
-        if matches!(
-            mode,
-            Mode::Points | Mode::Lines | Mode::LineLoop | Mode::LineStrip
-        ) {
-            soup.stats.skipped_primitives += 1;
-            continue;
-        }
-        let position = prim.attributes.get(&Valid(Semantic::Positions));
-        let position =
-            position.ok_or_else(|| Error::invalid(format!("{} has no POSITION", what())))?;
-        let positions = accessor::positions(buffers, position.value())?;
-        let base = soup.positions.len();
-        if base + positions.len() > MAX_ELEMENTS {
-            return Err(too_large());
-        }
-        let order = match prim.indices {
-            Some(i) => accessor::indices(buffers, i.value())?,
-            None => (0..positions.len() as u32).collect(),
-        };
-        if let Some(&bad) = order.iter().find(|&&v| v as usize >= positions.len()) {
-            return Err(Error::invalid(format!(
-                "{}: index {bad} out of range (primitive has {} vertices)",
-                what(),
-                positions.len()
-            )));
-        }
-        if soup.triangles.len() + order.len() > MAX_ELEMENTS {
-            return Err(too_large());
-        }
-        soup.positions
-            .extend(positions.iter().map(|&v| world.transform_point3(v)));
-        let base = base as u32;
-        let corners = |t: [u32; 3]| {
-            let [a, b, c] = t.map(|v| v + base);
-            if flip {
-                [a, c, b]
-            } else {
-                [a, b, c]
-            }
-        };
-        match mode {
-            // Odd strip triangles swap their last two corners so winding stays consistent.
-            Mode::TriangleStrip => {
-                let tris = order.windows(3).enumerate().map(|(i, w)| {
-                    corners(if i % 2 == 0 {
-                        [w[0], w[1], w[2]]
-                    } else {
-                        [w[0], w[2], w[1]]
-                    })
-                });
-                soup.triangles.extend(tris);
-            }
-            Mode::TriangleFan => {
-                if let Some((&first, rest)) = order.split_first() {
-                    soup.triangles
-                        .extend(rest.windows(2).map(|w| corners([w[0], w[1], first])));
-                }
-            }
-            _ => {
-                let tris = order.chunks_exact(3).map(|t| corners([t[0], t[1], t[2]]));
-                soup.triangles.extend(tris);
-            }
-        }
-        soup.stats.primitives += 1;
-    }
-    Ok(())
+/// Reads primitives for any number of instances. An accessor is decoded once,
+/// however many primitives and instances share it, and each primitive copies
+/// only the vertices its triangles use.
+pub(super) struct Meshes<'b, 'a> {
+    buffers: &'b mut Buffers<'a>,
+    limits: &'b LoadLimits,
+    positions: HashMap<usize, Rc<Vec<Vec3>>>,
+    indices: HashMap<usize, Rc<Vec<u32>>>,
 }
 
-fn too_large() -> Error {
-    Error::unsupported(format!(
-        "model has more than {MAX_ELEMENTS} vertices or triangles once instanced; bloodstream cannot load it"
-    ))
+impl<'b, 'a> Meshes<'b, 'a> {
+    pub fn new(buffers: &'b mut Buffers<'a>, limits: &'b LoadLimits) -> Self {
+        Self {
+            buffers,
+            limits,
+            positions: HashMap::new(),
+            indices: HashMap::new(),
+        }
+    }
+
+    /// Appends `mesh`'s triangle primitives, transformed by `world`.
+    pub fn add(&mut self, mesh: &gltf::Mesh, world: DMat4, soup: &mut TriangleSoup) -> Result<()> {
+        let m = mesh.index();
+        let doc = self.buffers.doc;
+        let json = doc.as_json().meshes.get(m);
+        let json = json.ok_or_else(|| Error::invalid(format!("glTF mesh {m} does not exist")))?;
+        for (p, prim) in json.primitives.iter().enumerate() {
+            let what = || format!("glTF mesh {m} primitive {p}");
+            // gltf's `Primitive::mode` unwraps; an unknown mode number is an error here instead.
+            let Valid(mode) = prim.mode else {
+                return Err(Error::invalid(format!("{} has an unknown mode", what())));
+            };
+            if matches!(
+                mode,
+                Mode::Points | Mode::Lines | Mode::LineLoop | Mode::LineStrip
+            ) {
+                soup.stats.skipped_primitives += 1;
+                continue;
+            }
+            let position = prim.attributes.get(&Valid(Semantic::Positions));
+            let position =
+                position.ok_or_else(|| Error::invalid(format!("{} has no POSITION", what())))?;
+            let positions = self.positions(position.value())?;
+            let order = match prim.indices {
+                Some(i) => self.indices(i.value())?,
+                None => Rc::new((0..positions.len() as u32).collect()),
+            };
+            if let Some(&bad) = order.iter().find(|&&v| v as usize >= positions.len()) {
+                return Err(Error::invalid(format!(
+                    "{}: index {bad} out of range (primitive has {} vertices)",
+                    what(),
+                    positions.len()
+                )));
+            }
+            let triangles = triangles(mode, &order);
+            check_size(soup.triangles.len() + triangles.len(), self.limits)?;
+            append(soup, &positions, &triangles, world);
+            soup.stats.primitives += 1;
+        }
+        Ok(())
+    }
+
+    fn positions(&mut self, accessor: usize) -> Result<Rc<Vec<Vec3>>> {
+        if let Some(cached) = self.positions.get(&accessor) {
+            return Ok(cached.clone());
+        }
+        let read = Rc::new(accessor::positions(self.buffers, accessor)?);
+        self.positions.insert(accessor, read.clone());
+        Ok(read)
+    }
+
+    fn indices(&mut self, accessor: usize) -> Result<Rc<Vec<u32>>> {
+        if let Some(cached) = self.indices.get(&accessor) {
+            return Ok(cached.clone());
+        }
+        let read = Rc::new(accessor::indices(self.buffers, accessor)?);
+        self.indices.insert(accessor, read.clone());
+        Ok(read)
+    }
+}
+
+/// The primitive's triangles as corner triples into its POSITION accessor.
+/// Odd strip triangles swap their last two corners so winding stays consistent.
+fn triangles(mode: Mode, order: &[u32]) -> Vec<[u32; 3]> {
+    match mode {
+        Mode::TriangleStrip => order
+            .windows(3)
+            .enumerate()
+            .filter_map(|(i, w)| match *w {
+                [a, b, c] if i % 2 == 0 => Some([a, b, c]),
+                [a, b, c] => Some([a, c, b]),
+                _ => None,
+            })
+            .collect(),
+        Mode::TriangleFan => match order.split_first() {
+            Some((&first, rest)) => rest
+                .windows(2)
+                .filter_map(|w| match *w {
+                    [a, b] => Some([a, b, first]),
+                    _ => None,
+                })
+                .collect(),
+            None => Vec::new(),
+        },
+        _ => order.chunks_exact(3).map(|t| [t[0], t[1], t[2]]).collect(),
+    }
+}
+
+/// Copies the vertices `triangles` use (in accessor order, so a primitive that
+/// uses them all keeps its numbering) in world space, and the triangles
+/// renumbered to them. A mirroring transform turns faces inside out; swapping
+/// two corners keeps them outward.
+fn append(soup: &mut TriangleSoup, positions: &[Vec3], triangles: &[[u32; 3]], world: DMat4) {
+    let flip = world.determinant() < 0.0;
+    let scale = [world.x_axis, world.y_axis, world.z_axis]
+        .map(|axis| axis.truncate().length())
+        .into_iter()
+        .fold(0.0, f64::max);
+    let base = soup.positions.len() as u32;
+    let used = used_vertices(positions.len(), triangles);
+    for &v in &used {
+        let local = positions.get(v as usize).copied().unwrap_or_default();
+        let spacing = super::f32_spacing(local.to_array(), scale);
+        soup.stored_precision = soup.stored_precision.max(spacing);
+        soup.positions
+            .push(world.transform_point3(local.as_dvec3()));
+    }
+    let new_id = |v: u32| base + used.binary_search(&v).unwrap_or_default() as u32;
+    soup.triangles.extend(triangles.iter().map(|t| {
+        let [a, b, c] = t.map(new_id);
+        if flip {
+            [a, c, b]
+        } else {
+            [a, b, c]
+        }
+    }));
+}
+
+/// The vertex ids `triangles` use, sorted: by a table when the accessor is not
+/// much larger than the primitive, by sorting when a few triangles use a huge one.
+fn used_vertices(vertices: usize, triangles: &[[u32; 3]]) -> Vec<u32> {
+    if vertices <= 8 * triangles.len() + 1024 {
+        let mut used = vec![false; vertices];
+        for &v in triangles.iter().flatten() {
+            if let Some(flag) = used.get_mut(v as usize) {
+                *flag = true;
+            }
+        }
+        let ids = used.iter().enumerate().filter(|(_, &u)| u);
+        return ids.map(|(v, _)| v as u32).collect();
+    }
+    let mut used: Vec<u32> = triangles.iter().flatten().copied().collect();
+    used.sort_unstable();
+    used.dedup();
+    used
 }

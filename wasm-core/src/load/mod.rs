@@ -14,14 +14,32 @@ mod stl;
 mod uri;
 
 use crate::error::{Error, Result};
-use glam::Vec3;
+use glam::DVec3;
 
-/// Triangles in world space, not yet welded. Indices point into `positions`.
+pub use gltf::{external_buffers, ExternalBuffer};
+pub use uri::external_path;
+
+/// Triangles in world space, not yet welded. Indices point into `positions`,
+/// which are f64 so that node transforms far from the origin keep their precision.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct TriangleSoup {
-    pub positions: Vec<Vec3>,
+    pub positions: Vec<DVec3>,
     pub triangles: Vec<[u32; 3]>,
     pub stats: LoadStats,
+    /// The coarsest spacing, in world meters, of the coordinates as the file
+    /// stores them (32-bit floats far from their origin are coarse); 0 if exact.
+    pub stored_precision: f64,
+}
+
+/// The spacing of 32-bit floats around the largest coordinate of `v`, times `scale`.
+pub(crate) fn f32_spacing(v: [f32; 3], scale: f64) -> f64 {
+    let largest = v.into_iter().fold(0.0f32, |m, c| m.max(c.abs()));
+    let spacing = f64::from(f32::from_bits(largest.to_bits().saturating_add(1)) - largest);
+    if spacing.is_finite() {
+        spacing * scale
+    } else {
+        0.0
+    }
 }
 
 /// What loading saw and skipped, for `info` and for users who wonder where faces went.
@@ -44,17 +62,61 @@ pub enum Format {
     Obj,
 }
 
-/// Supplies the bytes of an external buffer (`"uri": "Box0.bin"`) named in a `.gltf`.
-pub type Resolver<'a> = &'a dyn Fn(&str) -> Option<Vec<u8>>;
+/// An external glTF buffer the loader asks for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct BufferRequest<'a> {
+    /// Relative to the model's folder, decoded once, checked by `external_path`:
+    /// never absolute, never with `..`, never another scheme.
+    pub path: &'a str,
+    /// The buffer's declared size: a resolver reads no more than this.
+    pub byte_length: u64,
+}
+
+/// Supplies an external buffer's bytes: `Ok(None)` when there is no such file,
+/// `Err(cause)` when it exists but may not or cannot be read.
+pub type Resolver<'a> = &'a dyn Fn(BufferRequest) -> std::result::Result<Option<Vec<u8>>, String>;
+
+/// A resolver for bytes that come alone (a `.glb`, STL, OBJ): no external files.
+pub fn no_files(_: BufferRequest) -> std::result::Result<Option<Vec<u8>>, String> {
+    Ok(None)
+}
+
+/// Sizes a file controls, checked before anything that large is allocated.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct LoadLimits {
+    /// Triangles once every mesh instance is placed (default 4,194,304).
+    pub max_triangles: usize,
+}
+
+impl Default for LoadLimits {
+    fn default() -> Self {
+        Self {
+            max_triangles: 1 << 22,
+        }
+    }
+}
 
 /// Reads any supported model. `resolver` is asked for external glTF buffers.
-pub fn load(bytes: &[u8], resolver: Resolver) -> Result<TriangleSoup> {
+pub fn load(bytes: &[u8], resolver: Resolver, limits: &LoadLimits) -> Result<TriangleSoup> {
     let soup = match detect_format(bytes)? {
-        Format::Glb | Format::GltfJson => gltf::load(bytes, resolver)?,
+        Format::Glb | Format::GltfJson => gltf::load(bytes, resolver, limits)?,
         Format::StlBinary | Format::StlAscii => stl::load(bytes)?,
         Format::Obj => obj::load(bytes)?,
     };
+    check_size(soup.triangles.len(), limits)?;
     validate(soup)
+}
+
+/// Refuses a model past `limits.max_triangles`, naming the option that raises it.
+pub fn check_size(triangles: usize, limits: &LoadLimits) -> Result<()> {
+    if triangles > limits.max_triangles {
+        return Err(Error::limit(format!(
+            "model has more than {} triangles (maxTriangles) once instanced; \
+             raise maxTriangles to load it",
+            limits.max_triangles
+        )));
+    }
+    Ok(())
 }
 
 /// A soup from flat arrays (any three.js geometry): xyz triples and index triples.
@@ -72,7 +134,10 @@ pub fn from_arrays(positions: &[f32], indices: &[u32]) -> Result<TriangleSoup> {
         )));
     }
     let soup = TriangleSoup {
-        positions: positions.chunks_exact(3).map(Vec3::from_slice).collect(),
+        positions: positions
+            .chunks_exact(3)
+            .map(|p| DVec3::new(p[0].into(), p[1].into(), p[2].into()))
+            .collect(),
         triangles: indices
             .chunks_exact(3)
             .map(|t| [t[0], t[1], t[2]])
@@ -81,8 +146,17 @@ pub fn from_arrays(positions: &[f32], indices: &[u32]) -> Result<TriangleSoup> {
             primitives: 1,
             skipped_primitives: 0,
         },
+        stored_precision: stored_precision(positions.chunks_exact(3), 1.0),
     };
     validate(soup)
+}
+
+/// The coarsest f32 spacing among xyz triples, times `scale`.
+pub(crate) fn stored_precision<'p>(triples: impl Iterator<Item = &'p [f32]>, scale: f64) -> f64 {
+    triples
+        .filter_map(|p| p.try_into().ok())
+        .map(|p: [f32; 3]| f32_spacing(p, scale))
+        .fold(0.0, f64::max)
 }
 
 /// Guesses the format from magic bytes and content.
@@ -98,7 +172,7 @@ pub fn detect_format(bytes: &[u8]) -> Result<Format> {
         return Ok(Format::GltfJson);
     }
     // The size rule comes before any text check: binary headers may start with "solid".
-    if stl::binary_size(bytes) == Some(bytes.len() as u64) {
+    if stl::is_binary(bytes) {
         return Ok(Format::StlBinary);
     }
     let looks_text = is_text(bytes);
@@ -165,7 +239,7 @@ fn skip_bom_and_space(bytes: &[u8]) -> &[u8] {
 }
 
 /// Text files have no control bytes other than tab/CR/LF/FF (checked on the first 4 KiB).
-fn is_text(bytes: &[u8]) -> bool {
+pub(super) fn is_text(bytes: &[u8]) -> bool {
     bytes
         .iter()
         .take(4096)

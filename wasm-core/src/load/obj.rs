@@ -3,14 +3,14 @@
 
 use super::TriangleSoup;
 use crate::error::{Error, Result};
-use glam::Vec3;
+use glam::DVec3;
 use std::collections::HashMap;
 use std::io::Cursor;
 use tobj::{LoadError, LoadOptions};
 
 /// True when some line is a vertex or a face (`v x y z` / `f a b c`).
 pub(super) fn has_obj_lines(bytes: &[u8]) -> bool {
-    bytes.split(|&b| b == b'\n').any(|line| {
+    lines(bytes).any(|line| {
         let line = line.trim_ascii_start();
         matches!(line, [b'v' | b'f', b' ' | b'\t', ..])
     })
@@ -24,7 +24,7 @@ pub(super) fn load(bytes: &[u8]) -> Result<TriangleSoup> {
         ignore_lines: true,
         ..LoadOptions::default()
     };
-    let text = positions_only(bytes);
+    let (text, skipped) = positions_only(bytes);
     let mut cursor = Cursor::new(text.as_slice());
     let loaded = tobj::load_obj_buf(&mut cursor, &options, |_| Err(LoadError::OpenFileFailed));
     let models = match loaded {
@@ -32,9 +32,10 @@ pub(super) fn load(bytes: &[u8]) -> Result<TriangleSoup> {
         Err(e) => return Err(obj_error(e, &text, cursor.position())),
     };
     let mut soup = TriangleSoup::default();
+    soup.stats.skipped_primitives = skipped;
     // tobj numbers each object's (used) vertices on its own, though objects share the
     // file's vertices; share them again by exact position, as stl_io does for STL.
-    let mut shared: HashMap<[u32; 3], u32> = HashMap::new();
+    let mut shared: HashMap<[u64; 3], u32> = HashMap::new();
     for mesh in models
         .iter()
         .map(|m| &m.mesh)
@@ -45,10 +46,10 @@ pub(super) fn load(bytes: &[u8]) -> Result<TriangleSoup> {
             .chunks_exact(3)
             .map(|p| {
                 let next = soup.positions.len() as u32;
-                let key = [p[0], p[1], p[2]].map(f32::to_bits);
+                let key = [p[0], p[1], p[2]].map(f64::to_bits);
                 let id = *shared.entry(key).or_insert(next);
                 if id == next {
-                    soup.positions.push(Vec3::from_slice(p));
+                    soup.positions.push(DVec3::from_slice(p));
                 }
                 id
             })
@@ -65,22 +66,57 @@ pub(super) fn load(bytes: &[u8]) -> Result<TriangleSoup> {
     Ok(soup)
 }
 
-/// What tobj is given: comments cut off, `vt` and `vn` lines blanked, line count kept.
-/// tobj resolves texture and normal indices and rejects bad ones (or, in debug
-/// builds, overflows on absurd relative ones), though only positions matter here;
-/// with no `vt`/`vn` data it skips them. It also takes a `# comment` after a face
-/// for face data.
-fn positions_only(bytes: &[u8]) -> Vec<u8> {
+/// What tobj is given, one line per line of the file (CR, LF or CRLF ends, so
+/// error line numbers match): comments cut off; `vt`, `vn` lines blanked; `v`
+/// lines cut to x y z (some files put a colour on some vertices, which tobj then
+/// refuses); `l` and `p` lines blanked and counted (tobj reads a three-vertex
+/// line as a face). tobj resolves texture and normal indices and rejects bad
+/// ones (or, in debug builds, overflows on absurd relative ones), though only
+/// positions matter here; with no `vt`/`vn` data it skips them. It also takes a
+/// `# comment` after a face for face data.
+fn positions_only(bytes: &[u8]) -> (Vec<u8>, u32) {
     let mut out = Vec::with_capacity(bytes.len() + 1);
-    for line in bytes.split(|&b| b == b'\n') {
+    let mut skipped = 0;
+    for line in lines(bytes) {
         let line = line.split(|&b| b == b'#').next().unwrap_or_default();
-        let keyword = line.split(u8::is_ascii_whitespace).find(|w| !w.is_empty());
-        if !matches!(keyword, Some(b"vt" | b"vn")) {
-            out.extend_from_slice(line);
+        let mut words = line
+            .split(u8::is_ascii_whitespace)
+            .filter(|w| !w.is_empty());
+        match words.next() {
+            Some(b"vt" | b"vn") => {}
+            Some(b"l" | b"p") => skipped += 1,
+            Some(b"v") => {
+                out.push(b'v');
+                for word in words.take(3) {
+                    out.push(b' ');
+                    out.extend_from_slice(word);
+                }
+            }
+            _ => out.extend_from_slice(line),
         }
         out.push(b'\n');
     }
-    out
+    (out, skipped)
+}
+
+/// Lines ended by LF, CRLF or a lone CR (old Mac files).
+fn lines(bytes: &[u8]) -> impl Iterator<Item = &[u8]> {
+    let mut rest = bytes;
+    std::iter::from_fn(move || {
+        if rest.is_empty() {
+            return None;
+        }
+        let end = rest.iter().position(|&b| b == b'\n' || b == b'\r');
+        let (line, next) = match end {
+            Some(i) => {
+                let crlf = rest.get(i..i + 2) == Some(b"\r\n");
+                (&rest[..i], &rest[i + if crlf { 2 } else { 1 }..])
+            }
+            None => (rest, &rest[rest.len()..]),
+        };
+        rest = next;
+        Some(line)
+    })
 }
 
 /// tobj's error in words, with the line it stopped on where that is the culprit.

@@ -6,7 +6,7 @@
 
 use super::{LoadStats, TriangleSoup};
 use crate::error::{Error, Result};
-use glam::Vec3;
+use glam::DVec3;
 use std::borrow::Cow;
 use std::io::{self, Cursor};
 use stl_io::{Triangle, TriangleIterator};
@@ -20,6 +20,50 @@ pub(super) fn binary_size(bytes: &[u8]) -> Option<u64> {
     Some(HEADER + FACET * u64::from(u32::from_le_bytes(count)))
 }
 
+/// Binary STL as common readers take it: the exact size its count promises, or
+/// more (trailing bytes are ignored), or a count of 0 with whole facets after the
+/// header (some exporters never fill the count in). Never a text file.
+pub(super) fn is_binary(bytes: &[u8]) -> bool {
+    binary_facets(bytes).is_some()
+}
+
+/// How many facets a binary STL holds, by the rules of `is_binary`.
+fn binary_facets(bytes: &[u8]) -> Option<u64> {
+    let declared = (binary_size(bytes)? - HEADER) / FACET;
+    let len = bytes.len() as u64;
+    if HEADER + FACET * declared == len {
+        return Some(declared);
+    }
+    if super::is_text(bytes) {
+        return None;
+    }
+    let whole = (len - HEADER) / FACET;
+    match declared {
+        0 if whole > 0 && (len - HEADER) % FACET == 0 => Some(whole),
+        n if n > 0 && n <= whole => Some(n),
+        _ => None,
+    }
+}
+
+/// The binary file as stl_io reads it: cut to its facets, the count filled in,
+/// and a header it cannot mistake for ASCII ("solid ...").
+fn normalized_binary(bytes: &[u8], facets: u64) -> Cow<'_, [u8]> {
+    let end = (HEADER + FACET * facets) as usize;
+    let body = bytes.get(..end).unwrap_or(bytes);
+    let count_ok = binary_size(body) == Some(body.len() as u64);
+    if count_ok && !body.starts_with(b"solid") {
+        return Cow::Borrowed(body);
+    }
+    let mut copy = body.to_vec();
+    if let Some(first) = copy.first_mut() {
+        *first = 0;
+    }
+    if let Some(count) = copy.get_mut(80..84) {
+        count.copy_from_slice(&(facets as u32).to_le_bytes());
+    }
+    Cow::Owned(copy)
+}
+
 pub(super) fn load(bytes: &[u8]) -> Result<TriangleSoup> {
     let mut soup = TriangleSoup {
         stats: LoadStats {
@@ -28,8 +72,8 @@ pub(super) fn load(bytes: &[u8]) -> Result<TriangleSoup> {
         },
         ..TriangleSoup::default()
     };
-    if binary_size(bytes) == Some(bytes.len() as u64) {
-        append(&mut soup, &neutral_header(bytes), "binary STL")?;
+    if let Some(facets) = binary_facets(bytes) {
+        append(&mut soup, &normalized_binary(bytes, facets), "binary STL")?;
     } else {
         for solid in solids_for_stl_io(bytes) {
             append(&mut soup, &solid, "ASCII STL")?;
@@ -51,8 +95,15 @@ fn append(soup: &mut TriangleSoup, bytes: &[u8], kind: &str) -> Result<()> {
     let mesh = facets.as_indexed_triangles();
     let mesh = mesh.map_err(|e| stl_error(kind, before + facets.read, e))?;
     let base = soup.positions.len() as u32;
-    soup.positions
-        .extend(mesh.vertices.iter().map(|v| Vec3::from(v.0)));
+    soup.positions.extend(
+        mesh.vertices
+            .iter()
+            .map(|v| DVec3::from(v.0.map(f64::from))),
+    );
+    let corners = mesh.vertices.iter().map(|v| &v.0[..]);
+    soup.stored_precision = soup
+        .stored_precision
+        .max(super::stored_precision(corners, 1.0));
     // Fewer than 2^32 vertices: every one took at least 12 bytes of the file.
     let tris = mesh
         .faces
@@ -60,16 +111,6 @@ fn append(soup: &mut TriangleSoup, bytes: &[u8], kind: &str) -> Result<()> {
         .map(|f| f.vertices.map(|i| base + i as u32));
     soup.triangles.extend(tris);
     Ok(())
-}
-
-/// The binary file with a header stl_io cannot mistake for ASCII ("solid ...").
-fn neutral_header(bytes: &[u8]) -> Cow<'_, [u8]> {
-    if !bytes.starts_with(b"solid") {
-        return Cow::Borrowed(bytes);
-    }
-    let mut copy = bytes.to_vec();
-    copy[0] = 0;
-    Cow::Owned(copy)
 }
 
 /// The solids of an ASCII STL, each as stl_io reads them. stl_io wants lower-case

@@ -30,7 +30,7 @@ pub(crate) fn weld_and_clean(soup: &TriangleSoup, options: &SurfaceOptions) -> R
                     "triangle {f} uses vertex {v}, but there are only {count} vertices"
                 )));
             };
-            let p = p.as_dvec3();
+            let p = *p;
             if !p.is_finite() {
                 return Err(Error::invalid(format!(
                     "vertex {v} has a non-finite position"
@@ -48,9 +48,11 @@ pub(crate) fn weld_and_clean(soup: &TriangleSoup, options: &SurfaceOptions) -> R
     let mut dropped = 0;
     for t in &soup.triangles {
         let ids = t.map(|v| {
-            let slot = &mut welded_id[v as usize];
+            let mut spare = u32::MAX;
+            let slot = welded_id.get_mut(v as usize).unwrap_or(&mut spare);
             if *slot == u32::MAX {
-                *slot = welder.insert(soup.positions[v as usize].as_dvec3());
+                let p = soup.positions.get(v as usize).copied().unwrap_or_default();
+                *slot = welder.insert(p);
             }
             *slot
         });

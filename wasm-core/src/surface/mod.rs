@@ -55,7 +55,7 @@ pub struct BoundingBox {
 }
 
 /// What `bloodstream info` prints (after welding).
-#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, Default, PartialEq, serde::Serialize)]
 #[serde(rename_all = "camelCase")]
 pub struct SurfaceInfo {
     pub triangles: u32,
@@ -66,6 +66,8 @@ pub struct SurfaceInfo {
     pub degenerate_triangles: u32,
     pub skipped_primitives: u32,
     pub bbox: BoundingBox,
+    /// Things that load but may not be what the file meant (precision lost).
+    pub warnings: Vec<String>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -80,6 +82,21 @@ impl Default for SurfaceOptions {
             weld_tolerance: 1e-6,
         }
     }
+}
+
+/// Coordinates stored coarser than this fraction of the model size lose its shape.
+const PRECISION_WARNING: f64 = 1e-4;
+
+/// A warning when the file's own number format spaced coordinates coarsely
+/// relative to the model (32-bit floats far from the origin).
+fn precision_warning(stored_precision: f64, size: f64) -> Option<String> {
+    (stored_precision > PRECISION_WARNING * size).then(|| {
+        format!(
+            "precision lost: the file stores coordinates {stored_precision:.3e} m apart at their \
+             largest, coarse for a model {size:.3e} m across (it lies far from its origin in \
+             32-bit floats); re-export it centred"
+        )
+    })
 }
 
 /// Returned by `edge` for an id that is not an edge of this surface.
@@ -152,6 +169,9 @@ impl Surface {
                 min: min.to_array(),
                 max: max.to_array(),
             },
+            warnings: precision_warning(soup.stored_precision, (max - min).length())
+                .into_iter()
+                .collect(),
         };
         Ok(Surface {
             bvh: Bvh::build(&positions, &triangles),

@@ -50,6 +50,7 @@ impl Surface {
             face: 0,
             bary: DVec3::splat(1.0 / 3.0),
         };
+        let p = self.within_reach(p);
         let Some(hit) = self.bvh.closest(p, &self.positions, &self.triangles) else {
             return centroid;
         };
@@ -58,6 +59,20 @@ impl Surface {
             bary: hit.bary,
         })
         .unwrap_or(centroid)
+    }
+    /// A point far beyond the model (squared distances would overflow) moved
+    /// toward it, to 1e6 model sizes away along the same direction: from there
+    /// the closest point is the same to within 1e-6 of the model's size.
+    fn within_reach(&self, p: DVec3) -> DVec3 {
+        let [min, max] = [self.info.bbox.min, self.info.bbox.max].map(DVec3::from);
+        let centre = 0.5 * (min + max);
+        let reach = 1e6 * self.scale.max(f64::MIN_POSITIVE);
+        let offset = p - centre;
+        let largest = offset.abs().max_element();
+        if largest <= reach {
+            return p;
+        }
+        centre + (offset / largest).normalize_or_zero() * reach
     }
     /// Barycentric coordinates of `p` projected onto the plane of `face` (unclamped).
     pub fn barycentric(&self, face: u32, p: DVec3) -> DVec3 {

@@ -7,7 +7,7 @@ mod face;
 mod trace;
 mod vertex;
 
-pub use trace::trace;
+pub use trace::{trace, trace_with, Keep};
 
 use crate::surface::tolerance::{MAX_HOPS, MAX_HOP_LENGTH, MIN_DROP};
 use crate::surface::{Surface, SurfacePoint};
@@ -78,6 +78,16 @@ impl Default for WalkOptions {
     }
 }
 
+/// The direction of `v` as a unit vector, for any nonzero finite `v` (scaled
+/// first, so magnitudes near f64's limits neither overflow nor underflow).
+pub fn unit_direction(v: DVec3) -> Option<DVec3> {
+    let largest = v.abs().max_element();
+    if !(largest.is_finite() && largest > 0.0) {
+        return None;
+    }
+    (v / largest).try_normalize()
+}
+
 /// An incremental walk: `next` gives one move at a time, so a droplet can walk
 /// lazily as it travels. Holds no borrow of the surface (pass the same one to `next`).
 ///
@@ -116,7 +126,7 @@ impl Walker {
     pub fn new(surface: &Surface, start: SurfacePoint, gravity: DVec3, max_steps: u32) -> Self {
         let snapped = surface.snap(start);
         let point = snapped.unwrap_or(start);
-        let unit = gravity.try_normalize();
+        let unit = unit_direction(gravity);
         let stop = match (snapped, unit) {
             (None, _) => Some(Stop::Boundary),
             (_, None) => Some(Stop::Flat),

@@ -4,6 +4,25 @@ use super::{Carrier, Segment, Step, Stop, Track, WalkOptions, Walker};
 use crate::surface::{Surface, SurfacePoint};
 
 pub fn trace(surface: &Surface, start: SurfacePoint, options: &WalkOptions) -> Track {
+    trace_with(surface, start, options, |_| Keep::Whole)
+}
+
+/// What a caller keeps of the next segment.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Keep {
+    Whole,
+    /// The first `fraction` of it, then the walk ends with this stop.
+    Part(f64, Stop),
+}
+
+/// A walk cut at `options.max_length` and wherever `keep` says. `steps` counts
+/// the moves up to the cut, not the whole walk.
+pub fn trace_with(
+    surface: &Surface,
+    start: SurfacePoint,
+    options: &WalkOptions,
+    mut keep: impl FnMut(&Segment) -> Keep,
+) -> Track {
     let mut walker = Walker::new(surface, start, options.gravity, options.max_steps);
     let start = surface.point_position(&walker.point());
     // NaN means no limit; a limit of 0 or less ends the walk before it starts.
@@ -18,18 +37,24 @@ pub fn trace(surface: &Surface, start: SurfacePoint, options: &WalkOptions) -> T
         if length >= max_length {
             break Stop::MaxLength;
         }
-        match walker.next(surface) {
+        let segment = match walker.next(surface) {
             Step::Stop(stop) => break stop,
-            Step::Move(segment) => {
-                let l = segment.length();
-                if length + l > max_length {
-                    segments.push(cut(surface, &segment, (max_length - length) / l));
-                    break Stop::MaxLength;
-                }
-                length += l;
-                segments.push(segment);
-            }
+            Step::Move(segment) => segment,
+        };
+        let l = segment.length();
+        let by_length = (length + l > max_length).then(|| (max_length - length) / l);
+        let cut_at = match (keep(&segment), by_length) {
+            (Keep::Part(f, stop), Some(g)) if f <= g => Some((f, stop)),
+            (_, Some(g)) => Some((g, Stop::MaxLength)),
+            (Keep::Part(f, stop), None) => Some((f, stop)),
+            (Keep::Whole, None) => None,
+        };
+        if let Some((fraction, stop)) = cut_at {
+            segments.push(cut(surface, &segment, fraction));
+            break stop;
         }
+        length += l;
+        segments.push(segment);
     };
     Track {
         start,

@@ -4,7 +4,7 @@
 use bloodstream_core::load::TriangleSoup;
 use bloodstream_core::surface::{Surface, SurfaceOptions};
 use bloodstream_core::walk::{Stop, Track};
-use glam::{DVec3, Vec3};
+use glam::DVec3;
 
 /// Deterministic random numbers (SplitMix64), so failures reproduce.
 pub struct Rng(pub u64);
@@ -40,9 +40,9 @@ impl Rng {
 
 pub fn soup(positions: &[DVec3], triangles: &[[u32; 3]]) -> TriangleSoup {
     TriangleSoup {
-        positions: positions.iter().map(|p| p.as_vec3()).collect(),
+        positions: positions.to_vec(),
         triangles: triangles.to_vec(),
-        stats: Default::default(),
+        ..Default::default()
     }
 }
 
@@ -99,7 +99,7 @@ pub fn disc(n: u32, jitter: f64, rng: &mut Rng, height: impl Fn(f64, f64) -> f64
         let (u, v) = (p.x as f64, p.z as f64);
         let x = u * (1.0 - v * v / 2.0).sqrt();
         let z = v * (1.0 - u * u / 2.0).sqrt();
-        *p = Vec3::new(x as f32, height(x, z) as f32, z as f32);
+        *p = DVec3::new(x, height(x, z), z);
     }
     s
 }
@@ -116,8 +116,17 @@ pub fn split_vertices(s: &TriangleSoup) -> TriangleSoup {
     TriangleSoup {
         positions,
         triangles,
-        stats: s.stats,
+        ..s.clone()
     }
+}
+
+/// Loads with default limits, external buffers looked up by path.
+pub fn load_by_path(
+    bytes: &[u8],
+    resolver: impl Fn(&str) -> Option<Vec<u8>>,
+) -> bloodstream_core::Result<TriangleSoup> {
+    let by_path = |request: bloodstream_core::load::BufferRequest| Ok(resolver(request.path));
+    bloodstream_core::load::load(bytes, &by_path, &Default::default())
 }
 
 /// A unit sphere (subdivided octahedron) with radial noise of relative size `noise`.

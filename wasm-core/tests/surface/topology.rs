@@ -101,7 +101,7 @@ fn info_reports_bbox_and_skipped_primitives() {
         primitives: 3,
         skipped_primitives: 2,
     };
-    let info = *surface(&s).info();
+    let info = surface(&s).info().clone();
     assert_eq!(info.skipped_primitives, 2);
     assert_eq!(info.vertices, 3, "the unused vertex is not counted");
     assert_eq!(info.bbox.min, [0.0, 0.0, 0.0]);

@@ -2,7 +2,7 @@
 //! gravity, they terminate, stay on the surface and never go uphill.
 
 use super::*;
-use bloodstream_core::load::load;
+use crate::common::load_by_path;
 use bloodstream_core::surface::SurfaceOptions;
 use std::path::Path;
 
@@ -29,7 +29,7 @@ fn load_surface(relative: &str) -> Option<Surface> {
     };
     let folder = path.parent().map(Path::to_path_buf).unwrap_or_default();
     let resolver = move |uri: &str| std::fs::read(folder.join(uri)).ok();
-    let soup = load(&bytes, &resolver).unwrap_or_else(|e| panic!("{relative}: {e}"));
+    let soup = load_by_path(&bytes, resolver).unwrap_or_else(|e| panic!("{relative}: {e}"));
     Some(
         Surface::new(&soup, &SurfaceOptions::default())
             .unwrap_or_else(|e| panic!("{relative}: {e}")),

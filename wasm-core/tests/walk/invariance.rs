@@ -27,11 +27,7 @@ fn rotated_scaled_copy_gives_the_transformed_track() {
     let (scale, shift) = (3.7, DVec3::new(1.0, -2.0, 0.5));
     let map = |p: DVec3| rotation * p * scale + shift;
     let moved = TriangleSoup {
-        positions: original
-            .positions
-            .iter()
-            .map(|p| map(p.as_dvec3()).as_vec3())
-            .collect(),
+        positions: original.positions.iter().map(|&p| map(p)).collect(),
         ..original.clone()
     };
     let (a, b) = (surface(&original), surface(&moved));

@@ -6,21 +6,20 @@ use super::*;
 fn walker_keeps_returning_its_stop() {
     let s = surface(&paraboloid(20, 22));
     let mut walker = Walker::new(&s, start_above(&s, 0.5, 0.5), DOWN, 1000);
-    let mut moves = 0;
+    let mut last = None;
     let stop = loop {
         match walker.next(&s) {
-            Step::Move(_) => moves += 1,
+            Step::Move(segment) => last = Some(segment),
             Step::Stop(stop) => break stop,
         }
     };
-    assert!(moves > 0);
+    let last = last.expect("the walk moved before it stopped");
     for _ in 0..5 {
         assert_eq!(walker.next(&s), Step::Stop(stop));
+        // It stays where its last move ended (hops after it undone).
+        assert_eq!(walker.point(), last.end);
+        assert_eq!(s.point_position(&walker.point()), last.to);
     }
-    assert_eq!(
-        s.point_position(&walker.point()),
-        s.point_position(&walker.point())
-    );
 }
 
 #[test]

@@ -14,7 +14,7 @@ use bloodstream_core::load::TriangleSoup;
 use bloodstream_core::surface::{Surface, SurfacePoint};
 use bloodstream_core::walk::{trace, Carrier, Step, Stop, Track, WalkOptions, Walker};
 use common::{check_track, end_of, height, soup, surface, Rng};
-use glam::{DMat3, DQuat, DVec3, Vec3};
+use glam::{DMat3, DQuat, DVec3};
 
 pub const DOWN: DVec3 = DVec3::NEG_Y;
 
@@ -34,10 +34,10 @@ pub fn start_above(s: &Surface, x: f64, z: f64) -> SurfacePoint {
 /// Rebuilds y = f(x, z) after snapping x and z to multiples of 2⁻¹², so that a
 /// linear f is exact in f32 and the mesh is exactly what the test says it is.
 pub fn exact_heights(mut s: TriangleSoup, f: impl Fn(f64, f64) -> f64) -> TriangleSoup {
-    let q = |v: f32| (v as f64 * 4096.0).round() / 4096.0;
+    let q = |v: f64| (v * 4096.0).round() / 4096.0;
     for p in s.positions.iter_mut() {
         let (x, z) = (q(p.x), q(p.z));
-        *p = Vec3::new(x as f32, f(x, z) as f32, z as f32);
+        *p = DVec3::new(x, f(x, z), z);
     }
     s
 }

@@ -2,7 +2,7 @@
 //! rotated, scaled, nested nodes gives the transformed track of the bare mesh.
 
 use super::*;
-use bloodstream_core::load::load;
+use crate::common::load_by_path;
 use glam::DMat4;
 use serde_json::json;
 
@@ -11,7 +11,7 @@ fn glb_under_nodes(soup: &TriangleSoup, rotation: DQuat, scale: f64, shift: DVec
     let mut bin: Vec<u8> = soup
         .positions
         .iter()
-        .flat_map(|p| p.to_array())
+        .flat_map(|p| p.as_vec3().to_array())
         .flat_map(f32::to_le_bytes)
         .collect();
     let positions_len = bin.len();
@@ -63,7 +63,7 @@ fn paraboloid_under_rotated_scaled_nodes_gives_the_transformed_track() {
     let rotation = DQuat::from_axis_angle(DVec3::new(-0.3, 1.0, 0.8).normalize(), 0.9);
     let (scale, shift) = (0.05, DVec3::new(0.4, -1.0, 2.0));
     let bytes = glb_under_nodes(&original, rotation, scale, shift);
-    let placed = surface(&load(&bytes, &|_| None).expect("the GLB loads"));
+    let placed = surface(&load_by_path(&bytes, |_| None).expect("the GLB loads"));
     // Parent (rotation, scale) applied after the child's translation.
     let world = DMat4::from_scale_rotation_translation(DVec3::splat(scale), rotation, DVec3::ZERO)
         * DMat4::from_translation(shift);

@@ -143,7 +143,7 @@ fn sliver_triangles_do_not_trap_the_droplet() {
     for p in plane.positions.iter_mut() {
         let column = ((p.x + 1.0) * 15.0).round() as i32;
         if column % 3 == 1 && column < 30 {
-            p.x += (2.0 / 30.0 - 1e-6) as f32; // next to the following column
+            p.x += 2.0 / 30.0 - 1e-6; // next to the following column
         }
         p.y = 0.3 * p.x + 0.2 * p.z;
     }

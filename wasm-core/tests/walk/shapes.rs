@@ -176,7 +176,7 @@ fn terraces_walk_ends_flat_and_never_goes_up() {
     let mut terraces = common::grid(n, 0.0, &mut rng, |_, _| false, |x, _| step(x));
     for p in terraces.positions.iter_mut() {
         if p.z.abs() < 0.99 {
-            p.z += rng.range(-0.01, 0.01) as f32; // irregular, still exact in height
+            p.z += rng.range(-0.01, 0.01); // irregular, still exact in height
         }
     }
     let s = surface(&terraces);

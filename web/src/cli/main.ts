@@ -1,16 +1,16 @@
 // `bloodstream info FILE` and `bloodstream trace FILE --at X,Y,Z`: JSON on stdout;
 // bad input exits 2 with one `error:` line on stderr.
-import { readFileSync } from "node:fs";
-import { dirname, join } from "node:path";
-import { initNode, Surface, trace, type TraceOptions } from "../core/node.js";
+import { DEFAULT_MAX_BYTES, initNode, Surface, trace, type TraceOptions } from "../core/node.js";
 import { parseArgs, parseNumber, parseVec3, UsageError } from "./args.js";
+import { readModel, readSibling } from "./files.js";
 
 const USAGE = `usage:
-  bloodstream info FILE
+  bloodstream info FILE [--weld T] [--max-bytes N] [--max-triangles N]
   bloodstream trace FILE --at X,Y,Z [--gravity X,Y,Z] [--c1 V] [--c2 V]
                     [--speed-model closed-form|inertial] [--drag V]
-                    [--max-steps N] [--max-length M] [--max-time S] [--weld T]
-FILE is .glb, .gltf (external buffers read next to it), .stl or .obj.`;
+                    [--max-steps N] [--max-length M] [--max-time S]
+                    [--weld T] [--max-bytes N] [--max-triangles N]
+FILE is .glb, .gltf (external buffers read only from its folder), .stl or .obj.`;
 
 const VALUE_OPTIONS = new Set([
   "at",
@@ -23,8 +23,11 @@ const VALUE_OPTIONS = new Set([
   "max-length",
   "max-time",
   "weld",
+  "max-bytes",
+  "max-triangles",
 ]);
 const FLAGS = new Set(["help"]);
+const LOAD_OPTIONS = new Set(["weld", "max-bytes", "max-triangles"]);
 
 export async function runCli(argv: string[]): Promise<number> {
   try {
@@ -49,6 +52,8 @@ function execute(command: string | undefined, positionals: string[], options: Ma
     throw new UsageError(command ? `unknown command "${command}"` : "missing command");
   }
   if (positionals.length !== 1) throw new UsageError(`${command} takes one FILE`);
+  const unused = command === "info" ? [...options.keys()].find((name) => !LOAD_OPTIONS.has(name)) : undefined;
+  if (unused) throw new UsageError(`info does not take --${unused}`);
   const surface = loadSurface(positionals[0], options);
   try {
     return command === "info" ? surface.info() : traceFrom(surface, options);
@@ -58,28 +63,20 @@ function execute(command: string | undefined, positionals: string[], options: Ma
 }
 
 function loadSurface(file: string, options: Map<string, string>): Surface {
-  const bytes = readModel(file);
-  const weld = options.get("weld");
+  const number = optionalNumber(options);
+  const bytes = readModel(file, number("max-bytes") ?? DEFAULT_MAX_BYTES);
   return Surface.fromBytes(bytes, {
-    weldTolerance: weld === undefined ? undefined : parseNumber("weld", weld),
-    resolve: (uri) => readSibling(file, uri),
+    weldTolerance: number("weld"),
+    maxTriangles: number("max-triangles"),
+    resolve: (path, byteLength) => readSibling(file, path, byteLength),
   });
 }
 
-function readModel(file: string): Uint8Array {
-  try {
-    return readFileSync(file);
-  } catch (error) {
-    throw new Error(`cannot read ${file}: ${(error as NodeJS.ErrnoException).code ?? "read failed"}`);
-  }
-}
-
-function readSibling(file: string, uri: string): Uint8Array | undefined {
-  try {
-    return readFileSync(join(dirname(file), decodeURIComponent(uri)));
-  } catch {
-    return undefined;
-  }
+function optionalNumber(options: Map<string, string>): (name: string) => number | undefined {
+  return (name) => {
+    const text = options.get(name);
+    return text === undefined ? undefined : parseNumber(name, text);
+  };
 }
 
 function traceFrom(surface: Surface, options: Map<string, string>): unknown {
@@ -89,10 +86,7 @@ function traceFrom(surface: Surface, options: Map<string, string>): unknown {
 }
 
 function traceOptions(options: Map<string, string>): TraceOptions {
-  const number = (name: string) => {
-    const text = options.get(name);
-    return text === undefined ? undefined : parseNumber(name, text);
-  };
+  const number = optionalNumber(options);
   const gravity = options.get("gravity");
   const model = options.get("speed-model");
   if (model !== undefined && model !== "closed-form" && model !== "inertial") {

@@ -1,36 +1,115 @@
 import { Surface, type SurfaceOptions } from "./surface.js";
+import { bloodstreamError } from "./errors.js";
+import { raw } from "./wasm.js";
+
+/** Default `maxBytes`: a model file, and each of its buffers, may be this large. */
+export const DEFAULT_MAX_BYTES = 256 * 1024 * 1024;
+
+export interface FetchOptions extends SurfaceOptions {
+  /** Bytes a model file, or one external buffer, may have (default 256 MiB). */
+  maxBytes?: number;
+  signal?: AbortSignal;
+}
+
+/** An external buffer a glTF names: `path` is decoded once, by the core, and checked. */
+export interface ExternalBuffer {
+  uri: string;
+  path: string;
+  byteLength: number;
+}
+
+/** The external buffer files of glTF bytes (none for GLB without them, STL, OBJ). Throws for a URI that may not be read. */
+export function externalBuffers(bytes: Uint8Array): ExternalBuffer[] {
+  return JSON.parse(raw.externalBuffersJson(bytes)) as ExternalBuffer[];
+}
 
 /**
- * Loads a model by URL in the browser. A `.gltf` with external buffers has them
- * fetched first (relative to the model), since the WASM loader is synchronous.
+ * Loads a model by URL in the browser. A `.gltf` has its external buffers
+ * fetched first, since the WASM loader is synchronous: only files in the
+ * model's folder or below it (no `..`, no absolute paths, no other schemes or
+ * hosts), each no larger than `maxBytes` and read only up to its `byteLength`.
  */
-export async function fetchSurface(url: string | URL, options: SurfaceOptions = {}): Promise<Surface> {
-  const base = new URL(url, globalThis.location?.href);
-  const bytes = await fetchBytes(base);
-  const buffers = await fetchExternalBuffers(bytes, base);
-  return Surface.fromBytes(bytes, { ...options, resolve: (uri) => buffers.get(uri) ?? options.resolve?.(uri) });
+export async function fetchSurface(url: string | URL, options: FetchOptions = {}): Promise<Surface> {
+  const { maxBytes = DEFAULT_MAX_BYTES, signal, ...surfaceOptions } = options;
+  const model = new URL(url, globalThis.location?.href);
+  const bytes = await fetchBytes(model, maxBytes, signal);
+  const buffers = await fetchExternalBuffers(bytes, model, maxBytes, signal);
+  const resolve = (path: string, byteLength: number) => buffers.get(path) ?? options.resolve?.(path, byteLength);
+  return Surface.fromBytes(bytes, { ...surfaceOptions, resolve });
 }
 
-async function fetchBytes(url: URL): Promise<Uint8Array> {
-  const response = await fetch(url);
-  if (!response.ok) throw new Error(`could not fetch ${url.href}: HTTP ${response.status}`);
-  return new Uint8Array(await response.arrayBuffer());
-}
-
-/** External buffer URIs of a glTF JSON file (none for GLB, STL, OBJ). */
-export function externalBufferUris(bytes: Uint8Array): string[] {
-  const text = new TextDecoder().decode(bytes);
-  if (!text.trimStart().startsWith("{")) return [];
-  try {
-    const json = JSON.parse(text) as { buffers?: { uri?: string }[] };
-    return (json.buffers ?? []).map((b) => b.uri).filter((u): u is string => !!u && !u.startsWith("data:"));
-  } catch {
-    return []; // the WASM loader reports bad JSON with a proper message
+/** The URL of `path` (decoded, relative) in the model's folder, encoded back segment by segment. */
+export function bufferUrl(model: URL, path: string): URL {
+  const folder = new URL(".", model);
+  const url = new URL(path.split("/").map(encodeURIComponent).join("/"), folder);
+  if (url.origin !== folder.origin || !url.pathname.startsWith(folder.pathname)) {
+    throw bloodstreamError("invalid", `buffer "${path}" is outside the model's folder ${folder.href}`);
   }
+  return url;
 }
 
-async function fetchExternalBuffers(bytes: Uint8Array, base: URL): Promise<Map<string, Uint8Array>> {
-  const uris = externalBufferUris(bytes);
-  const entries = await Promise.all(uris.map(async (uri) => [uri, await fetchBytes(new URL(uri, base))] as const));
-  return new Map(entries);
+async function fetchExternalBuffers(
+  bytes: Uint8Array,
+  model: URL,
+  maxBytes: number,
+  signal?: AbortSignal,
+): Promise<Map<string, Uint8Array>> {
+  const wanted = externalBuffers(bytes);
+  const tooLarge = wanted.find((b) => b.byteLength > maxBytes);
+  if (tooLarge) {
+    throw bloodstreamError(
+      "limit",
+      `buffer "${tooLarge.path}" declares ${tooLarge.byteLength} bytes, more than maxBytes (${maxBytes})`,
+    );
+  }
+  const fetched = wanted.map(async (b) => {
+    const bytes = await fetchBytes(bufferUrl(model, b.path), b.byteLength, signal, "cut");
+    return [b.path, bytes] as const;
+  });
+  return new Map(await Promise.all(fetched));
+}
+
+/**
+ * A response body of at most `limit` bytes. Past the limit it is refused
+ * ("refuse", by its Content-Length when it has one) or read no further ("cut":
+ * a buffer's bytes past its byteLength are never used).
+ */
+async function fetchBytes(
+  url: URL,
+  limit: number,
+  signal?: AbortSignal,
+  past: "refuse" | "cut" = "refuse",
+): Promise<Uint8Array> {
+  const response = await fetch(url, { signal });
+  if (!response.ok) throw bloodstreamError("io", `could not fetch ${url.href}: HTTP ${response.status}`);
+  const declared = Number(response.headers.get("content-length") ?? NaN);
+  if (past === "refuse" && declared > limit) throw tooMany(url, `${declared} bytes`, limit);
+  const reader = response.body?.getReader();
+  if (!reader) return new Uint8Array(await response.arrayBuffer());
+  const chunks: Uint8Array[] = [];
+  let total = 0;
+  for (;;) {
+    const { done, value } = await reader.read();
+    if (done) break;
+    if (total + value.byteLength > limit) {
+      await reader.cancel();
+      if (past === "refuse") throw tooMany(url, `more than ${limit} bytes`, limit);
+      chunks.push(value.subarray(0, limit - total));
+      total = limit;
+      break;
+    }
+    total += value.byteLength;
+    chunks.push(value);
+  }
+  const out = new Uint8Array(total);
+  let at = 0;
+  for (const chunk of chunks) {
+    out.set(chunk, at);
+    at += chunk.byteLength;
+  }
+  return out;
+}
+
+function tooMany(url: URL, size: string, limit: number): Error {
+  return bloodstreamError("limit", `${url.href} has ${size}, more than allowed here (${limit} bytes)`);
 }

@@ -1,4 +1,5 @@
 import { raw } from "./wasm.js";
+import { encodeOptions, vec3Arg } from "./options.js";
 import type { Surface } from "./surface.js";
 import type { SpeedOptions, StopReason, Vec3 } from "./types.js";
 
@@ -12,6 +13,10 @@ export interface BleedingOptions extends SpeedOptions {
   /** Front droplet radius, meters (default 1.6 × ballRadius). */
   dropletRadius?: number;
   maxSteps?: number;
+  /** Balls one `step` may lay, all sources together (default 100,000): a larger step is refused before it runs. */
+  maxBallsPerStep?: number;
+  /** Balls held in total (default 2,000,000, about 96 MB). */
+  maxBalls?: number;
 }
 
 export interface DropletState {
@@ -47,7 +52,7 @@ export class Bleeding {
   readonly raw: raw.RawBleeding;
 
   constructor(surface: Surface, options: BleedingOptions = {}) {
-    this.raw = new raw.RawBleeding(surface.raw, JSON.stringify(options));
+    this.raw = new raw.RawBleeding(surface.raw, encodeOptions(options, "Bleeding"));
   }
 
   /** The options in force, defaults filled in (gravity as last set). */
@@ -57,11 +62,17 @@ export class Bleeding {
 
   /** Starts a bleed at the surface point closest to `at`; returns its id. */
   addSource(at: Vec3): number {
-    return this.raw.addSource(at[0], at[1], at[2]);
+    const [x, y, z] = vec3Arg(at, "bleed position");
+    return this.raw.addSource(x, y, z);
   }
 
   get sourceCount(): number {
     return this.raw.sourceCount();
+  }
+
+  /** Balls held by every source together (what maxBalls caps). */
+  get ballCount(): number {
+    return this.raw.ballCount();
   }
 
   /** Advances every front droplet by `dt` seconds (any frame rate). */
@@ -71,7 +82,8 @@ export class Bleeding {
 
   /** Gravity for sources added from now on and for fronts still moving. */
   setGravity(g: Vec3): void {
-    this.raw.setGravity(g[0], g[1], g[2]);
+    const [x, y, z] = vec3Arg(g, "gravity");
+    this.raw.setGravity(x, y, z);
   }
 
   /** Groove balls laid since the last call for this source (BALL_STRIDE floats each). */

@@ -1,4 +1,6 @@
 import { raw } from "./wasm.js";
+import { bloodstreamError } from "./errors.js";
+import { encodeOptions, vec3Arg } from "./options.js";
 import type { Vec3 } from "./types.js";
 
 export interface SurfaceInfo {
@@ -10,13 +12,27 @@ export interface SurfaceInfo {
   degenerateTriangles: number;
   skippedPrimitives: number;
   bbox: { min: Vec3; max: Vec3 };
+  /** Loaded, but maybe not as meant (e.g. precision lost far from the origin). */
+  warnings: string[];
 }
 
-export interface SurfaceOptions {
+/** A request for an external glTF buffer: `path` is decoded, relative, inside the model's folder. */
+export type BufferResolver = (path: string, byteLength: number) => Uint8Array | ArrayBuffer | undefined;
+
+export interface SurfaceLimits {
   /** Weld distance as a fraction of the bounding-box diagonal (default 1e-6). */
   weldTolerance?: number;
-  /** Bytes of an external glTF buffer (`"uri": "x.bin"`), or undefined if missing. */
-  resolve?: (uri: string) => Uint8Array | undefined;
+  /** Triangles once every glTF mesh instance is placed (default 4,194,304). */
+  maxTriangles?: number;
+}
+
+export interface SurfaceOptions extends SurfaceLimits {
+  /**
+   * Bytes of an external glTF buffer, or undefined if there is none. Asked only
+   * for paths that stay inside the model's folder; read no more than `byteLength`.
+   * A throw is reported with its message.
+   */
+  resolve?: BufferResolver;
 }
 
 /** The welded mesh the droplet walks on; draw this to keep one source of truth. */
@@ -31,27 +47,43 @@ export interface SurfaceHit {
   normal: Vec3;
 }
 
-const DEFAULT_WELD = 1e-6;
+/** The core's default surface options. */
+export function defaultSurfaceOptions(): Required<SurfaceLimits> {
+  return JSON.parse(raw.defaultSurfaceOptionsJson());
+}
+
+/** Model bytes as the core takes them; anything else is an argument error naming what it got. */
+function asBytes(bytes: unknown): Uint8Array {
+  if (bytes instanceof Uint8Array) return bytes;
+  if (bytes instanceof ArrayBuffer) return new Uint8Array(bytes);
+  if (ArrayBuffer.isView(bytes)) return new Uint8Array(bytes.buffer, bytes.byteOffset, bytes.byteLength);
+  const what = bytes === null ? "null" : typeof bytes;
+  throw bloodstreamError("argument", `model bytes must be a Uint8Array, ArrayBuffer or typed array, got ${what}`);
+}
 
 /** A walkable surface held in WASM memory: call `free()` when done. */
 export class Surface {
   private constructor(readonly raw: raw.RawSurface) {}
 
   /** glTF (.glb/.gltf), STL or OBJ bytes; the format is read from the bytes. */
-  static fromBytes(bytes: Uint8Array, options: SurfaceOptions = {}): Surface {
-    const resolve = options.resolve ?? (() => undefined);
-    return new Surface(raw.RawSurface.fromBytes(bytes, resolve, options.weldTolerance ?? DEFAULT_WELD));
+  static fromBytes(bytes: Uint8Array | ArrayBuffer | ArrayBufferView, options: SurfaceOptions = {}): Surface {
+    const { resolve, ...limits } = options;
+    const resolver = resolve ?? (() => undefined);
+    return new Surface(raw.RawSurface.fromBytes(asBytes(bytes), resolver, encodeOptions(limits, "surface")));
   }
 
   /** Any triangle geometry: xyz triples and (optionally) index triples. */
-  static fromArrays(
-    positions: ArrayLike<number>,
-    indices?: ArrayLike<number>,
-    options: Pick<SurfaceOptions, "weldTolerance"> = {},
-  ): Surface {
+  static fromArrays(positions: ArrayLike<number>, indices?: ArrayLike<number>, options: SurfaceLimits = {}): Surface {
+    const json = encodeOptions(options, "surface");
+    const maxTriangles = options.maxTriangles ?? defaultSurfaceOptions().maxTriangles;
+    const triangles = (indices?.length ?? positions.length / 3) / 3;
+    // Checked before the arrays are copied into WASM memory.
+    if (triangles > maxTriangles) {
+      throw bloodstreamError("limit", `${Math.floor(triangles)} triangles, more than maxTriangles (${maxTriangles})`);
+    }
     const p = Float32Array.from(positions);
     const i = indices ? Uint32Array.from(indices) : Uint32Array.from({ length: p.length / 3 }, (_, k) => k);
-    return new Surface(raw.RawSurface.fromArrays(p, i, options.weldTolerance ?? DEFAULT_WELD));
+    return new Surface(raw.RawSurface.fromArrays(p, i, json));
   }
 
   info(): SurfaceInfo {
@@ -64,7 +96,8 @@ export class Surface {
 
   /** The surface point closest to `p`, with its smooth normal. */
   closestPoint(p: Vec3): SurfaceHit {
-    const r = this.raw.closestPoint(p[0], p[1], p[2]);
+    const [x, y, z] = vec3Arg(p, "point");
+    const r = this.raw.closestPoint(x, y, z);
     return { position: [r[0], r[1], r[2]], normal: [r[3], r[4], r[5]] };
   }
 

@@ -1,4 +1,5 @@
 import { raw } from "./wasm.js";
+import { encodeOptions, vec3Arg } from "./options.js";
 import type { Surface } from "./surface.js";
 import type { SpeedOptions, StopReason, Vec3 } from "./types.js";
 
@@ -17,16 +18,18 @@ export interface TraceResult {
   start: Vec3;
   /** A point at every face/edge change, starting with `start`. */
   points: Vec3[];
-  /** Terminal speed (m/s) on each segment. */
+  /** Mean speed (m/s) on each segment: the terminal speed in the closed form; the inertial droplet starts at rest. */
   speeds: number[];
   length: number;
   /** Sum of segment length / speed, seconds. */
   time: number;
   stop: StopReason;
+  /** Moves of the walk up to where it stopped (a maxTime cut included). */
   steps: number;
 }
 
 /** The whole descent from the surface point closest to `at`. */
 export function trace(surface: Surface, at: Vec3, options: TraceOptions = {}): TraceResult {
-  return JSON.parse(raw.trace(surface.raw, at[0], at[1], at[2], JSON.stringify(options))) as TraceResult;
+  const [x, y, z] = vec3Arg(at, "trace start");
+  return JSON.parse(raw.trace(surface.raw, x, y, z, encodeOptions(options, "trace"))) as TraceResult;
 }

@@ -1,7 +1,7 @@
 // Models from the file picker or a drop: one .glb/.gltf/.stl/.obj, plus any .bin (or
 // other) files a .gltf names as external buffers, matched by file name.
 import { Surface } from "../core/surface.js";
-import { externalBufferUris } from "../core/fetch.js";
+import { DEFAULT_MAX_BYTES, externalBuffers } from "../core/fetch.js";
 
 const MODEL = /\.(glb|gltf|stl|obj)$/i;
 
@@ -10,15 +10,9 @@ export interface LoadedModel {
   name: string;
 }
 
-/** Last path segment of a URI, percent-decoded: "textures/../liver%20a.bin" → "liver a.bin". */
-export function uriFileName(uri: string): string {
-  let name = uri.split(/[\\/]/).pop() ?? uri;
-  try {
-    name = decodeURIComponent(name);
-  } catch {
-    // keep it as written
-  }
-  return name;
+/** Last segment of a buffer path (the core decoded it): "textures/liver a.bin" → "liver a.bin". */
+export function pathFileName(path: string): string {
+  return path.split("/").pop() ?? path;
 }
 
 /** Builds a surface from dropped/picked files. Throws a readable Error (the previous organ stays). */
@@ -29,15 +23,19 @@ export async function surfaceFromFiles(files: readonly File[]): Promise<LoadedMo
     throw new Error(`${files.map((f) => f.name).join(", ")}: not a model (use .glb, .gltf, .stl or .obj)`);
   }
   const main = models[0];
+  const huge = files.find((f) => f.size > DEFAULT_MAX_BYTES);
+  if (huge) throw new Error(`${huge.name} has ${huge.size} bytes, more than ${DEFAULT_MAX_BYTES}`);
   const others = new Map<string, Uint8Array>();
   for (const f of files) if (f !== main) others.set(f.name, new Uint8Array(await f.arrayBuffer()));
   const bytes = new Uint8Array(await main.arrayBuffer());
   if (bytes.byteLength === 0) throw new Error(`${main.name} is empty`);
-  const missing = externalBufferUris(bytes).filter((uri) => !others.has(uri) && !others.has(uriFileName(uri)));
+  const find = (path: string) => others.get(path) ?? others.get(pathFileName(path));
+  const missing = externalBuffers(bytes).filter((b) => !find(b.path));
   if (missing.length > 0) {
-    throw new Error(`${main.name} needs ${missing.join(", ")}: pick or drop it together with the .gltf`);
+    const names = missing.map((b) => b.path).join(", ");
+    throw new Error(`${main.name} needs ${names}: pick or drop it together with the .gltf`);
   }
-  const resolve = (uri: string) => others.get(uri) ?? others.get(uriFileName(uri));
+  const resolve = find;
   // Throws the core's readable message, "model has no triangles" included.
   return { surface: Surface.fromBytes(bytes, { resolve }), name: main.name };
 }

@@ -1,0 +1,133 @@
+// What the CLI reads: FILE itself (a regular file, at most --max-bytes) and a
+// .gltf's external buffers inside FILE's folder only, never past byteLength.
+import { describe, expect, it } from "vitest";
+import { spawnSync } from "node:child_process";
+import { fileURLToPath } from "node:url";
+import { mkdirSync, mkdtempSync, symlinkSync, writeFileSync } from "node:fs";
+import { tmpdir } from "node:os";
+import { join } from "node:path";
+import { corpusPath } from "../corpus.js";
+
+const BIN = fileURLToPath(new URL("../../web/cli/bloodstream.mjs", import.meta.url));
+
+function cli(...args: string[]) {
+  const result = spawnSync(process.execPath, [BIN, ...args], { encoding: "utf8", timeout: 20_000 });
+  return { status: result.status, stdout: result.stdout, stderr: result.stderr, signal: result.signal };
+}
+
+function expectError(result: ReturnType<typeof cli>, message: RegExp) {
+  expect(result.signal, "the CLI hung").toBeNull();
+  expect(result.status).toBe(2);
+  expect(result.stdout).toBe("");
+  expect(result.stderr.split("\n")[0]).toMatch(/^error: /);
+  expect(result.stderr.split("\n")[0]).toMatch(message);
+}
+
+/** A .gltf in a fresh folder (models/) whose one buffer is `uri`, with a secret beside the folder. */
+function modelFolder(uri: string, byteLength = 48) {
+  const root = mkdtempSync(join(tmpdir(), "bloodstream-files-"));
+  const folder = join(root, "models");
+  mkdirSync(folder);
+  const json = {
+    asset: { version: "2.0" },
+    buffers: [{ uri, byteLength }],
+    bufferViews: [
+      { buffer: 0, byteOffset: 0, byteLength: 36 },
+      { buffer: 0, byteOffset: 36, byteLength: 12 },
+    ],
+    accessors: [
+      { bufferView: 0, componentType: 5126, count: 3, type: "VEC3" },
+      { bufferView: 1, componentType: 5125, count: 3, type: "SCALAR" },
+    ],
+    meshes: [{ primitives: [{ attributes: { POSITION: 0 }, indices: 1 }] }],
+    nodes: [{ mesh: 0 }],
+    scenes: [{ nodes: [0] }],
+  };
+  const model = join(folder, "model.gltf");
+  writeFileSync(model, JSON.stringify(json));
+  writeFileSync(join(root, "secret.bin"), triangleBuffer());
+  return { root, folder, model };
+}
+
+function triangleBuffer(extra = 0): Uint8Array {
+  const bytes = new Uint8Array(48 + extra);
+  new Float32Array(bytes.buffer, 0, 9).set([0, 0, 0, 0.1, 0, 0, 0, 0, 0.1]);
+  new Uint32Array(bytes.buffer, 36, 3).set([0, 1, 2]);
+  return bytes;
+}
+
+describe("the CLI reads only inside the model's folder", () => {
+  it("refuses URIs that leave it, even when the file they name exists", () => {
+    const uris = [
+      "../secret.bin",
+      "%2e%2e/secret.bin",
+      "..%2Fsecret.bin",
+      "/etc/passwd",
+      "/dev/zero",
+      "file:///etc/passwd",
+    ];
+    for (const uri of uris) {
+      expectError(cli("info", modelFolder(uri).model), /which is not read/);
+    }
+    expect(uris.length).toBe(6);
+  });
+
+  it("refuses a link inside the folder that leads out of it", () => {
+    const { folder, root, model } = modelFolder("link.bin");
+    symlinkSync(join(root, "secret.bin"), join(folder, "link.bin"));
+    expectError(cli("info", model), /leads outside the model's folder/);
+  });
+
+  it("reads percent-encoded names decoded exactly once", () => {
+    for (const [uri, name] of [
+      ["my%20model.bin", "my model.bin"],
+      ["100%25.bin", "100%.bin"],
+    ]) {
+      const { folder, model } = modelFolder(uri);
+      writeFileSync(join(folder, name), triangleBuffer());
+      const result = cli("info", model);
+      expect(result.stderr).toBe("");
+      expect(JSON.parse(result.stdout).triangles).toBe(1);
+    }
+  });
+
+  it("checks a buffer's size against byteLength and reads no further", () => {
+    const short = modelFolder("short.bin", 4096);
+    writeFileSync(join(short.folder, "short.bin"), triangleBuffer());
+    expectError(cli("info", short.model), /48 bytes, less than its byteLength 4096/);
+    const long = modelFolder("long.bin");
+    writeFileSync(join(long.folder, "long.bin"), triangleBuffer(1 << 20));
+    expect(JSON.parse(cli("info", long.model).stdout).triangles).toBe(1);
+  });
+
+  it("refuses a FIFO, a folder or an oversized FILE instead of hanging", () => {
+    const { folder, model } = modelFolder("pipe.bin");
+    const fifo = join(folder, "pipe.bin");
+    expect(spawnSync("mkfifo", [fifo]).status).toBe(0);
+    expectError(cli("info", fifo), /not a regular file/);
+    expectError(cli("info", model), /pipe\.bin.*not a regular file/);
+    expectError(cli("info", folder), /not a regular file/);
+    expectError(
+      cli("info", corpusPath("khronos/Box/glTF-Binary/Box.glb"), "--max-bytes", "100"),
+      /more than --max-bytes \(100\)/,
+    );
+  });
+});
+
+describe("the CLI honours every option it takes", () => {
+  const BOX = corpusPath("khronos/Box/glTF-Binary/Box.glb");
+
+  it("times the trace with the inertial model when asked", () => {
+    const at = ["--at", "0.6,0.2,0.1"];
+    const closed = JSON.parse(cli("trace", BOX, ...at).stdout);
+    const inertial = JSON.parse(cli("trace", BOX, ...at, "--speed-model", "inertial", "--drag", "2").stdout);
+    expect(inertial.points).toEqual(closed.points);
+    expect(inertial.time).toBeGreaterThan(closed.time + 0.4);
+  });
+
+  it("refuses constants that would give no time, and options a command does not use", () => {
+    expectError(cli("trace", BOX, "--at", "0.6,0.2,0.1", "--c2", "1e6"), /c2 must be in \[0, 100\]/);
+    expectError(cli("info", BOX, "--at", "0,0,0"), /info does not take --at/);
+    expectError(cli("info", BOX, "--max-triangles", "5"), /more than 5 triangles/);
+  });
+});

@@ -1,0 +1,103 @@
+// fetchSurface in Chromium: external buffers are fetched by the path the core
+// decoded (once), encoded back into the URL; URIs that leave the model's folder
+// are refused before any request; oversized bodies are refused.
+import { afterAll, beforeAll, describe, expect, inject, it } from "vitest";
+import { launch, type Browser } from "./browser.js";
+
+let browser: Browser;
+const requested: string[] = [];
+
+function gltf(uri: string): string {
+  return JSON.stringify({
+    asset: { version: "2.0" },
+    buffers: [{ uri, byteLength: 48 }],
+    bufferViews: [
+      { buffer: 0, byteOffset: 0, byteLength: 36 },
+      { buffer: 0, byteOffset: 36, byteLength: 12 },
+    ],
+    accessors: [
+      { bufferView: 0, componentType: 5126, count: 3, type: "VEC3" },
+      { bufferView: 1, componentType: 5125, count: 3, type: "SCALAR" },
+    ],
+    meshes: [{ primitives: [{ attributes: { POSITION: 0 }, indices: 1 }] }],
+    nodes: [{ mesh: 0 }],
+    scenes: [{ nodes: [0] }],
+  });
+}
+
+function triangleBuffer(): Buffer {
+  const bytes = new Uint8Array(48);
+  new Float32Array(bytes.buffer, 0, 9).set([0, 0, 0, 0.1, 0, 0, 0, 0, 0.1]);
+  new Uint32Array(bytes.buffer, 36, 3).set([0, 1, 2]);
+  return Buffer.from(bytes);
+}
+
+/** Files the fake server holds, by URL path. */
+const FILES: Record<string, string | Buffer> = {
+  "/fixtures/models/space.gltf": gltf("my%20model.bin"),
+  "/fixtures/models/my%20model.bin": triangleBuffer(),
+  "/fixtures/models/percent.gltf": gltf("100%25.bin"),
+  "/fixtures/models/100%25.bin": triangleBuffer(),
+  "/fixtures/models/escape.gltf": gltf("%2e%2e/secret.bin"),
+  "/fixtures/models/absolute.gltf": gltf("/fixtures/secret.bin"),
+  "/fixtures/secret.bin": triangleBuffer(),
+  "/fixtures/models/huge.glb": Buffer.alloc(4096),
+};
+
+beforeAll(async () => {
+  browser = await launch();
+  await browser.page.route("**/fixtures/**", (route) => {
+    const path = new URL(route.request().url()).pathname;
+    requested.push(path);
+    const body = FILES[path];
+    return body === undefined ? route.fulfill({ status: 404, body: "" }) : route.fulfill({ status: 200, body });
+  });
+  await browser.page.goto(`${inject("baseUrl")}widget.html`);
+});
+
+afterAll(async () => {
+  await browser?.close();
+});
+
+/** Runs fetchSurface in the page: the triangle count, or the error's kind and message. */
+function fetchInPage(url: string, maxBytes?: number) {
+  return browser.page.evaluate(
+    async ([url, maxBytes]) => {
+      const core = await import("/src/core/index.ts");
+      await core.initCore();
+      try {
+        const surface = await core.fetchSurface(url as string, maxBytes ? { maxBytes: maxBytes as number } : {});
+        const triangles = surface.info().triangles;
+        surface.free();
+        return { triangles };
+      } catch (e) {
+        const error = e as { kind?: string; message: string };
+        return { kind: error.kind, message: error.message };
+      }
+    },
+    [url, maxBytes] as const,
+  );
+}
+
+describe("fetchSurface in the browser", () => {
+  it("fetches buffers whose names are percent-encoded, decoded once", async () => {
+    expect(await fetchInPage("/fixtures/models/space.gltf")).toEqual({ triangles: 1 });
+    expect(await fetchInPage("/fixtures/models/percent.gltf")).toEqual({ triangles: 1 });
+    expect(requested).toContain("/fixtures/models/my%20model.bin");
+    expect(requested).toContain("/fixtures/models/100%25.bin");
+  });
+
+  it("refuses buffers outside the model's folder without requesting them", async () => {
+    for (const model of ["escape", "absolute"]) {
+      const result = await fetchInPage(`/fixtures/models/${model}.gltf`);
+      expect(result).toMatchObject({ kind: "invalid" });
+      expect((result as { message: string }).message).toMatch(/which is not read/);
+    }
+    expect(requested).not.toContain("/fixtures/secret.bin");
+  });
+
+  it("refuses a model larger than maxBytes", async () => {
+    const result = await fetchInPage("/fixtures/models/huge.glb", 1000);
+    expect(result).toMatchObject({ kind: "limit" });
+  });
+});
