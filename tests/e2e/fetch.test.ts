@@ -59,24 +59,24 @@ afterAll(async () => {
   await browser?.close();
 });
 
-/** Runs fetchSurface in the page: the triangle count, or the error's kind and message. */
-function fetchInPage(url: string, maxBytes?: number) {
-  return browser.page.evaluate(
-    async ([url, maxBytes]) => {
-      const core = await import("/src/core/index.ts");
-      await core.initCore();
-      try {
-        const surface = await core.fetchSurface(url as string, maxBytes ? { maxBytes: maxBytes as number } : {});
-        const triangles = surface.info().triangles;
-        surface.free();
-        return { triangles };
-      } catch (e) {
-        const error = e as { kind?: string; message: string };
-        return { kind: error.kind, message: error.message };
-      }
-    },
-    [url, maxBytes] as const,
-  );
+/**
+ * Runs fetchSurface in the page: the triangle count, or the error's kind and
+ * message. A string, so that vitest does not rewrite its dynamic import.
+ */
+function fetchInPage(url: string, maxBytes?: number): Promise<{ triangles?: number; kind?: string; message?: string }> {
+  const options = JSON.stringify(maxBytes ? { maxBytes } : {});
+  return browser.page.evaluate(`(async () => {
+    const core = await import("/src/core/index.ts");
+    await core.initCore();
+    try {
+      const surface = await core.fetchSurface(${JSON.stringify(url)}, ${options});
+      const triangles = surface.info().triangles;
+      surface.free();
+      return { triangles };
+    } catch (e) {
+      return { kind: e.kind, message: e.message };
+    }
+  })()`);
 }
 
 describe("fetchSurface in the browser", () => {
@@ -91,7 +91,7 @@ describe("fetchSurface in the browser", () => {
     for (const model of ["escape", "absolute"]) {
       const result = await fetchInPage(`/fixtures/models/${model}.gltf`);
       expect(result).toMatchObject({ kind: "invalid" });
-      expect((result as { message: string }).message).toMatch(/which is not read/);
+      expect(result.message).toMatch(/which is not read/);
     }
     expect(requested).not.toContain("/fixtures/secret.bin");
   });

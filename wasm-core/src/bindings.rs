@@ -268,6 +268,22 @@ impl RawBleeding {
             .collect())
     }
 
+    /// New balls of every source that has some: `[source, x, y, z, nx, ny, nz]` each.
+    #[wasm_bindgen(js_name = takeAllNewBalls)]
+    pub fn take_all_new_balls(&mut self) -> Vec<f32> {
+        let taken = self.inner.take_all_new_balls();
+        let count: usize = taken.iter().map(|(_, balls)| balls.len()).sum();
+        let mut out = Vec::with_capacity(count * 7);
+        for (id, balls) in taken {
+            for b in balls {
+                out.push(id as f32);
+                out.extend(b.centre.as_vec3().to_array());
+                out.extend(b.normal.as_vec3().to_array());
+            }
+        }
+        out
+    }
+
     /// `[x, y, z, vx, vy, vz, speed, nx, ny, nz, travelled, stopCode, radius]`.
     pub fn droplet(&self, source: f64) -> JsResult<Vec<f64>> {
         Ok(droplet_array(&self.inner.droplet(source_id(source)?)?))

@@ -2,6 +2,20 @@
 //!
 //! One module per concept; `bindings` is the only place that knows about wasm-bindgen.
 
+// Input never panics: no unwrap, expect or unchecked indexing outside tests.
+#![cfg_attr(
+    not(test),
+    deny(
+        clippy::unwrap_used,
+        clippy::expect_used,
+        clippy::panic,
+        clippy::indexing_slicing,
+        clippy::unreachable,
+        clippy::todo,
+        clippy::unimplemented
+    )
+)]
+
 pub mod bindings;
 pub mod error;
 pub mod load;

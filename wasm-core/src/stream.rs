@@ -165,6 +165,8 @@ struct Source {
     stop: Option<Stop>,
     balls: Vec<Ball>,
     sent: usize,
+    /// Listed in `Bleeding::pending` (at most once, so that list stays bounded).
+    queued: bool,
 }
 
 /// Any number of sources on one surface. The surface is passed to each call
@@ -175,6 +177,11 @@ pub struct Bleeding {
     sources: Vec<Source>,
     /// Balls held by all sources together (what `limits.max_balls` caps).
     balls: usize,
+    /// Sources whose front still moves: a step costs what they cost, however
+    /// many have stopped.
+    moving: Vec<u32>,
+    /// Sources with balls not yet taken.
+    pending: Vec<u32>,
 }
 
 impl Bleeding {
@@ -184,6 +191,8 @@ impl Bleeding {
             options,
             sources: Vec::new(),
             balls: 0,
+            moving: Vec::new(),
+            pending: Vec::new(),
         })
     }
 
@@ -217,9 +226,13 @@ impl Bleeding {
             stop: None,
             balls: vec![rest],
             sent: 0,
+            queued: true,
         });
         self.balls += 1;
-        Ok(self.sources.len() as u32 - 1)
+        let id = self.sources.len() as u32 - 1;
+        self.moving.push(id);
+        self.pending.push(id);
+        Ok(id)
     }
 
     /// New gravity for new sources and for fronts still moving (they re-walk from where they are).
@@ -256,12 +269,23 @@ impl Bleeding {
             )));
         }
         self.check_room(most as usize)?;
-        let mut balls = 0;
-        for source in &mut self.sources {
-            source.advance(surface, &self.options, dt);
-            balls += source.balls.len();
-        }
-        self.balls = balls;
+        let options = &self.options;
+        let (sources, pending) = (&mut self.sources, &mut self.pending);
+        let mut laid = 0;
+        self.moving.retain(|&id| {
+            let Some(source) = sources.get_mut(id as usize) else {
+                return false;
+            };
+            let before = source.balls.len();
+            source.advance(surface, options, dt);
+            laid += source.balls.len() - before;
+            if !source.queued && source.balls.len() > source.sent {
+                source.queued = true;
+                pending.push(id);
+            }
+            source.stop.is_none()
+        });
+        self.balls += laid;
         Ok(())
     }
 
@@ -269,9 +293,9 @@ impl Bleeding {
     /// c1 (or its current speed), and a ball is laid every `ball_spacing`.
     fn most_balls_in(&self, dt: f64) -> f64 {
         let o = &self.options;
-        self.sources
+        self.moving
             .iter()
-            .filter(|s| s.stop.is_none())
+            .filter_map(|&id| self.sources.get(id as usize))
             .map(|s| (s.speed.max(o.speed.c1) * dt / o.ball_spacing).ceil() + 1.0)
             .sum()
     }
@@ -294,7 +318,30 @@ impl Bleeding {
         let source = self.source_mut(source)?;
         let start = source.sent;
         source.sent = source.balls.len();
-        Ok(&source.balls[start..])
+        Ok(source.balls.get(start..).unwrap_or_default())
+    }
+
+    /// Every source's balls laid since they were last taken, in one pass over
+    /// only the sources that have some: `(source, balls)` pairs.
+    pub fn take_all_new_balls(&mut self) -> Vec<(u32, &[Ball])> {
+        let mut ids = std::mem::take(&mut self.pending);
+        ids.sort_unstable();
+        let mut taken = Vec::with_capacity(ids.len());
+        for &id in &ids {
+            if let Some(source) = self.sources.get_mut(id as usize) {
+                let start = source.sent;
+                source.sent = source.balls.len();
+                source.queued = false;
+                taken.push((id, start));
+            }
+        }
+        taken
+            .into_iter()
+            .filter_map(|(id, start)| {
+                let balls = self.sources.get(id as usize)?.balls.get(start..)?;
+                (!balls.is_empty()).then_some((id, balls))
+            })
+            .collect()
     }
 
     /// The whole track laid so far.
@@ -325,6 +372,8 @@ impl Bleeding {
     pub fn clear(&mut self) {
         self.sources.clear();
         self.balls = 0;
+        self.moving.clear();
+        self.pending.clear();
     }
 
     /// Balls held by all sources together.

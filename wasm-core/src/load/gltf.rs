@@ -98,10 +98,11 @@ fn split_glb(bytes: &[u8]) -> Result<(Chunk<'_>, Option<Chunk<'_>>)> {
         )));
     }
     // Bytes past the declared length are ignored, as other viewers do.
-    let glb = gltf::Glb::from_slice(&bytes[..declared.min(bytes.len())]).map_err(|e| match e {
-        gltf::Error::Binary(e) => glb_error(e, declared, bytes.len()),
-        other => Error::format(format!("GLB file is malformed: {other}")),
-    })?;
+    let glb =
+        gltf::Glb::from_slice(bytes.get(..declared).unwrap_or(bytes)).map_err(|e| match e {
+            gltf::Error::Binary(e) => glb_error(e, declared, bytes.len()),
+            other => Error::format(format!("GLB file is malformed: {other}")),
+        })?;
     Ok((glb.json, glb.bin))
 }
 
@@ -145,7 +146,7 @@ fn trim_json(json: &[u8]) -> &[u8] {
         .iter()
         .rposition(|&b| b != 0 && !b.is_ascii_whitespace())
         .map_or(0, |i| i + 1);
-    &json[..end]
+    json.get(..end).unwrap_or_default()
 }
 
 /// The document; when gltf-json cannot read it, says why (not JSON, not glTF,

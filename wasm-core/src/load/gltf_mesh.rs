@@ -114,8 +114,13 @@ fn triangles(mode: Mode, order: &[u32]) -> Vec<[u32; 3]> {
                 .collect(),
             None => Vec::new(),
         },
-        _ => order.chunks_exact(3).map(|t| [t[0], t[1], t[2]]).collect(),
+        _ => order.chunks_exact(3).filter_map(triple).collect(),
     }
+}
+
+/// A chunk of three as an array.
+pub(super) fn triple<T: Copy>(chunk: &[T]) -> Option<[T; 3]> {
+    chunk.try_into().ok()
 }
 
 /// Copies the vertices `triangles` use (in accessor order, so a primitive that

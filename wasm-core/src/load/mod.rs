@@ -136,11 +136,12 @@ pub fn from_arrays(positions: &[f32], indices: &[u32]) -> Result<TriangleSoup> {
     let soup = TriangleSoup {
         positions: positions
             .chunks_exact(3)
-            .map(|p| DVec3::new(p[0].into(), p[1].into(), p[2].into()))
+            .filter_map(gltf_mesh::triple)
+            .map(|p: [f32; 3]| DVec3::from(p.map(f64::from)))
             .collect(),
         triangles: indices
             .chunks_exact(3)
-            .map(|t| [t[0], t[1], t[2]])
+            .filter_map(gltf_mesh::triple)
             .collect(),
         stats: LoadStats {
             primitives: 1,
@@ -177,7 +178,7 @@ pub fn detect_format(bytes: &[u8]) -> Result<Format> {
     }
     let looks_text = is_text(bytes);
     if looks_text && starts_with_ignore_case(text, b"solid") {
-        let head = &bytes[..bytes.len().min(1 << 16)];
+        let head = bytes.get(..1 << 16).unwrap_or(bytes);
         if contains_ignore_case(head, b"facet") || contains_ignore_case(bytes, b"endsolid") {
             return Ok(Format::StlAscii);
         }
@@ -235,7 +236,7 @@ fn skip_bom_and_space(bytes: &[u8]) -> &[u8] {
         .iter()
         .position(|b| !b.is_ascii_whitespace())
         .unwrap_or(bytes.len());
-    &bytes[start..]
+    bytes.get(start..).unwrap_or_default()
 }
 
 /// Text files have no control bytes other than tab/CR/LF/FF (checked on the first 4 KiB).

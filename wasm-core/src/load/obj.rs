@@ -1,6 +1,7 @@
 //! OBJ reader on tobj: faces of every object/group, positions only.
 //! Materials are never read.
 
+use super::gltf_mesh::triple;
 use super::TriangleSoup;
 use crate::error::{Error, Result};
 use glam::DVec3;
@@ -46,10 +47,11 @@ pub(super) fn load(bytes: &[u8]) -> Result<TriangleSoup> {
             .chunks_exact(3)
             .map(|p| {
                 let next = soup.positions.len() as u32;
-                let key = [p[0], p[1], p[2]].map(f64::to_bits);
+                let p = triple(p).unwrap_or_default();
+                let key = p.map(f64::to_bits);
                 let id = *shared.entry(key).or_insert(next);
                 if id == next {
-                    soup.positions.push(DVec3::from_slice(p));
+                    soup.positions.push(DVec3::from(p));
                 }
                 id
             })
@@ -59,7 +61,8 @@ pub(super) fn load(bytes: &[u8]) -> Result<TriangleSoup> {
         let tris = mesh
             .indices
             .chunks_exact(3)
-            .map(|t| [id(t[0]), id(t[1]), id(t[2])]);
+            .filter_map(triple)
+            .map(|t| t.map(id));
         soup.triangles.extend(tris);
         soup.stats.primitives += 1;
     }
@@ -110,9 +113,13 @@ fn lines(bytes: &[u8]) -> impl Iterator<Item = &[u8]> {
         let (line, next) = match end {
             Some(i) => {
                 let crlf = rest.get(i..i + 2) == Some(b"\r\n");
-                (&rest[..i], &rest[i + if crlf { 2 } else { 1 }..])
+                let (line, end) = rest.split_at(i);
+                (
+                    line,
+                    end.get(if crlf { 2 } else { 1 }..).unwrap_or_default(),
+                )
             }
-            None => (rest, &rest[rest.len()..]),
+            None => (rest, &[][..]),
         };
         rest = next;
         Some(line)
@@ -123,7 +130,8 @@ fn lines(bytes: &[u8]) -> impl Iterator<Item = &[u8]> {
 fn obj_error(e: LoadError, text: &[u8], read_to: u64) -> Error {
     // tobj reads a line and parses it before the next; `read_to` is that line's end.
     let end = (read_to as usize).saturating_sub(1).min(text.len());
-    let line = 1 + text[..end].iter().filter(|&&b| b == b'\n').count();
+    let before = text.get(..end).unwrap_or_default();
+    let line = 1 + before.iter().filter(|&&b| b == b'\n').count();
     match e {
         LoadError::FaceParseError => Error::format(format!(
             "OBJ line {line}: bad face vertex (face indices must be whole numbers)"

@@ -39,7 +39,7 @@ fn binary_facets(bytes: &[u8]) -> Option<u64> {
     }
     let whole = (len - HEADER) / FACET;
     match declared {
-        0 if whole > 0 && (len - HEADER) % FACET == 0 => Some(whole),
+        0 if whole > 0 && (len - HEADER).is_multiple_of(FACET) => Some(whole),
         n if n > 0 && n <= whole => Some(n),
         _ => None,
     }
@@ -125,7 +125,7 @@ fn solids_for_stl_io(bytes: &[u8]) -> Vec<Vec<u8>> {
         let rest = match line.get(..5) {
             Some(head) if head.eq_ignore_ascii_case(b"solid") => {
                 solids.push(b"solid ".to_vec());
-                &line[5..]
+                line.get(5..).unwrap_or_default()
             }
             _ => line,
         };

@@ -19,8 +19,10 @@ impl Csr {
                 *o += 1;
             }
         }
-        for i in 0..rows {
-            offsets[i + 1] += offsets[i];
+        let mut total = 0;
+        for o in offsets.iter_mut() {
+            total += *o;
+            *o = total;
         }
         let mut fill = offsets.clone();
         let mut items = vec![0u32; pairs.len()];
@@ -65,7 +67,7 @@ pub(crate) fn build(vertex_count: usize, triangles: &[[u32; 3]]) -> Adjacency {
         let f = f as u32;
         let mut fe = [0u32; 3];
         for (k, slot) in fe.iter_mut().enumerate() {
-            let (a, b) = (t[k], t[(k + 1) % 3]);
+            let (a, b) = (super::corner(*t, k), super::corner(*t, k + 1));
             let key = (a.min(b), a.max(b));
             let id = *ids.entry(key).or_insert_with(|| {
                 edges.push(Edge {
@@ -76,11 +78,14 @@ pub(crate) fn build(vertex_count: usize, triangles: &[[u32; 3]]) -> Adjacency {
                 face_counts.push(0);
                 edges.len() as u32 - 1
             });
-            let (edge, count) = (&mut edges[id as usize], &mut face_counts[id as usize]);
-            if let Some(side) = edge.faces.get_mut(*count as usize) {
-                *side = f;
+            if let (Some(edge), Some(count)) =
+                (edges.get_mut(id as usize), face_counts.get_mut(id as usize))
+            {
+                if let Some(side) = edge.faces.get_mut(*count as usize) {
+                    *side = f;
+                }
+                *count += 1;
             }
-            *count += 1;
             *slot = id;
         }
         face_edges.push(fe);

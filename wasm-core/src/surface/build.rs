@@ -81,10 +81,18 @@ pub(crate) fn weld_and_clean(soup: &TriangleSoup, options: &SurfaceOptions) -> R
     let mut positions = Vec::new();
     for t in kept.iter_mut() {
         for v in t.iter_mut() {
-            let slot = &mut new_id[*v as usize];
+            let Some(slot) = new_id.get_mut(*v as usize) else {
+                continue;
+            };
             if *slot == u32::MAX {
                 *slot = positions.len() as u32;
-                positions.push(welder.positions[*v as usize]);
+                positions.push(
+                    welder
+                        .positions
+                        .get(*v as usize)
+                        .copied()
+                        .unwrap_or_default(),
+                );
             }
             *v = *slot;
         }

@@ -54,6 +54,8 @@ impl Bvh {
         });
         // Explicit stack: (node, start, end) ranges of `order` still to split.
         let mut stack = vec![(0usize, 0usize, triangles.len())];
+        // Ranges and node ids below come from this loop itself, never from input.
+        #[allow(clippy::indexing_slicing)]
         while let Some((node, start, end)) = stack.pop() {
             let (mut min, mut max) = (DVec3::INFINITY, DVec3::NEG_INFINITY);
             for &f in &bvh.order[start..end] {

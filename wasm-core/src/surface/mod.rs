@@ -84,6 +84,16 @@ impl Default for SurfaceOptions {
     }
 }
 
+/// Corner `i` (mod 3) of a triangle's three values: corner arithmetic without indexing.
+pub fn corner<T: Copy>(values: [T; 3], i: usize) -> T {
+    let [a, b, c] = values;
+    match i % 3 {
+        0 => a,
+        1 => b,
+        _ => c,
+    }
+}
+
 /// Coordinates stored coarser than this fraction of the model size lose its shape.
 const PRECISION_WARNING: f64 = 1e-4;
 

@@ -126,7 +126,7 @@ impl Surface {
                     _ => {
                         // One near zero, at corner i: the edge opposite it, [v(i+1)–v(i+2)].
                         let i = small.iter().position(|&s| s).unwrap_or(0);
-                        let edge = self.face_edges(face)[(i + 1) % 3];
+                        let edge = super::corner(self.face_edges(face), i + 1);
                         let [e0, e1] = self.edge(edge).vertices;
                         let weight =
                             |v: u32| tri.iter().position(|&c| c == v).map_or(0.0, |k| bary[k]);

@@ -5,7 +5,7 @@
 use super::descent::{face_flow, is_sloped, move_slope, opposite_corner, side, Side};
 use super::face::{bary_in_face, cross_face};
 use super::{Carrier, Move, Stop};
-use crate::surface::{Surface, SurfacePoint, NO_FACE};
+use crate::surface::{corner as corner_of, Surface, SurfacePoint, NO_FACE};
 use glam::DVec3;
 
 pub(super) fn leave_edge(
@@ -31,7 +31,7 @@ pub(super) fn leave_edge(
         if !is_sloped(rate) {
             continue;
         }
-        let o = surface.position(surface.triangle(f)[corner]);
+        let o = surface.position(corner_of(surface.triangle(f), corner));
         match side(flow, a, b, o) {
             // Never straight back into the face we just left (no ping-pong).
             Side::Into
@@ -46,8 +46,7 @@ pub(super) fn leave_edge(
     if let Some((_, face, corner)) = best {
         let point = SurfacePoint::Edge { edge: edge_id, t };
         let bary = bary_in_face(surface, face, &point).ok_or(Stop::Boundary)?;
-        let mut exits = [true; 3];
-        exits[corner] = false;
+        let exits = [0, 1, 2].map(|i| i != corner);
         return cross_face(surface, gravity, face, bary, exits);
     }
     // An edge with no face across it is the mesh boundary: flow over it drips off.
@@ -89,7 +88,7 @@ pub(super) fn carries_flow(surface: &Surface, gravity: DVec3, edge_id: u32) -> b
         let Some(corner) = opposite_corner(surface, f, &edge) else {
             return false;
         };
-        let o = surface.position(surface.triangle(f)[corner]);
+        let o = surface.position(corner_of(surface.triangle(f), corner));
         match side(flow, a, b, o) {
             Side::Into => false,
             Side::Out => !missing,

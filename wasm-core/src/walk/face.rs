@@ -24,9 +24,10 @@ pub(super) fn cross_face(
     }
     let rate = surface.barycentric_direction(face, flow);
     let mut exit: Option<(usize, f64)> = None;
-    for i in 0..3 {
-        if exits[i] && rate[i] < 0.0 {
-            let t = bary[i].max(0.0) / -rate[i];
+    let (rates, barys) = (rate.to_array(), bary.to_array());
+    for (i, ((&open, &r), &b)) in exits.iter().zip(&rates).zip(&barys).enumerate() {
+        if open && r < 0.0 {
+            let t = b.max(0.0) / -r;
             if exit.is_none_or(|(_, best)| t < best) {
                 exit = Some((i, t));
             }

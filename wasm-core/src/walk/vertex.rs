@@ -5,7 +5,7 @@ use super::descent::{face_flow, in_wedge, is_sloped, move_slope};
 use super::edge::carries_flow;
 use super::face::cross_face;
 use super::{Carrier, Move, Stop};
-use crate::surface::{Surface, SurfacePoint};
+use crate::surface::{corner as corner_of, Surface, SurfacePoint};
 use glam::DVec3;
 
 #[derive(Clone, Copy)]
@@ -41,8 +41,8 @@ pub(super) fn leave_vertex(
         let Some(corner) = tri.iter().position(|&c| c == v) else {
             continue;
         };
-        let a = surface.position(tri[(corner + 1) % 3]);
-        let b = surface.position(tri[(corner + 2) % 3]);
+        let a = surface.position(corner_of(tri, corner + 1));
+        let b = surface.position(corner_of(tri, corner + 2));
         if came_from != Some(Carrier::Face(face)) && in_wedge(p, a, b, flow) {
             offer(rate, Way::Face { face, corner });
         }
@@ -80,8 +80,7 @@ pub(super) fn leave_vertex(
         Way::Face { face, corner } => {
             let mut bary = DVec3::ZERO;
             bary[corner] = 1.0;
-            let mut exits = [false; 3];
-            exits[corner] = true;
+            let exits = [0, 1, 2].map(|i| i == corner);
             return cross_face(surface, gravity, face, bary, exits);
         }
         Way::Edge { edge, to } => Move {

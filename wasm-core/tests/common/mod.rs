@@ -96,7 +96,7 @@ pub fn grid_triangles(n: u32, rng: &mut Rng) -> Vec<[u32; 3]> {
 pub fn disc(n: u32, jitter: f64, rng: &mut Rng, height: impl Fn(f64, f64) -> f64) -> TriangleSoup {
     let mut s = grid(n, jitter, rng, |_, _| false, |_, _| 0.0);
     for p in s.positions.iter_mut() {
-        let (u, v) = (p.x as f64, p.z as f64);
+        let (u, v) = (p.x, p.z);
         let x = u * (1.0 - v * v / 2.0).sqrt();
         let z = v * (1.0 - u * u / 2.0).sqrt();
         *p = DVec3::new(x, height(x, z), z);

@@ -170,3 +170,38 @@ fn max_balls_caps_the_balls_held_and_new_sources() {
     assert_error(more.map_or(Ok(()), Err), ErrorKind::Limit, "maxBalls");
     assert!(b.ball_count() <= 300);
 }
+
+#[test]
+fn taking_all_new_balls_at_once_gives_each_sources_own() {
+    let s = plane();
+    let starts = [DVec3::new(-0.05, 0.1, -0.08), DVec3::new(0.05, 0.1, -0.02)];
+    let mut one_by_one = Bleeding::new(StreamOptions::default()).unwrap();
+    for at in starts {
+        one_by_one.add_source(&s, at).unwrap();
+    }
+    let mut all_at_once = one_by_one.clone();
+    let mut compared = 0;
+    for frame in 0..200 {
+        one_by_one.step(&s, 1.0 / 60.0).unwrap();
+        all_at_once.step(&s, 1.0 / 60.0).unwrap();
+        if frame % 7 != 0 {
+            continue;
+        }
+        let all: Vec<(u32, Vec<_>)> = all_at_once
+            .take_all_new_balls()
+            .into_iter()
+            .map(|(id, balls)| (id, balls.to_vec()))
+            .collect();
+        let each: Vec<(u32, Vec<_>)> = (0..2)
+            .map(|id| (id, one_by_one.take_new_balls(id).unwrap().to_vec()))
+            .filter(|(_, balls)| !balls.is_empty())
+            .collect();
+        assert_eq!(all, each, "frame {frame}");
+        compared += all.len();
+    }
+    assert!(compared > 10, "{compared} batches compared");
+    assert!(
+        all_at_once.take_all_new_balls().is_empty(),
+        "nothing is sent twice"
+    );
+}

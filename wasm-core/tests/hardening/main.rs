@@ -3,7 +3,6 @@
 //! tests/core/hardening.test.ts and tests/cli/).
 
 #[path = "../common/mod.rs"]
-#[allow(dead_code)]
 mod common;
 mod extremes;
 mod files;

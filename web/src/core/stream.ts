@@ -42,6 +42,9 @@ export function defaultBleedingOptions(): Required<BleedingOptions> {
 /** Floats per ball in `takeNewBalls`: centre xyz, surface normal xyz. */
 export const BALL_STRIDE = 6;
 
+/** Floats per ball in `takeAllNewBalls`: source id, centre xyz, surface normal xyz. */
+export const SOURCE_BALL_STRIDE = 7;
+
 const STOPS: (StopReason | null)[] = [null, "minimum", "flat", "boundary", "max-steps", "max-length", "max-time"];
 
 /**
@@ -89,6 +92,11 @@ export class Bleeding {
   /** Groove balls laid since the last call for this source (BALL_STRIDE floats each). */
   takeNewBalls(source: number): Float32Array {
     return this.raw.takeNewBalls(source);
+  }
+
+  /** Every source's balls laid since last taken, in one call (SOURCE_BALL_STRIDE floats each). */
+  takeAllNewBalls(): Float32Array {
+    return this.raw.takeAllNewBalls();
   }
 
   droplet(source: number): DropletState {
