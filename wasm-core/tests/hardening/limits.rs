@@ -200,8 +200,15 @@ fn taking_all_new_balls_at_once_gives_each_sources_own() {
         compared += all.len();
     }
     assert!(compared > 10, "{compared} batches compared");
-    assert!(
-        all_at_once.take_all_new_balls().is_empty(),
-        "nothing is sent twice"
-    );
+    let rest: usize = all_at_once
+        .take_all_new_balls()
+        .iter()
+        .map(|(_, b)| b.len())
+        .sum();
+    let rest_each: usize = (0..2)
+        .map(|id| one_by_one.take_new_balls(id).unwrap().len())
+        .sum();
+    assert_eq!(rest, rest_each);
+    let again = all_at_once.take_all_new_balls();
+    assert!(again.is_empty(), "nothing is sent twice");
 }
