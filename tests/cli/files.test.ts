@@ -131,3 +131,61 @@ describe("the CLI honours every option it takes", () => {
     expectError(cli("info", BOX, "--max-triangles", "5"), /more than 5 triangles/);
   });
 });
+
+/** A GLB built in the test: `doc` with `bin` as its binary chunk. */
+function glb(doc: object, bin: Uint8Array): Uint8Array {
+  const pad = (bytes: Uint8Array, fill: number) => {
+    const out = new Uint8Array(Math.ceil(bytes.length / 4) * 4).fill(fill);
+    out.set(bytes);
+    return out;
+  };
+  const json = pad(
+    new TextEncoder().encode(
+      JSON.stringify({ asset: { version: "2.0" }, buffers: [{ byteLength: bin.length }], ...doc }),
+    ),
+    0x20,
+  );
+  const body = pad(bin, 0);
+  const out = new Uint8Array(12 + 8 + json.length + 8 + body.length);
+  const view = new DataView(out.buffer);
+  out.set(new TextEncoder().encode("glTF"), 0);
+  view.setUint32(4, 2, true);
+  view.setUint32(8, out.length, true);
+  view.setUint32(12, json.length, true);
+  out.set(new TextEncoder().encode("JSON"), 16);
+  out.set(json, 20);
+  view.setUint32(20 + json.length, body.length, true);
+  out.set(new TextEncoder().encode("BIN\0"), 24 + json.length);
+  out.set(body, 28 + json.length);
+  return out;
+}
+
+function writeTemp(name: string, bytes: Uint8Array): string {
+  const path = join(mkdtempSync(join(tmpdir(), "bloodstream-defect-")), name);
+  writeFileSync(path, bytes);
+  return path;
+}
+
+describe("the CLI on the hardening pass's files", () => {
+  it("refuses instancing past --max-triangles with exit 2, not a trap", () => {
+    const n = 20_000;
+    const positions = new Float32Array(n * 3).map((_, i) =>
+      i % 3 === 2 ? 0 : ((Math.floor(i / 3) >> (i % 3)) & 1) * 1e-3,
+    );
+    const doc = {
+      bufferViews: [{ buffer: 0, byteLength: positions.byteLength }],
+      accessors: [{ bufferView: 0, componentType: 5126, count: n, type: "VEC3" }],
+      meshes: [{ primitives: [{ attributes: { POSITION: 0 }, mode: 5 }] }],
+      nodes: Array.from({ length: 31 }, (_, i) => ({ mesh: 0, translation: [0, 0, i * 0.01] })),
+      scenes: [{ nodes: Array.from({ length: 31 }, (_, i) => i) }],
+    };
+    const file = writeTemp("strip.glb", glb(doc, new Uint8Array(positions.buffer)));
+    expectError(cli("info", file, "--max-triangles", "100000"), /more than 100000 triangles \(maxTriangles\)/);
+  });
+
+  it("refuses a cycle of 200,000 child links at once", () => {
+    const children = (c: number) => Array(200_000).fill(c);
+    const doc = { nodes: [{ children: children(1) }, { children: children(0) }], scenes: [{ nodes: [0, 1] }] };
+    expectError(cli("info", writeTemp("cycle.glb", glb(doc, new Uint8Array(4)))), /no triangles/);
+  });
+});
