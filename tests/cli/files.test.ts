@@ -189,3 +189,14 @@ describe("the CLI on the hardening pass's files", () => {
     expectError(cli("info", writeTemp("cycle.glb", glb(doc, new Uint8Array(4)))), /no triangles/);
   });
 });
+
+describe("the CLI's units", () => {
+  it("scales a millimetre organ to meters and says so", () => {
+    const liver = corpusPath("organs/openhelp/Liver.stl");
+    const asIs = JSON.parse(cli("info", liver).stdout);
+    const auto = JSON.parse(cli("info", liver, "--units", "auto").stdout);
+    expect([asIs.units, asIs.unitsGuessed, auto.units, auto.unitsGuessed]).toEqual(["m", false, "mm", true]);
+    expect(auto.bbox.max[1]).toBeCloseTo(asIs.bbox.max[1] / 1000, 6);
+    expectError(cli("info", liver, "--units", "inch"), /--units must be m, cm, mm or auto/);
+  });
+});

@@ -23,6 +23,7 @@ pub mod options;
 pub mod speed;
 pub mod stream;
 pub mod surface;
+pub mod units;
 pub mod walk;
 
 pub use error::{Error, Result};

@@ -10,6 +10,7 @@ use crate::load::LoadLimits;
 use crate::speed::{SpeedLaw, SpeedModel};
 use crate::stream::{StreamLimits, StreamOptions};
 use crate::surface::SurfaceOptions;
+use crate::units::UnitChoice;
 use crate::walk::WalkOptions;
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
@@ -39,6 +40,8 @@ pub struct JsOptions {
 pub struct JsSurfaceOptions {
     pub weld_tolerance: Option<f64>,
     pub max_triangles: Option<u32>,
+    /// "m" (default), "cm", "mm" or "auto".
+    pub units: Option<String>,
 }
 
 /// Parses an options object, refusing `null` anywhere with the option's name.
@@ -71,6 +74,7 @@ impl JsSurfaceOptions {
         serde_json::json!({
             "weldTolerance": SurfaceOptions::default().weld_tolerance,
             "maxTriangles": LoadLimits::default().max_triangles,
+            "units": "m",
         })
         .to_string()
     }
@@ -84,7 +88,14 @@ impl JsSurfaceOptions {
                 "weldTolerance must be >= 0, got {weld_tolerance}"
             )));
         }
-        Ok(SurfaceOptions { weld_tolerance })
+        let units = match &self.units {
+            Some(text) => UnitChoice::parse(text)?,
+            None => UnitChoice::default(),
+        };
+        Ok(SurfaceOptions {
+            weld_tolerance,
+            units,
+        })
     }
 
     pub fn limits(&self) -> Result<LoadLimits> {

@@ -14,6 +14,7 @@ mod weld;
 
 use crate::error::Result;
 use crate::load::TriangleSoup;
+use crate::units::{Unit, UnitChoice};
 use adjacency::Csr;
 use bvh::Bvh;
 use glam::DVec3;
@@ -65,7 +66,13 @@ pub struct SurfaceInfo {
     /// Triangles dropped: zero area after welding, or a duplicate of another.
     pub degenerate_triangles: u32,
     pub skipped_primitives: u32,
+    /// In meters, like everything of the surface.
     pub bbox: BoundingBox,
+    /// The model's unit (given, or guessed when asked for "auto").
+    pub units: Unit,
+    pub units_guessed: bool,
+    /// Meters per model unit: the model was scaled by this to meters.
+    pub meters_per_unit: f64,
     /// Things that load but may not be what the file meant (precision lost).
     pub warnings: Vec<String>,
 }
@@ -74,12 +81,15 @@ pub struct SurfaceInfo {
 pub struct SurfaceOptions {
     /// Weld distance as a fraction of the bounding-box diagonal.
     pub weld_tolerance: f64,
+    /// The model's unit; the surface is in meters.
+    pub units: UnitChoice,
 }
 
 impl Default for SurfaceOptions {
     fn default() -> Self {
         Self {
             weld_tolerance: 1e-6,
+            units: UnitChoice::Meters,
         }
     }
 }
@@ -92,6 +102,16 @@ pub fn corner<T: Copy>(values: [T; 3], i: usize) -> T {
         1 => b,
         _ => c,
     }
+}
+
+/// The bounding-box diagonal of some points.
+fn diagonal(points: &[DVec3]) -> f64 {
+    let (mut min, mut max) = (DVec3::INFINITY, DVec3::NEG_INFINITY);
+    for p in points {
+        min = min.min(*p);
+        max = max.max(*p);
+    }
+    (max - min).length()
 }
 
 /// Coordinates stored coarser than this fraction of the model size lose its shape.
@@ -136,7 +156,12 @@ pub struct Surface {
 impl Surface {
     pub fn new(soup: &TriangleSoup, options: &SurfaceOptions) -> Result<Surface> {
         let faces = build::weld_and_clean(soup, options)?;
-        let (positions, triangles) = (faces.positions, faces.triangles);
+        let (mut positions, triangles) = (faces.positions, faces.triangles);
+        let (unit, guessed) = options.units.resolve(diagonal(&positions));
+        let meters = unit.meters();
+        if meters != 1.0 {
+            positions.iter_mut().for_each(|p| *p *= meters);
+        }
         let adjacency = adjacency::build(positions.len(), &triangles);
         let corners =
             |t: &[u32; 3]| t.map(|v| positions.get(v as usize).copied().unwrap_or(DVec3::ZERO));
@@ -179,7 +204,10 @@ impl Surface {
                 min: min.to_array(),
                 max: max.to_array(),
             },
-            warnings: precision_warning(soup.stored_precision, (max - min).length())
+            units: unit,
+            units_guessed: guessed,
+            meters_per_unit: meters,
+            warnings: precision_warning(soup.stored_precision * meters, (max - min).length())
                 .into_iter()
                 .collect(),
         };

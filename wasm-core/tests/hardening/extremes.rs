@@ -151,3 +151,31 @@ fn coordinates_stored_coarsely_far_from_the_origin_are_warned_about() {
     assert_eq!(warnings.len(), 1);
     assert!(warnings[0].contains("precision lost"), "{warnings:?}");
 }
+
+#[test]
+fn corpus_organs_get_the_unit_a_person_would_say_they_have() {
+    use bloodstream_core::units::{Unit, UnitChoice};
+    let corpus = concat!(env!("CARGO_MANIFEST_DIR"), "/../../shared/corpus/organs/");
+    let organs = [
+        ("openhelp/Liver.stl", Unit::Mm),
+        ("openhelp/Heart.stl", Unit::Mm),
+        ("openhelp/Kidney_left.stl", Unit::Mm),
+        ("openhelp/Stomach.stl", Unit::Mm),
+        ("sofa/share/mesh/liver-smooth.obj", Unit::Cm),
+        ("sofa/share/mesh/liver.obj", Unit::Cm),
+    ];
+    for (path, unit) in organs {
+        let bytes = std::fs::read(format!("{corpus}{path}")).expect("corpus organ");
+        let soup = load_by_path(&bytes, |_| None).unwrap();
+        let options = SurfaceOptions {
+            units: UnitChoice::Auto,
+            ..SurfaceOptions::default()
+        };
+        let s = Surface::new(&soup, &options).unwrap();
+        let info = s.info();
+        assert_eq!((info.units, info.units_guessed), (unit, true), "{path}");
+        let [min, max] = [info.bbox.min, info.bbox.max].map(DVec3::from);
+        let size = (max - min).length();
+        assert!((0.02..=0.4).contains(&size), "{path}: {size} m across");
+    }
+}

@@ -39,6 +39,7 @@ fn weld_tolerance_is_relative_to_the_model_size() {
         &seam,
         &SurfaceOptions {
             weld_tolerance: 1e-3,
+            ..Default::default()
         },
     )
     .unwrap();
@@ -47,6 +48,7 @@ fn weld_tolerance_is_relative_to_the_model_size() {
         &two_triangles_with_seam(1e-9),
         &SurfaceOptions {
             weld_tolerance: 0.0,
+            ..Default::default()
         },
     )
     .unwrap();
@@ -127,6 +129,7 @@ fn bad_indices_and_non_finite_positions_are_errors_not_panics() {
     assert!(Surface::new(&nan, &SurfaceOptions::default()).is_err());
     let odd = SurfaceOptions {
         weld_tolerance: f64::NAN,
+        ..Default::default()
     };
     assert!(Surface::new(&soup(&positions, &[[0, 1, 2]]), &odd).is_ok());
 }

@@ -1,15 +1,16 @@
 // `bloodstream info FILE` and `bloodstream trace FILE --at X,Y,Z`: JSON on stdout;
 // bad input exits 2 with one `error:` line on stderr.
-import { DEFAULT_MAX_BYTES, initNode, Surface, trace, type TraceOptions } from "../core/node.js";
+import { DEFAULT_MAX_BYTES, initNode, Surface, trace, type SurfaceOptions, type TraceOptions } from "../core/node.js";
 import { parseArgs, parseNumber, parseVec3, UsageError } from "./args.js";
 import { readModel, readSibling } from "./files.js";
 
 const USAGE = `usage:
-  bloodstream info FILE [--weld T] [--max-bytes N] [--max-triangles N]
+  bloodstream info FILE [--units m|cm|mm|auto] [--weld T] [--max-bytes N] [--max-triangles N]
   bloodstream trace FILE --at X,Y,Z [--gravity X,Y,Z] [--c1 V] [--c2 V]
                     [--speed-model closed-form|inertial] [--drag V]
                     [--max-steps N] [--max-length M] [--max-time S]
-                    [--weld T] [--max-bytes N] [--max-triangles N]
+                    [--units m|cm|mm|auto] [--weld T] [--max-bytes N] [--max-triangles N]
+Lengths are meters: a model in other --units is scaled to meters (--at too is in meters).
 FILE is .glb, .gltf (external buffers read only from its folder), .stl or .obj.`;
 
 const VALUE_OPTIONS = new Set([
@@ -25,9 +26,10 @@ const VALUE_OPTIONS = new Set([
   "weld",
   "max-bytes",
   "max-triangles",
+  "units",
 ]);
 const FLAGS = new Set(["help"]);
-const LOAD_OPTIONS = new Set(["weld", "max-bytes", "max-triangles"]);
+const LOAD_OPTIONS = new Set(["weld", "max-bytes", "max-triangles", "units"]);
 
 export async function runCli(argv: string[]): Promise<number> {
   try {
@@ -68,8 +70,14 @@ function loadSurface(file: string, options: Map<string, string>): Surface {
   return Surface.fromBytes(bytes, {
     weldTolerance: number("weld"),
     maxTriangles: number("max-triangles"),
+    units: units(options.get("units")),
     resolve: (path, byteLength) => readSibling(file, path, byteLength),
   });
+}
+
+function units(text: string | undefined): SurfaceOptions["units"] {
+  if (text === undefined || ["m", "cm", "mm", "auto"].includes(text)) return text as SurfaceOptions["units"];
+  throw new UsageError(`--units must be m, cm, mm or auto, got "${text}"`);
 }
 
 function optionalNumber(options: Map<string, string>): (name: string) => number | undefined {

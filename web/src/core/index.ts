@@ -2,7 +2,15 @@ export { initCore, wasmMemoryBytes } from "./wasm.js";
 export { errorMessage, bloodstreamError, isBloodstreamError } from "./errors.js";
 export type { BloodstreamError, ErrorKind } from "./errors.js";
 export { Surface, defaultSurfaceOptions } from "./surface.js";
-export type { SurfaceInfo, SurfaceOptions, SurfaceLimits, SurfaceHit, MeshArrays, BufferResolver } from "./surface.js";
+export type {
+  SurfaceInfo,
+  SurfaceOptions,
+  SurfaceLimits,
+  SurfaceHit,
+  MeshArrays,
+  BufferResolver,
+  Unit,
+} from "./surface.js";
 export { trace } from "./walk.js";
 export type { TraceOptions, TraceResult } from "./walk.js";
 export { Bleeding, BALL_STRIDE, SOURCE_BALL_STRIDE, defaultBleedingOptions } from "./stream.js";

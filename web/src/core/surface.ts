@@ -11,7 +11,13 @@ export interface SurfaceInfo {
   nonManifoldEdges: number;
   degenerateTriangles: number;
   skippedPrimitives: number;
+  /** In meters, like everything of a Surface. */
   bbox: { min: Vec3; max: Vec3 };
+  /** The model's unit: as given, or guessed for "auto". */
+  units: Unit;
+  unitsGuessed: boolean;
+  /** The model was scaled by this to meters. */
+  metersPerUnit: number;
   /** Loaded, but maybe not as meant (e.g. precision lost far from the origin). */
   warnings: string[];
 }
@@ -19,7 +25,15 @@ export interface SurfaceInfo {
 /** A request for an external glTF buffer: `path` is decoded, relative, inside the model's folder. */
 export type BufferResolver = (path: string, byteLength: number) => Uint8Array | ArrayBuffer | undefined;
 
+export type Unit = "m" | "cm" | "mm";
+
 export interface SurfaceLimits {
+  /**
+   * The model's unit (default "m", glTF's): the surface is scaled to meters.
+   * "auto" guesses from the size: the unit that makes it 2–40 cm across, nearest
+   * 9 cm (log scale) when several do; `info()` says what was chosen.
+   */
+  units?: Unit | "auto";
   /** Weld distance as a fraction of the bounding-box diagonal (default 1e-6). */
   weldTolerance?: number;
   /** Triangles once every glTF mesh instance is placed (default 4,194,304). */
