@@ -3,8 +3,8 @@
 
 use crate::error::Error;
 use crate::load::{self, BufferRequest};
-use crate::options::{JsOptions, JsSurfaceOptions};
-use crate::stream::{timed_trace, Bleeding, Droplet, StreamOptions, TimedTrack};
+use crate::options::{JsFlowOptions, JsOptions, JsSurfaceOptions};
+use crate::stream::{timed_trace, Ball, Bleeding, Droplet, StreamOptions, TimedTrack};
 use crate::surface::Surface;
 use crate::walk::Stop;
 use glam::DVec3;
@@ -238,10 +238,55 @@ impl RawBleeding {
     }
 
     #[wasm_bindgen(js_name = addSource)]
-    pub fn add_source(&mut self, x: f64, y: f64, z: f64) -> JsResult<u32> {
-        Ok(self
-            .inner
-            .add_source(&self.surface, finite_point(x, y, z)?)?)
+    /// A wound at the surface point closest to (x, y, z); `flow_json`: `FlowOptions`
+    /// (rate in mL/min, pulse, heartRate per minute, clotHalfLife s), each optional.
+    pub fn add_source(&mut self, x: f64, y: f64, z: f64, flow_json: &str) -> JsResult<u32> {
+        let flow = JsFlowOptions::parse(flow_json)?.flow(&self.inner.options().flow)?;
+        let at = finite_point(x, y, z)?;
+        Ok(self.inner.add_source_with(&self.surface, at, flow)?)
+    }
+
+    /// Where the blood is, in mL: `Ledger` JSON.
+    #[wasm_bindgen(js_name = ledgerJson)]
+    pub fn ledger_json(&self) -> String {
+        serde_json::to_string(&self.inner.ledger()).unwrap_or_default()
+    }
+
+    /// Events since the last call: `[Event]` JSON.
+    #[wasm_bindgen(js_name = takeEventsJson)]
+    pub fn take_events_json(&mut self) -> String {
+        serde_json::to_string(&self.inner.take_events()).unwrap_or_default()
+    }
+
+    /// The pool of a stream, or `null`: `PoolShape` JSON.
+    #[wasm_bindgen(js_name = poolJson)]
+    pub fn pool_json(&self, stream: f64) -> JsResult<String> {
+        let pool = self.inner.pool(source_id(stream)?)?;
+        Ok(serde_json::to_string(&pool).unwrap_or_default())
+    }
+
+    /// Falling drops: `[x, y, z, vx, vy, vz, volume (mL)]` each.
+    #[wasm_bindgen(js_name = fallingDrops)]
+    pub fn falling_drops(&self) -> Vec<f64> {
+        let drops = self.inner.falling_drops();
+        let each = |(p, v, volume): (DVec3, DVec3, f64)| {
+            let mut d = [0.0; 7];
+            d[..3].copy_from_slice(&p.to_array());
+            d[3..6].copy_from_slice(&v.to_array());
+            d[6] = volume * 1e6;
+            d
+        };
+        drops.into_iter().flat_map(each).collect()
+    }
+
+    /// Simulation time, seconds.
+    pub fn time(&self) -> f64 {
+        self.inner.time()
+    }
+
+    #[wasm_bindgen(js_name = woundCount)]
+    pub fn wound_count(&self) -> u32 {
+        self.inner.wound_count()
     }
 
     #[wasm_bindgen(js_name = sourceCount)]
@@ -262,10 +307,7 @@ impl RawBleeding {
     #[wasm_bindgen(js_name = takeNewBalls)]
     pub fn take_new_balls(&mut self, source: f64) -> JsResult<Vec<f32>> {
         let balls = self.inner.take_new_balls(source_id(source)?)?;
-        Ok(balls
-            .iter()
-            .flat_map(|b| [b.centre.as_vec3().to_array(), b.normal.as_vec3().to_array()].concat())
-            .collect())
+        Ok(balls.iter().flat_map(ball_floats).collect())
     }
 
     /// New balls of every source that has some: `[source, x, y, z, nx, ny, nz]` each.
@@ -273,12 +315,11 @@ impl RawBleeding {
     pub fn take_all_new_balls(&mut self) -> Vec<f32> {
         let taken = self.inner.take_all_new_balls();
         let count: usize = taken.iter().map(|(_, balls)| balls.len()).sum();
-        let mut out = Vec::with_capacity(count * 7);
+        let mut out = Vec::with_capacity(count * (BALL_FLOATS + 1));
         for (id, balls) in taken {
             for b in balls {
                 out.push(id as f32);
-                out.extend(b.centre.as_vec3().to_array());
-                out.extend(b.normal.as_vec3().to_array());
+                out.extend(ball_floats(b));
             }
         }
         out
@@ -300,8 +341,30 @@ impl RawBleeding {
     }
 }
 
+/// Floats per ball: centre, normal, width and depth (m), volume (µL), born (s).
+/// Matches `BALL_STRIDE` in web/src/core/stream.ts.
+const BALL_FLOATS: usize = 10;
+
+fn ball_floats(b: &Ball) -> [f32; BALL_FLOATS] {
+    let [x, y, z] = b.centre.as_vec3().to_array();
+    let [nx, ny, nz] = b.normal.as_vec3().to_array();
+    let volume = (b.volume * 1e9) as f32;
+    [
+        x,
+        y,
+        z,
+        nx,
+        ny,
+        nz,
+        b.width as f32,
+        b.depth as f32,
+        volume,
+        b.born as f32,
+    ]
+}
+
 fn droplet_array(d: &Droplet) -> Vec<f64> {
-    let mut out = Vec::with_capacity(13);
+    let mut out = Vec::with_capacity(14);
     out.extend(d.position.to_array());
     out.extend(d.velocity.to_array());
     out.push(d.speed);
@@ -309,6 +372,7 @@ fn droplet_array(d: &Droplet) -> Vec<f64> {
     out.push(d.travelled);
     out.push(stop_code(d.stop));
     out.push(d.radius);
+    out.push(d.volume * 1e6);
     out
 }
 
@@ -322,5 +386,7 @@ fn stop_code(stop: Option<Stop>) -> f64 {
         Some(Stop::MaxSteps) => 4.0,
         Some(Stop::MaxLength) => 5.0,
         Some(Stop::MaxTime) => 6.0,
+        Some(Stop::Overhang) => 7.0,
+        Some(Stop::Dry) => 8.0,
     }
 }

@@ -16,8 +16,11 @@
     )
 )]
 
+pub mod basin;
 pub mod bindings;
 pub mod error;
+pub mod film;
+pub mod flow;
 pub mod load;
 pub mod options;
 pub mod speed;

@@ -6,9 +6,11 @@
 //! option the object being made does not use.
 
 use crate::error::{Error, Result};
+use crate::film::WidthModel;
+use crate::flow::{SourceFlow, ML_PER_MIN};
 use crate::load::LoadLimits;
 use crate::speed::{SpeedLaw, SpeedModel};
-use crate::stream::{StreamLimits, StreamOptions};
+use crate::stream::{Floor, StreamLimits, StreamOptions};
 use crate::surface::SurfaceOptions;
 use crate::units::UnitChoice;
 use crate::walk::WalkOptions;
@@ -32,6 +34,69 @@ pub struct JsOptions {
     pub droplet_radius: Option<f64>,
     pub max_balls_per_step: Option<u32>,
     pub max_balls: Option<u32>,
+    /// "thin-film" (default) or "fixed" (the paper's ball radius).
+    pub width_model: Option<WidthModel>,
+    /// Degrees.
+    pub contact_angle: Option<f64>,
+    pub detach_bond: Option<f64>,
+    /// The default flow of new sources (see `JsFlowOptions`).
+    pub rate: Option<f64>,
+    pub pulse: Option<f64>,
+    pub heart_rate: Option<f64>,
+    pub clot_half_life: Option<f64>,
+    pub floor: Option<JsFloor>,
+}
+
+/// A wound's flow as JavaScript gives it: mL/min, beats per minute, seconds.
+#[derive(Debug, Default, Clone, Copy, Deserialize, Serialize)]
+#[serde(rename_all = "camelCase", deny_unknown_fields)]
+pub struct JsFlowOptions {
+    pub rate: Option<f64>,
+    pub pulse: Option<f64>,
+    pub heart_rate: Option<f64>,
+    /// Seconds; 0 means the wound never clots.
+    pub clot_half_life: Option<f64>,
+}
+
+#[derive(Debug, Clone, Copy, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct JsFloor {
+    pub point: [f64; 3],
+    pub normal: [f64; 3],
+}
+
+impl JsFlowOptions {
+    pub fn parse(json: &str) -> Result<Self> {
+        parse_object(json, "flow")
+    }
+
+    /// The flow, anything left out as in `base`.
+    pub fn flow(&self, base: &SourceFlow) -> Result<SourceFlow> {
+        let clot = self
+            .clot_half_life
+            .map(|h| if h == 0.0 { f64::INFINITY } else { h });
+        let flow = SourceFlow {
+            rate: self.rate.map_or(base.rate, |r| r * ML_PER_MIN),
+            pulse: self.pulse.unwrap_or(base.pulse),
+            heart_rate: self.heart_rate.map_or(base.heart_rate, |h| h / 60.0),
+            clot_half_life: clot.unwrap_or(base.clot_half_life),
+        };
+        flow.validate()?;
+        Ok(flow)
+    }
+
+    fn from_flow(flow: &SourceFlow) -> Self {
+        Self {
+            rate: Some(flow.rate / ML_PER_MIN),
+            pulse: Some(flow.pulse),
+            heart_rate: Some(flow.heart_rate * 60.0),
+            clot_half_life: Some(if flow.clot_half_life.is_finite() {
+                flow.clot_half_life
+            } else {
+                0.0
+            }),
+        }
+    }
 }
 
 /// Options of `Surface.fromBytes` / `fromArrays`.
@@ -109,12 +174,20 @@ impl JsSurfaceOptions {
 }
 
 /// Options only `Bleeding` uses, and options only `trace` uses.
-const BLEEDING_ONLY: [&str; 5] = [
+const BLEEDING_ONLY: [&str; 13] = [
     "ballRadius",
     "ballSpacing",
     "dropletRadius",
     "maxBallsPerStep",
     "maxBalls",
+    "widthModel",
+    "contactAngle",
+    "detachBond",
+    "rate",
+    "pulse",
+    "heartRate",
+    "clotHalfLife",
+    "floor",
 ];
 const TRACE_ONLY: [&str; 2] = ["maxLength", "maxTime"];
 
@@ -142,6 +215,15 @@ impl JsOptions {
                 "option {name} is not used by {user} (it is an option of {owner})"
             ))),
             None => Ok(()),
+        }
+    }
+
+    fn flow_options(&self) -> JsFlowOptions {
+        JsFlowOptions {
+            rate: self.rate,
+            pulse: self.pulse,
+            heart_rate: self.heart_rate,
+            clot_half_life: self.clot_half_life,
         }
     }
 
@@ -201,6 +283,10 @@ impl JsOptions {
                 .unwrap_or(d.limits.max_balls_per_step),
             max_balls: self.max_balls.unwrap_or(d.limits.max_balls),
         };
+        let floor = self.floor.map(|f| Floor {
+            point: DVec3::from(f.point),
+            normal: DVec3::from(f.normal),
+        });
         let options = StreamOptions {
             speed: self.speed()?,
             gravity: walk.gravity,
@@ -208,6 +294,11 @@ impl JsOptions {
             droplet_radius: self.droplet_radius.unwrap_or(d.droplet_radius),
             max_steps: walk.max_steps,
             limits,
+            width_model: self.width_model.unwrap_or(d.width_model),
+            contact_angle: self.contact_angle.map_or(d.contact_angle, f64::to_radians),
+            detach_bond: self.detach_bond.unwrap_or(d.detach_bond),
+            flow: self.flow_options().flow(&d.flow)?,
+            floor,
             ..d
         };
         options.validate()?;
@@ -217,6 +308,7 @@ impl JsOptions {
 
 impl From<&StreamOptions> for JsOptions {
     fn from(o: &StreamOptions) -> Self {
+        let flow = JsFlowOptions::from_flow(&o.flow);
         Self {
             c1: Some(o.speed.c1),
             c2: Some(o.speed.c2),
@@ -229,6 +321,17 @@ impl From<&StreamOptions> for JsOptions {
             droplet_radius: Some(o.droplet_radius),
             max_balls_per_step: Some(o.limits.max_balls_per_step),
             max_balls: Some(o.limits.max_balls),
+            width_model: Some(o.width_model),
+            contact_angle: Some(o.contact_angle.to_degrees()),
+            detach_bond: Some(o.detach_bond),
+            rate: flow.rate,
+            pulse: flow.pulse,
+            heart_rate: flow.heart_rate,
+            clot_half_life: flow.clot_half_life,
+            floor: o.floor.map(|f| JsFloor {
+                point: f.point.to_array(),
+                normal: f.normal.to_array(),
+            }),
             ..Self::default()
         }
     }

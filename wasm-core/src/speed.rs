@@ -86,7 +86,8 @@ impl SpeedLaw {
         match self.model {
             SpeedModel::ClosedForm => terminal * t,
             SpeedModel::Inertial => {
-                terminal * t + (v0 - terminal) * (1.0 - (-self.drag * t).exp()) / self.drag
+                // -exp_m1 is 1 − e^(−drag·t) without cancelling for tiny t.
+                (terminal * t + (v0 - terminal) * -(-self.drag * t).exp_m1() / self.drag).max(0.0)
             }
         }
     }
@@ -106,7 +107,8 @@ impl SpeedLaw {
     /// Distance is increasing in t, so bisection on a bracket always converges.
     fn inertial_time_to_cover(&self, v0: f64, terminal: f64, distance: f64) -> Option<f64> {
         let reach = |t: f64| self.distance_after(v0, terminal, t) - distance;
-        let mut high = distance / terminal.max(v0).max(f64::MIN_POSITIVE);
+        // Enough: distance_after(t) >= terminal·t − terminal/drag, however slow it starts.
+        let mut high = distance / terminal.max(f64::MIN_POSITIVE) + 1.0 / self.drag;
         let mut tries = 0;
         while reach(high) < 0.0 {
             high *= 2.0;

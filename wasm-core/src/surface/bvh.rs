@@ -6,14 +6,14 @@ use glam::DVec3;
 const LEAF_SIZE: usize = 4;
 
 #[derive(Debug, Clone, Copy)]
-struct Node {
-    min: DVec3,
-    max: DVec3,
+pub(crate) struct Node {
+    pub min: DVec3,
+    pub max: DVec3,
     /// Leaf: first index into `order`; interior: index of the first child
     /// (the second child follows it).
-    first: u32,
+    pub first: u32,
     /// Faces in a leaf; 0 marks an interior node.
-    count: u32,
+    pub count: u32,
 }
 
 #[derive(Debug, Clone, Default)]
@@ -31,6 +31,18 @@ pub(crate) struct Hit {
 }
 
 impl Bvh {
+    pub(crate) fn node(&self, index: usize) -> Option<&Node> {
+        self.nodes.get(index)
+    }
+
+    /// The faces of a leaf.
+    pub(crate) fn leaf(&self, node: &Node) -> &[u32] {
+        let start = node.first as usize;
+        self.order
+            .get(start..start + node.count as usize)
+            .unwrap_or_default()
+    }
+
     pub(crate) fn build(positions: &[DVec3], triangles: &[[u32; 3]]) -> Bvh {
         let corners = |f: u32| -> [DVec3; 3] {
             let t = triangles.get(f as usize).copied().unwrap_or([0; 3]);

@@ -8,6 +8,7 @@ mod adjacency;
 mod build;
 mod bvh;
 mod point;
+mod ray;
 pub mod tolerance;
 mod triangle;
 mod weld;
@@ -18,6 +19,7 @@ use crate::units::{Unit, UnitChoice};
 use adjacency::Csr;
 use bvh::Bvh;
 use glam::DVec3;
+pub use ray::RayHit;
 
 /// Marks "no face on this side" in `Edge::faces`.
 pub const NO_FACE: u32 = u32::MAX;

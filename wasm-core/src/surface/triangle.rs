@@ -3,48 +3,44 @@
 use glam::DVec3;
 
 /// Barycentric coordinates (over a, b, c) of the point of triangle abc closest
-/// to `p` (Ericson, Real-Time Collision Detection §5.1.5). Exact zeros where
-/// the closest point is on an edge or a vertex.
+/// to `p`: the projection onto the plane when it falls inside, else the nearest
+/// point of the three edges. Exact zeros where the closest point is on an edge
+/// or a vertex. Built from cross products and per-edge projections (not from
+/// differences of dot products, which cancel on thin slivers).
 pub(crate) fn closest_barycentric(p: DVec3, a: DVec3, b: DVec3, c: DVec3) -> DVec3 {
-    let ab = b - a;
-    let ac = c - a;
-    let ap = p - a;
-    let d1 = ab.dot(ap);
-    let d2 = ac.dot(ap);
-    if d1 <= 0.0 && d2 <= 0.0 {
-        return DVec3::X;
+    let n = (b - a).cross(c - a);
+    let nn = n.length_squared();
+    if nn > 0.0 && nn.is_finite() {
+        let q = p - n * (n.dot(p - a) / nn);
+        let u = n.dot((c - b).cross(q - b)) / nn;
+        let v = n.dot((a - c).cross(q - c)) / nn;
+        let w = n.dot((b - a).cross(q - a)) / nn;
+        if u >= 0.0 && v >= 0.0 && w >= 0.0 {
+            let sum = u + v + w;
+            return DVec3::new(u, v, w) / sum;
+        }
     }
-    let bp = p - b;
-    let d3 = ab.dot(bp);
-    let d4 = ac.dot(bp);
-    if d3 >= 0.0 && d4 <= d3 {
-        return DVec3::Y;
-    }
-    let vc = d1 * d4 - d3 * d2;
-    if vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0 {
-        let v = d1 / (d1 - d3);
-        return DVec3::new(1.0 - v, v, 0.0);
-    }
-    let cp = p - c;
-    let d5 = ab.dot(cp);
-    let d6 = ac.dot(cp);
-    if d6 >= 0.0 && d5 <= d6 {
-        return DVec3::Z;
-    }
-    let vb = d5 * d2 - d1 * d6;
-    if vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0 {
-        let w = d2 / (d2 - d6);
-        return DVec3::new(1.0 - w, 0.0, w);
-    }
-    let va = d3 * d6 - d5 * d4;
-    if va <= 0.0 && (d4 - d3) >= 0.0 && (d5 - d6) >= 0.0 {
-        let w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
-        return DVec3::new(0.0, 1.0 - w, w);
-    }
-    let denom = 1.0 / (va + vb + vc);
-    let v = vb * denom;
-    let w = vc * denom;
-    let bary = DVec3::new(1.0 - v - w, v, w);
+    // Outside (or degenerate): the nearest of the three edges.
+    let edge = |from: DVec3, to: DVec3| {
+        let e = to - from;
+        let ee = e.length_squared();
+        let t = if ee > 0.0 {
+            ((p - from).dot(e) / ee).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        (p.distance_squared(from + e * t), t)
+    };
+    let (dab, tab) = edge(a, b);
+    let (dbc, tbc) = edge(b, c);
+    let (dca, tca) = edge(c, a);
+    let bary = if dab <= dbc && dab <= dca {
+        DVec3::new(1.0 - tab, tab, 0.0)
+    } else if dbc <= dca {
+        DVec3::new(0.0, 1.0 - tbc, tbc)
+    } else {
+        DVec3::new(tca, 0.0, 1.0 - tca)
+    };
     if bary.is_finite() {
         bary
     } else {

@@ -24,6 +24,10 @@ pub enum Stop {
     MaxSteps,
     MaxLength,
     MaxTime,
+    /// Blood only: the front reached a face that faces down and hangs there.
+    Overhang,
+    /// Blood only: a front with no wound behind it spent its volume.
+    Dry,
 }
 
 /// What a straight piece of the track runs on.
@@ -125,7 +129,9 @@ impl Walker {
     /// a zero or non-finite gravity stops at once as `Flat` (nothing is downhill).
     pub fn new(surface: &Surface, start: SurfacePoint, gravity: DVec3, max_steps: u32) -> Self {
         let snapped = surface.snap(start);
-        let point = snapped.unwrap_or(start);
+        // Off the surface (a bad id, NaN coordinates): stop at once, from a point
+        // that has a position.
+        let point = snapped.unwrap_or(SurfacePoint::Vertex(0));
         let unit = unit_direction(gravity);
         let stop = match (snapped, unit) {
             (None, _) => Some(Stop::Boundary),

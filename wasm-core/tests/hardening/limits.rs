@@ -212,3 +212,24 @@ fn taking_all_new_balls_at_once_gives_each_sources_own() {
     let again = all_at_once.take_all_new_balls();
     assert!(again.is_empty(), "nothing is sent twice");
 }
+
+#[test]
+fn a_resting_wound_with_a_hair_of_room_left_does_not_stall_a_step() {
+    // Found by the stream fuzz target (fuzz/regressions/stream-second-step-hangs.bin):
+    // the second step never returned, waking the same wound 1 ulp apart.
+    let s = surface(&soup(
+        &[
+            DVec3::new(0.0, 2.84375, 0.0),
+            DVec3::new(1.0, 0.0, 0.0),
+            DVec3::new(1.0, -2.25, 1.0),
+        ],
+        &[[0, 1, 2]],
+    ));
+    let mut b = Bleeding::new(StreamOptions::default()).unwrap();
+    b.add_source(&s, DVec3::new(0.0, 1.0, 1e-6)).unwrap();
+    b.step(&s, 45.17578125).unwrap();
+    b.step(&s, 96.0).unwrap();
+    let ledger = b.ledger();
+    assert!(ledger.imbalance() < 1e-9, "{ledger:?}");
+    assert!(ledger.lost > 0.0, "it dripped off the edge: {ledger:?}");
+}

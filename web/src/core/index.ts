@@ -14,7 +14,17 @@ export type {
 export { trace } from "./walk.js";
 export type { TraceOptions, TraceResult } from "./walk.js";
 export { Bleeding, BALL_STRIDE, SOURCE_BALL_STRIDE, defaultBleedingOptions } from "./stream.js";
-export type { BleedingOptions, DropletState } from "./stream.js";
+export type {
+  BleedingOptions,
+  BleedingEvent,
+  BleedingEventKind,
+  DropletState,
+  FallingDrop,
+  Floor,
+  FlowOptions,
+  Ledger,
+  PoolShape,
+} from "./stream.js";
 export { fetchSurface, externalBuffers, bufferUrl, DEFAULT_MAX_BYTES } from "./fetch.js";
 export type { FetchOptions, ExternalBuffer } from "./fetch.js";
 export type { Vec3, StopReason, SpeedModel, SpeedOptions } from "./types.js";

@@ -3,7 +3,33 @@ import { encodeOptions, vec3Arg } from "./options.js";
 import type { Surface } from "./surface.js";
 import type { SpeedOptions, StopReason, Vec3 } from "./types.js";
 
-export interface BleedingOptions extends SpeedOptions {
+/** A wound's bleed. */
+export interface FlowOptions {
+  /** mL/min at the cut (default 2: a capillary ooze). */
+  rate?: number;
+  /** 0 steady (venous, capillary) … 1 spurts that stop between beats (arterial). Default 0. */
+  pulse?: number;
+  /** Beats per minute of a pulsing bleed (default 72). */
+  heartRate?: number;
+  /** Seconds for the rate to halve as the wound clots (default 600); 0: it never clots. */
+  clotHalfLife?: number;
+}
+
+/** A plane drops land on: a point and its upward normal. */
+export interface Floor {
+  point: Vec3;
+  normal: Vec3;
+}
+
+export interface BleedingOptions extends SpeedOptions, FlowOptions {
+  /** The groove's section: "thin-film" from the flow and slope (default), or "fixed" (the paper's ballRadius). */
+  widthModel?: "thin-film" | "fixed";
+  /** Degrees: blood's contact angle on wet tissue (default 40): the rivulet's profile and when drops let go. */
+  contactAngle?: number;
+  /** Tunes when a hanging drop lets go: at Bond number detachBond·(1 − cos contactAngle) (default 4.5, about 0.05 mL). */
+  detachBond?: number;
+  /** Where falling drops land when they miss the organ; without one they are lost. */
+  floor?: Floor;
   /** Model-space gravity for new sources, default (0, -1, 0). */
   gravity?: Vec3;
   /** Groove ball radius, meters. */
@@ -32,6 +58,57 @@ export interface DropletState {
   travelled: number;
   /** Why it stopped, or null while it moves. */
   stop: StopReason | null;
+  /** mL in the front droplet (or hanging from an overhang or edge, once it hangs). */
+  volume: number;
+}
+
+/** Where all the blood is, mL. `bled` equals onTissue + inFlight + onFloor + lost. */
+export interface Ledger {
+  bled: number;
+  groove: number;
+  fronts: number;
+  pools: number;
+  hanging: number;
+  onTissue: number;
+  inFlight: number;
+  onFloor: number;
+  lost: number;
+}
+
+export type BleedingEventKind =
+  "cut" | "stop" | "pool" | "spill" | "drip" | "land" | "floor" | "lost" | "drain" | "clot";
+
+export interface BleedingEvent {
+  /** Simulation seconds. */
+  time: number;
+  kind: BleedingEventKind;
+  /** The stream it concerns (the ids of balls and droplets). */
+  stream: number;
+  /** The wound the blood came from. */
+  source: number;
+  position: Vec3;
+  /** mL of the drop, spill or pool. */
+  volume: number;
+  /** For "stop": why. */
+  stop?: StopReason;
+}
+
+export interface PoolShape {
+  /** Height of the flat surface along −gravity, meters. */
+  level: number;
+  depth: number;
+  /** Wetted area, m². */
+  area: number;
+  /** mL. */
+  volume: number;
+  full: boolean;
+}
+
+export interface FallingDrop {
+  position: Vec3;
+  velocity: Vec3;
+  /** mL. */
+  volume: number;
 }
 
 /** The core's defaults for every option (meters, seconds). */
@@ -39,13 +116,27 @@ export function defaultBleedingOptions(): Required<BleedingOptions> {
   return JSON.parse(raw.defaultBleedingOptionsJson());
 }
 
-/** Floats per ball in `takeNewBalls`: centre xyz, surface normal xyz. */
-export const BALL_STRIDE = 6;
+/**
+ * Floats per ball in `takeNewBalls`: centre xyz, surface normal xyz, the groove's
+ * width and depth there (m), the volume it holds (µL), and when it was laid
+ * (simulation seconds: its age is `time − born`).
+ */
+export const BALL_STRIDE = 10;
 
-/** Floats per ball in `takeAllNewBalls`: source id, centre xyz, surface normal xyz. */
-export const SOURCE_BALL_STRIDE = 7;
+/** Floats per ball in `takeAllNewBalls`: the stream id, then BALL_STRIDE floats. */
+export const SOURCE_BALL_STRIDE = BALL_STRIDE + 1;
 
-const STOPS: (StopReason | null)[] = [null, "minimum", "flat", "boundary", "max-steps", "max-length", "max-time"];
+const STOPS: (StopReason | null)[] = [
+  null,
+  "minimum",
+  "flat",
+  "boundary",
+  "max-steps",
+  "max-length",
+  "max-time",
+  "overhang",
+  "dry",
+];
 
 /**
  * Any number of bleeding sources on one surface. Only the front droplets move;
@@ -63,10 +154,45 @@ export class Bleeding {
     return JSON.parse(this.raw.optionsJson());
   }
 
-  /** Starts a bleed at the surface point closest to `at`; returns its id. */
-  addSource(at: Vec3): number {
+  /** Starts a bleed at the surface point closest to `at` (its flow: the options' unless given); returns its stream's id. */
+  addSource(at: Vec3, flow: FlowOptions = {}): number {
     const [x, y, z] = vec3Arg(at, "bleed position");
-    return this.raw.addSource(x, y, z);
+    return this.raw.addSource(x, y, z, encodeOptions(flow, "flow"));
+  }
+
+  /** Simulation seconds since the bleeding was made or cleared. */
+  get time(): number {
+    return this.raw.time();
+  }
+
+  /** Wounds cut (each has one first stream; spills and landed drops start more). */
+  get woundCount(): number {
+    return this.raw.woundCount();
+  }
+
+  /** Where all the blood is now, mL. */
+  ledger(): Ledger {
+    return JSON.parse(this.raw.ledgerJson()) as Ledger;
+  }
+
+  /** What happened since the last call: cuts, stops, pools, spills, drips, landings, clots. */
+  takeEvents(): BleedingEvent[] {
+    return JSON.parse(this.raw.takeEventsJson()) as BleedingEvent[];
+  }
+
+  /** The pool a stopped stream fills, or null. */
+  pool(stream: number): PoolShape | null {
+    return JSON.parse(this.raw.poolJson(stream)) as PoolShape | null;
+  }
+
+  /** Drops falling now. */
+  fallingDrops(): FallingDrop[] {
+    const d = this.raw.fallingDrops();
+    const drops: FallingDrop[] = [];
+    for (let i = 0; i + 7 <= d.length; i += 7) {
+      drops.push({ position: [d[i], d[i + 1], d[i + 2]], velocity: [d[i + 3], d[i + 4], d[i + 5]], volume: d[i + 6] });
+    }
+    return drops;
   }
 
   get sourceCount(): number {
@@ -109,6 +235,7 @@ export class Bleeding {
       travelled: d[10],
       stop: STOPS[d[11]] ?? null,
       radius: d[12],
+      volume: d[13],
     };
   }
 

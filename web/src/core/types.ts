@@ -1,7 +1,8 @@
 /** A point or vector in world (or model) space, meters. */
 export type Vec3 = [number, number, number];
 
-export type StopReason = "minimum" | "flat" | "boundary" | "max-steps" | "max-length" | "max-time";
+/** Why a walk or a front stopped. "overhang" (the front hangs under a face that faces down) and "dry" (a stream with no wound behind it spent its blood) happen only to bleeding fronts. */
+export type StopReason = "minimum" | "flat" | "boundary" | "max-steps" | "max-length" | "max-time" | "overhang" | "dry";
 
 export type SpeedModel = "closed-form" | "inertial";
 

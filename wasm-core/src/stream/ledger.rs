@@ -1,0 +1,86 @@
+//! Where the blood is: the volume ledger and the events a simulation reports.
+
+use crate::walk::Stop;
+
+/// Every volume in millilitres. `bled` equals the sum of the rest.
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize)]
+#[serde(rename_all = "camelCase")]
+pub struct Ledger {
+    /// Out of every wound since its cut.
+    pub bled: f64,
+    /// In the grooves (the laid balls).
+    pub groove: f64,
+    /// In the front droplets.
+    pub fronts: f64,
+    /// In pools on the tissue.
+    pub pools: f64,
+    /// In drops hanging from overhangs and edges.
+    pub hanging: f64,
+    /// groove + fronts + pools + hanging.
+    pub on_tissue: f64,
+    /// In drops falling.
+    pub in_flight: f64,
+    /// Landed on the floor.
+    pub on_floor: f64,
+    /// Dripped off into nothing.
+    pub lost: f64,
+}
+
+impl Ledger {
+    /// The ledger's imbalance, relative to what bled (0 when nothing has).
+    pub fn imbalance(&self) -> f64 {
+        let rest = self.on_tissue + self.in_flight + self.on_floor + self.lost;
+        if self.bled > 0.0 {
+            (self.bled - rest).abs() / self.bled
+        } else {
+            rest.abs()
+        }
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum EventKind {
+    /// A wound starts bleeding (a stream starts at it).
+    Cut,
+    /// A front stopped (`stop` says why).
+    Stop,
+    /// A stopped front started a pool.
+    Pool,
+    /// A full pool overflows at its rim: a new stream starts there.
+    Spill,
+    /// A drop let go of an overhang or an edge.
+    Drip,
+    /// A falling drop landed on the organ: a new stream starts there.
+    Land,
+    /// A falling drop landed on the floor.
+    Floor,
+    /// A falling drop fell past everything.
+    Lost,
+    /// A pool or stopped front runs again after gravity turned.
+    Drain,
+    /// A wound's rate fell below 5 % of its first: it has clotted.
+    Clot,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[serde(rename_all = "camelCase")]
+pub struct Event {
+    /// Simulation time, seconds.
+    pub time: f64,
+    pub kind: EventKind,
+    /// The stream it concerns (for a cut, the stream it starts).
+    pub stream: u32,
+    /// The wound the blood came from.
+    pub source: u32,
+    pub position: [f64; 3],
+    /// mL: of the drop, the spill, the pool so far.
+    pub volume: f64,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub stop: Option<Stop>,
+}
+
+/// m³ → mL.
+pub fn ml(volume: f64) -> f64 {
+    volume * 1e6
+}
