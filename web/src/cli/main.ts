@@ -1,6 +1,17 @@
-// `bloodstream info FILE` and `bloodstream trace FILE --at X,Y,Z`: JSON on stdout;
-// bad input exits 2 with one `error:` line on stderr.
-import { DEFAULT_MAX_BYTES, initNode, Surface, trace, type SurfaceOptions, type TraceOptions } from "../core/node.js";
+// `bloodstream info FILE`, `bloodstream trace FILE --at X,Y,Z` (JSON on stdout) and
+// `bloodstream simulate FILE --script S.json` (JSON lines: every event, then the
+// ledger); bad input exits 2 with one `error:` line on stderr.
+import { createHash } from "node:crypto";
+import {
+  DEFAULT_MAX_BYTES,
+  initNode,
+  parseReplayScript,
+  simulate,
+  Surface,
+  trace,
+  type SurfaceOptions,
+  type TraceOptions,
+} from "../core/node.js";
 import { parseArgs, parseNumber, parseVec3, UsageError } from "./args.js";
 import { readModel, readSibling } from "./files.js";
 
@@ -10,6 +21,10 @@ const USAGE = `usage:
                     [--speed-model closed-form|inertial] [--drag V]
                     [--max-steps N] [--max-length M] [--max-time S]
                     [--units m|cm|mm|auto] [--weld T] [--max-bytes N] [--max-triangles N]
+  bloodstream simulate FILE --script S.json [--units m|cm|mm|auto] [--max-bytes N]
+                    replays timed cuts and gravity changes: one JSON event per line
+                    (cut, stop, pool, spill, drip, land, floor, lost, drain, clot),
+                    then {"ledger": …} (mL) and the simulated time.
 Lengths are meters: a model in other --units is scaled to meters (--at too is in meters).
 FILE is .glb, .gltf (external buffers read only from its folder), .stl or .obj.`;
 
@@ -27,6 +42,7 @@ const VALUE_OPTIONS = new Set([
   "max-bytes",
   "max-triangles",
   "units",
+  "script",
 ]);
 const FLAGS = new Set(["help"]);
 const LOAD_OPTIONS = new Set(["weld", "max-bytes", "max-triangles", "units"]);
@@ -39,6 +55,10 @@ export async function runCli(argv: string[]): Promise<number> {
       return 0;
     }
     await initNode();
+    if (args.command === "simulate") {
+      for (const line of simulateFile(args.positionals, args.options)) console.log(JSON.stringify(line));
+      return 0;
+    }
     console.log(JSON.stringify(execute(args.command, args.positionals, args.options)));
     return 0;
   } catch (error) {
@@ -59,6 +79,32 @@ function execute(command: string | undefined, positionals: string[], options: Ma
   const surface = loadSurface(positionals[0], options);
   try {
     return command === "info" ? surface.info() : traceFrom(surface, options);
+  } finally {
+    surface.free();
+  }
+}
+
+/** `simulate`: the script's events, then its ledger. The model must match the script's hash if it gives one. */
+function simulateFile(positionals: string[], options: Map<string, string>): unknown[] {
+  if (positionals.length !== 1) throw new UsageError("simulate takes one FILE");
+  const path = options.get("script");
+  if (path === undefined) throw new UsageError("simulate needs --script S.json");
+  const unused = [...options.keys()].find((name) => !["script", "units", "max-bytes"].includes(name));
+  if (unused) throw new UsageError(`simulate does not take --${unused}`);
+  const script = parseReplayScript(new TextDecoder().decode(readModel(path, 16 * 1024 * 1024)));
+  const file = positionals[0];
+  const bytes = readModel(file, optionalNumber(options)("max-bytes") ?? DEFAULT_MAX_BYTES);
+  const hash = createHash("sha256").update(bytes).digest("hex");
+  if (script.modelSha256 && script.modelSha256 !== hash) {
+    throw new Error(`the script was recorded on another model (sha256 ${script.modelSha256}, ${file} has ${hash})`);
+  }
+  const surface = Surface.fromBytes(bytes, {
+    units: units(options.get("units")) ?? script.units,
+    resolve: (p, byteLength) => readSibling(file, p, byteLength),
+  });
+  try {
+    const result = simulate(surface, script);
+    return [...result.events, { ledger: result.ledger, time: result.time }];
   } finally {
     surface.free();
   }

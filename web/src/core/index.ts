@@ -28,3 +28,5 @@ export type {
 export { fetchSurface, externalBuffers, bufferUrl, DEFAULT_MAX_BYTES } from "./fetch.js";
 export type { FetchOptions, ExternalBuffer } from "./fetch.js";
 export type { Vec3, StopReason, SpeedModel, SpeedOptions } from "./types.js";
+export { simulate, parseReplayScript } from "./simulate.js";
+export type { ReplayScript, ReplayAction, ReplayResult } from "./simulate.js";
