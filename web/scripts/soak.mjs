@@ -11,11 +11,16 @@ import { ROOT, ensureBuilt, main } from "./toolchain.mjs";
 
 /** The documented bounds. */
 const MAX_MEMORY_MB = 256;
-/** The last ten minutes' frames cost at most this many times the first ten's. */
+/**
+ * Frames cost what the wounds still bleeding cost (hanging drops letting go,
+ * drops falling): it grows while new cuts outnumber clotted ones, then levels
+ * off near T½/ln 2 bleeding wounds. The last ten minutes' frames cost at most
+ * this many times the middle ten's.
+ */
 const MAX_FRAME_GROWTH = 3;
 
 main("soak", () => ensureBuilt());
-const core = await import(join(ROOT, "web", "dist", "core", "node.js"));
+const core = await import(join(ROOT, "dist", "core", "node.js"));
 await core.initNode();
 
 const seconds = Number(process.argv[2] ?? 3600);
@@ -60,9 +65,10 @@ for (let second = 0; second < seconds; second++) {
     perSecond = [];
   }
 }
-const growth = windows.at(-1).frameMs / windows[0].frameMs;
+const middle = windows[Math.floor((windows.length - 1) / 2)];
+const growth = windows.at(-1).frameMs / middle.frameMs;
 console.log(
-  `balls taken: ${taken}; frame cost, last window / first: ${growth.toFixed(2)}×; memory ${memory().toFixed(1)} MB`,
+  `balls taken: ${taken}; frame cost, last window / middle: ${growth.toFixed(2)}×; memory ${memory().toFixed(1)} MB`,
 );
 const failures = [];
 if (memory() > MAX_MEMORY_MB) failures.push(`WASM memory ${memory().toFixed(1)} MB > ${MAX_MEMORY_MB} MB`);

@@ -937,7 +937,8 @@ fn next_time(source: &Source, room: f64, now: f64) -> Option<f64> {
         }
     }
     let mut low = now;
-    for _ in 0..60 {
+    // To a microsecond: wake-up times need no more.
+    while high - low > 1e-6 {
         let mid = 0.5 * (low + high);
         if bled(mid) < target {
             low = mid;
