@@ -1,12 +1,13 @@
 import { defineConfig } from "vitest/config";
 import { fileURLToPath } from "node:url";
 
-// Unit tests (node, no browser, no WebGL). The end-to-end test has its own config in tests/e2e/.
+// Unit tests (node, no browser, no WebGL). The end-to-end tests (tests/e2e/) and the package
+// tests (tests/package/) have their own configs.
 export default defineConfig({
   root: fileURLToPath(new URL("..", import.meta.url)),
   test: {
     include: ["tests/**/*.test.ts"],
-    exclude: ["tests/e2e/**", "**/node_modules/**"],
+    exclude: ["tests/e2e/**", "tests/package/**", "**/node_modules/**"],
     environment: "node",
   },
 });

@@ -30,7 +30,7 @@ interface Groove {
 /** A fresh bleeding whose front has run `length` meters down the plane, still moving. */
 function groove(length: number): Groove {
   const bleeding = new Bleeding(surface);
-  const view = new BleedingView(bleeding, { surface, ballRadius: 0.002 });
+  const view = new BleedingView(bleeding, { surface });
   view.addSource(TOP);
   while (bleeding.droplet(0).travelled < length) view.update(1 / 20);
   view.update(FRAME); // settle: the tiles the front left in the last big step freeze

@@ -7,7 +7,7 @@ import { join } from "node:path";
 import { corpusBytes, corpusPath } from "../corpus.js";
 import { BAD_GLTF } from "../fixtures.js";
 
-const BIN = fileURLToPath(new URL("../../web/cli/bloodstream.mjs", import.meta.url));
+const BIN = fileURLToPath(new URL("../../dist/cli/bin.js", import.meta.url));
 
 function cli(...args: string[]) {
   const result = spawnSync(process.execPath, [BIN, ...args], { encoding: "utf8" });

@@ -2,6 +2,7 @@
 // the error's kind and message, and the module still working afterwards.
 import { beforeAll, describe, expect, it } from "vitest";
 import {
+  BALL_STRIDE,
   Bleeding,
   externalBuffers,
   initNode,
@@ -133,7 +134,7 @@ describe("bytes and sizes", () => {
     thrown(() => bleeding.step(1 / 60), "limit", /maxBallsPerStep/);
     expect(bleeding.ballCount).toBe(1);
     bleeding.step(0);
-    expect(bleeding.takeNewBalls(id).length).toBe(6);
+    expect(bleeding.takeNewBalls(id).length).toBe(BALL_STRIDE); // the one ball laid
     bleeding.free();
     surface.free();
     expectUsable();

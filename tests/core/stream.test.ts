@@ -41,7 +41,7 @@ describe("Bleeding", () => {
       const count = all.length / BALL_STRIDE;
       expect(count).toBeGreaterThan(20);
       for (let k = 1; k < count; k++) {
-        const gap = Math.hypot(...[0, 1, 2].map((c) => all[k * 6 + c] - all[(k - 1) * 6 + c]));
+        const gap = Math.hypot(...[0, 1, 2].map((c) => all[k * BALL_STRIDE + c] - all[(k - 1) * BALL_STRIDE + c]));
         expect(gap).toBeLessThanOrEqual(0.001 + 1e-6);
       }
       bleeding.free();

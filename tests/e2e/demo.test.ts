@@ -121,17 +121,30 @@ describe("demo page", () => {
   it("reads a CT organ in millimetres (Liver.stl) as such: blood shows at a click", async () => {
     await page.setInputFiles("#file", corpusPath("organs/openhelp/Liver.stl"));
     await page.waitForFunction(() => window.bloodstream!.sourceCount() === 0, null, { timeout: 60_000 });
-    await page.waitForFunction(() => document.getElementById("status")!.textContent!.includes("Liver.stl (mm model)"));
+    await page.waitForFunction(() =>
+      document.getElementById("status")!.textContent!.includes("Liver.stl (mm, guessed)"),
+    );
     expect(await page.evaluate(() => window.bloodstream!.error)).toBeNull();
     const centre = (await page.evaluate(() => window.bloodstream!.organScreenCenter()))!;
     expect(centre).not.toBeNull();
-    const cut = { x: Math.round(centre.x), y: Math.round(centre.y) };
+    // Cut near the middle where the tissue faces up, so the blood runs over it (under an overhang it hangs).
+    const cut = await page.evaluate(({ x, y }) => {
+      for (let r = 0; r <= 120; r += 12) {
+        for (let a = 0; a < 2 * Math.PI; a += Math.PI / 4) {
+          const p = { x: Math.round(x + r * Math.cos(a)), y: Math.round(y + r * Math.sin(a)) };
+          if ((window.bloodstream!.normalAt(p.x, p.y)?.[1] ?? -1) > 0.5) return p;
+          if (r === 0) break;
+        }
+      }
+      return null;
+    }, centre);
+    expect(cut).not.toBeNull();
     const before = await shot("e2e-6-mm-before");
-    await page.mouse.click(cut.x, cut.y);
+    await page.mouse.click(cut!.x, cut!.y);
     await page.waitForFunction(() => window.bloodstream!.sourceCount() === 1, null, { timeout: 30_000 });
     // 2 mm balls every 0.5 mm, as on an organ in meters: wait for 6 mm of track.
     await page.waitForFunction(() => window.bloodstream!.stats().balls >= 12, null, { timeout: 90_000 });
-    const blood = await bloodPixels(page, await shot("e2e-7-mm-blood"), [cut], { baseline: before });
+    const blood = await bloodPixels(page, await shot("e2e-7-mm-blood"), [cut!], { baseline: before });
     console.log("mm model blood pixels", blood);
     expect(blood.count).toBeGreaterThan(40);
     expect(blood.near[0]).toBeGreaterThan(15);

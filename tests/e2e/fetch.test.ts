@@ -52,7 +52,7 @@ beforeAll(async () => {
     const body = FILES[path];
     return body === undefined ? route.fulfill({ status: 404, body: "" }) : route.fulfill({ status: 200, body });
   });
-  await browser.page.goto(`${inject("baseUrl")}widget.html`);
+  await browser.page.goto(`${inject("baseUrl")}element.html`);
 });
 
 afterAll(async () => {

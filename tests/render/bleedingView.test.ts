@@ -3,24 +3,25 @@
 import { describe, expect, it } from "vitest";
 import { Mesh } from "three";
 import { MarchingCubes } from "three/examples/jsm/objects/MarchingCubes.js";
-import type { Bleeding, DropletState } from "../../web/src/core/stream.js";
+import { BALL_STRIDE, SOURCE_BALL_STRIDE, type Bleeding, type DropletState } from "../../web/src/core/stream.js";
 import type { StopReason, Vec3 } from "../../web/src/core/types.js";
 import { BleedingView } from "../../web/src/render/BleedingView.js";
+import { BLEEDING_EVENTS } from "../../web/src/render/events.js";
 
 const r = 0.002;
 
 /**
  * Fronts that run straight down the plane z = 0 at `speed`, laying balls every r/4, stopping
- * after `length`; `unit` model units per meter (1000: the same, in millimetres).
+ * after `length`. The view reads the ball radius, spacing and droplet radius from `options`.
  */
 class ScriptedBleeding {
   sources: { start: Vec3; travelled: number; sent: number; stop: StopReason | null }[] = [];
   gravity: Vec3 = [0, -1, 0];
+  readonly options = { ballRadius: r, ballSpacing: r / 4, dropletRadius: 1.6 * r, c1: 0.04, gravity: [0, -1, 0] };
   constructor(
     readonly length: number,
     readonly stopAs: StopReason,
     readonly speed = 0.04,
-    readonly unit = 1,
   ) {}
   addSource(at: Vec3): number {
     this.sources.push({ start: [at[0], at[1], 0], travelled: 0, sent: 0, stop: null });
@@ -39,14 +40,18 @@ class ScriptedBleeding {
   setGravity(g: Vec3): void {
     this.gravity = g;
   }
-  takeNewBalls(id: number): Float32Array {
-    const s = this.sources[id];
-    const spacing = (r * this.unit) / 4;
+  /** Each ball as the core lays it: the source id, then BALL_STRIDE floats (centre, normal first). */
+  takeAllNewBalls(): Float32Array {
     const out: number[] = [];
-    while ((s.sent + 1) * spacing <= s.travelled + 1e-12) {
-      s.sent++;
-      out.push(s.start[0], s.start[1] - s.sent * spacing, 0, 0, 0, 1);
-    }
+    this.sources.forEach((s, id) => {
+      while ((s.sent + 1) * this.options.ballSpacing <= s.travelled + 1e-12) {
+        s.sent++;
+        const ball = new Array(BALL_STRIDE).fill(0);
+        ball.splice(0, 6, s.start[0], s.start[1] - s.sent * this.options.ballSpacing, 0, 0, 0, 1);
+        out.push(id, ...ball.slice(0, BALL_STRIDE));
+      }
+    });
+    expect(BALL_STRIDE + 1).toBe(SOURCE_BALL_STRIDE);
     return Float32Array.from(out);
   }
   droplet(id: number): DropletState {
@@ -57,10 +62,10 @@ class ScriptedBleeding {
       velocity: moving ? [0, -this.speed, 0] : [0, 0, 0],
       speed: moving ? this.speed : 0,
       normal: [0, 0, 1],
-      radius: 1.6 * r * this.unit,
+      radius: this.options.dropletRadius,
       travelled: s.travelled,
       stop: s.stop,
-    };
+    } as DropletState;
   }
   clear(): void {
     this.sources = [];
@@ -69,15 +74,15 @@ class ScriptedBleeding {
 
 function makeView(length: number, stop: StopReason) {
   const bleeding = new ScriptedBleeding(length, stop);
-  const view = new BleedingView(bleeding as unknown as Bleeding, { ballRadius: r, bleedRate: 2e-8 });
+  const view = new BleedingView(bleeding as unknown as Bleeding, { bleedRate: 2e-8 });
   return { bleeding, view };
 }
 
-/** The same bleeding in a model of `unit` units per meter, with the view's defaults. */
-function makeScaledView(length: number, stop: StopReason, unit: number) {
-  const bleeding = new ScriptedBleeding(length * unit, stop, 0.04 * unit, unit);
-  const view = new BleedingView(bleeding as unknown as Bleeding, { unitsPerMeter: unit });
-  return { bleeding, view };
+/** Every event the view sends, in order. */
+function record(view: BleedingView) {
+  const events: { type: string; detail: unknown }[] = [];
+  for (const type of BLEEDING_EVENTS) view.addEventListener(type, (e) => events.push({ type, detail: e.detail }));
+  return events;
 }
 
 function countInstances(view: BleedingView) {
@@ -125,6 +130,7 @@ describe("BleedingView", () => {
 
   it("pools where the front stops at a minimum, growing to a limit, then goes static", () => {
     const { view } = makeView(0.01, "minimum");
+    const events = record(view);
     view.addSource([0, 0, 0]);
     let balls = 0;
     for (let i = 0; i < 60 * 20; i++) view.update(1 / 60);
@@ -138,11 +144,21 @@ describe("BleedingView", () => {
     for (let i = 0; i < 100; i++) view.update(1 / 20);
     expect(view.stats().balls).toBe(full.balls); // at its maximum radius: no more balls
     expect(view.stats().frozenTiles).toBe(view.stats().tiles);
+    expect(view.busy).toBe(false);
+    // One start, one stop (1 cm at 4 cm/s: 0.25 s, within a frame), one pool; nothing else.
+    expect(events.map((e) => e.type)).toEqual(["start", "stop", "pool"]);
+    expect(events[0].detail).toEqual({ source: 0, position: [0, 0, 0], normal: [0, 0, 1] });
+    const stop = events[1].detail as { reason: string; length: number; time: number; position: Vec3 };
+    expect(stop).toMatchObject({ source: 0, reason: "minimum", length: 0.01, position: [0, -0.01, 0] });
+    expect(stop.time).toBeGreaterThanOrEqual(0.25 - 1e-9);
+    expect(stop.time).toBeLessThan(0.25 + 1 / 60 + 1e-9);
+    expect(events[2].detail).toEqual({ source: 0, position: [0, -0.01, 0] });
     view.dispose();
   });
 
   it("drips off a mesh boundary: drops fall and disappear", () => {
     const { view } = makeView(0.01, "boundary");
+    const events = record(view);
     view.addSource([0, 0, 0]);
     let maxDrops = 0;
     for (let i = 0; i < 60 * 30; i++) {
@@ -151,6 +167,14 @@ describe("BleedingView", () => {
     }
     expect(maxDrops).toBeGreaterThan(0);
     expect(view.stats().pools).toBe(0);
+    const drips = events.filter((e) => e.type === "drip");
+    expect(events.slice(0, 2).map((e) => [e.type, (e.detail as { reason?: string }).reason])).toEqual([
+      ["start", undefined],
+      ["stop", "boundary"],
+    ]);
+    expect(drips.length).toBeGreaterThan(0);
+    expect(drips.length).toBe(events.length - 2);
+    for (const drip of drips) expect(drip.detail).toMatchObject({ source: 0, drops: 1 });
     view.setGravity([0, -1, 0]);
     view.bleedRate = 0;
     for (let i = 0; i < 60 * 5; i++) view.update(1 / 60);
@@ -173,34 +197,6 @@ describe("BleedingView", () => {
     view.dispose();
   });
 
-  it("bleeds a model in millimetres as it bleeds the same model in meters", () => {
-    for (const stop of ["minimum", "boundary"] as const) {
-      const meters = makeScaledView(0.01, stop, 1);
-      const mm = makeScaledView(0.01, stop, 1000);
-      meters.view.addSource([0, 0, 0]);
-      mm.view.addSource([0, 0, 0]);
-      let drops = 0;
-      for (let i = 0; i < 600; i++) {
-        meters.view.update(1 / 20);
-        mm.view.update(1 / 20);
-        const a = meters.view.stats();
-        const b = mm.view.stats();
-        // The same but for rounding: a pool ball or a drop may come one frame apart.
-        expect({ moving: b.moving, pools: b.pools }).toEqual({ moving: a.moving, pools: a.pools });
-        expect(Math.abs(b.balls - a.balls)).toBeLessThanOrEqual(1);
-        expect(Math.abs(b.drops - a.drops)).toBeLessThanOrEqual(1);
-        expect(Math.abs(b.tiles - a.tiles)).toBeLessThanOrEqual(2);
-        drops = Math.max(drops, b.drops);
-      }
-      const end = mm.view.stats();
-      expect(end.pools).toBe(stop === "minimum" ? 1 : 0);
-      expect(end.balls).toBeGreaterThan(stop === "minimum" ? 50 : 20);
-      if (stop === "boundary") expect(drops).toBeGreaterThan(0);
-      meters.view.dispose();
-      mm.view.dispose();
-    }
-  });
-
   it("clamps the step: one huge frame moves the blood by at most maxStep", () => {
     const { bleeding, view } = makeView(1, "max-length");
     view.addSource([0, 0, 0]);
@@ -208,6 +204,37 @@ describe("BleedingView", () => {
     expect(bleeding.sources[0].travelled).toBeCloseTo(0.04 / 20, 12);
     view.update(Number.NaN);
     expect(bleeding.sources[0].travelled).toBeCloseTo(0.04 / 20, 12);
+    view.dispose();
+  });
+
+  it("reads the ball radius, spacing and droplet size from the Bleeding it draws", () => {
+    const bleeding = new ScriptedBleeding(0.05, "max-length");
+    Object.assign(bleeding.options, { ballRadius: 0.004, ballSpacing: 0.0008, dropletRadius: 0.007 });
+    const view = new BleedingView(bleeding as unknown as Bleeding);
+    expect([view.ballRadius, view.ballSpacing]).toEqual([0.004, 0.0008]);
+    expect(view.grid.cellSize).toBeCloseTo(0.004 / 3.5, 12);
+    view.dispose();
+  });
+
+  it("turns a failing bleeding into an error event, stops, and runs again after reset", () => {
+    const { bleeding, view } = makeView(0.05, "max-length");
+    const events = record(view);
+    view.addSource([0, 0, 0]);
+    const step = bleeding.step;
+    bleeding.step = () => {
+      throw Object.assign(new Error("balls held would pass maxBalls"), { name: "BloodstreamError", kind: "limit" });
+    };
+    expect(() => view.update(1 / 60)).not.toThrow();
+    expect(view.failed).toBe(true);
+    expect(events.map((e) => e.type)).toEqual(["start", "error"]);
+    expect(events[1].detail).toMatchObject({ kind: "limit", message: "balls held would pass maxBalls" });
+    view.update(1 / 60); // stopped: no second error
+    expect(events).toHaveLength(2);
+    bleeding.step = step;
+    view.reset();
+    view.addSource([0, 0, 0]);
+    view.update(1 / 60);
+    expect([view.failed, view.stats().sources]).toEqual([false, 1]);
     view.dispose();
   });
 });

@@ -3,7 +3,7 @@
 import { spawn } from "node:child_process";
 import { existsSync } from "node:fs";
 import { join } from "node:path";
-import { CORE, ROOT, ensureBuilt, npmBin, run } from "./toolchain.mjs";
+import { CORE, ROOT, buildSite, ensureBuilt, npmBin, run } from "./toolchain.mjs";
 
 const CHROMIUM = "/usr/bin/chromium";
 
@@ -50,7 +50,7 @@ function count(text) {
 const vitest = (config) => runCounted(npmBin("vitest"), ["run", "--config", join(ROOT, "tests", ...config)]);
 
 const stages = [
-  ["build", () => ensureBuilt()],
+  ["build", () => (ensureBuilt(), buildSite())],
   ["cargo fmt", () => run("cargo", ["fmt", "--check"], { cwd: CORE })],
   ["cargo clippy", () => run("cargo", ["clippy", "--all-targets", "--", "-D", "warnings"], { cwd: CORE })],
   ["cargo test", () => runCounted("cargo", ["test"], { cwd: CORE })],
@@ -59,6 +59,7 @@ const stages = [
   ["vitest (node)", () => vitest(["vitest.config.ts"])],
   ["chromium", () => ensureChromium()],
   ["vitest (e2e)", () => vitest(["e2e", "vitest.config.ts"])],
+  ["vitest (package: packed, installed in a host, under a strict CSP)", () => vitest(["package", "vitest.config.ts"])],
 ];
 
 for (const [name, stage] of stages) {

@@ -86,25 +86,46 @@ function buildWasm() {
   run(npmBin("wasm-opt"), ["-O3", ...WASM_OPT_FEATURES, WASM_OUT, "-o", WASM_OUT]);
 }
 
-const DIST = join(ROOT, "web", "dist");
+/** The package's built files (what `npm pack` ships) and, in dist/site, the demo site. */
+export const DIST = join(ROOT, "dist");
+const SRC = join(ROOT, "web", "src");
+const LIBRARY = ["core", "render", "stage", "element", "cli"].map((dir) => join(SRC, dir));
 
-/** The CLI runs on plain node: compile core + cli to JavaScript next to a copy of the wasm. */
-function buildCli() {
-  const entry = join(DIST, "cli", "main.js");
-  const inputs = [join(ROOT, "web", "src", "core"), join(ROOT, "web", "src", "cli"), WASM_OUT];
-  if (!isStale(entry, inputs)) return;
-  run(npmBin("tsc"), ["-p", join(ROOT, "web", "tsconfig.cli.json")]);
+/** The package's modules: core, add-on, stage, element and CLI compiled to JavaScript + .d.ts, next to a copy of the wasm. */
+function buildModules() {
+  const entry = join(DIST, "cli", "bin.js");
+  const config = join(ROOT, "web", "tsconfig.build.json");
+  if (!isStale(entry, [...LIBRARY, WASM_OUT, config])) return;
+  run(npmBin("tsc"), ["-p", config]);
   mkdirSync(join(DIST, "wasm"), { recursive: true });
   cpSync(PKG, join(DIST, "wasm", "pkg"), { recursive: true });
 }
 
-/** Everything `npm start`, `npm test` and the CLI need, built only when missing or stale. */
+/** The prebuilt element for plain pages: one ES module importing only "three", its .wasm beside it. */
+function buildElementBundle() {
+  const out = join(DIST, "bloodstream-organ.js");
+  const config = join(ROOT, "web", "vite.element.config.ts");
+  if (!isStale(out, [...LIBRARY, WASM_OUT, config])) return;
+  run(npmBin("vite"), ["build", "--config", config]);
+}
+
+/** The demo site (`npm run build`): dist/site, relative paths, works from any folder. */
+export function buildSite() {
+  const out = join(DIST, "site", "index.html");
+  const inputs = [SRC, join(ROOT, "web", "index.html"), join(ROOT, "web", "element.html"), join(ROOT, "public")];
+  const config = join(ROOT, "web", "vite.config.ts");
+  if (!isStale(out, [...inputs, WASM_OUT, config])) return;
+  run(npmBin("vite"), ["build", "--config", config]);
+}
+
+/** Everything `npm start`, `npm test` and the package need, built only when missing or stale. */
 export function ensureBuilt() {
   ensureNodeModules();
   ensureWasmTarget();
   ensureWasmBindgenCli();
   buildWasm();
-  buildCli();
+  buildModules();
+  buildElementBundle();
 }
 
 /** Runs a script's body; a failure is one `error:` line, not a stack trace. */

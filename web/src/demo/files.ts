@@ -1,6 +1,6 @@
 // Models from the file picker or a drop: one .glb/.gltf/.stl/.obj, plus any .bin (or
 // other) files a .gltf names as external buffers, matched by file name.
-import { Surface } from "../core/surface.js";
+import { Surface, type SurfaceLimits } from "../core/surface.js";
 import { DEFAULT_MAX_BYTES, externalBuffers } from "../core/fetch.js";
 
 const MODEL = /\.(glb|gltf|stl|obj)$/i;
@@ -15,8 +15,8 @@ export function pathFileName(path: string): string {
   return path.split("/").pop() ?? path;
 }
 
-/** Builds a surface from dropped/picked files. Throws a readable Error (the previous organ stays). */
-export async function surfaceFromFiles(files: readonly File[]): Promise<LoadedModel> {
+/** Builds a surface from dropped/picked files (with `units` etc.). Throws a readable Error (the previous organ stays). */
+export async function surfaceFromFiles(files: readonly File[], limits: SurfaceLimits = {}): Promise<LoadedModel> {
   if (files.length === 0) throw new Error("no file given");
   const models = files.filter((f) => MODEL.test(f.name));
   if (models.length === 0) {
@@ -37,5 +37,5 @@ export async function surfaceFromFiles(files: readonly File[]): Promise<LoadedMo
   }
   const resolve = find;
   // Throws the core's readable message, "model has no triangles" included.
-  return { surface: Surface.fromBytes(bytes, { resolve }), name: main.name };
+  return { surface: Surface.fromBytes(bytes, { ...limits, resolve }), name: main.name };
 }

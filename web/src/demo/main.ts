@@ -7,6 +7,9 @@ import { Demo, DEFAULT_PARAMS } from "./Demo.js";
 import { errorMessage } from "../core/errors.js";
 import { surfaceFromFiles } from "./files.js";
 
+/** Where the organ shown came from: loaded again when the units change. */
+type ModelSource = { url: URL; name: string } | { files: File[] };
+
 /**
  * Test hook for the end-to-end test, on `window.bloodstream`:
  *   ready               true once the default organ is shown and cuts work
@@ -14,6 +17,7 @@ import { surfaceFromFiles } from "./files.js";
  *   organScreenCenter() client px of the organ's middle (a point that hits it), or null
  *   organScreenBox()    client px box of the organ's projected bounds, or null
  *   hits(x, y)          whether a click at client px (x, y) would land on the organ
+ *   normalAt(x, y)      the world normal of the organ there ([x, y, z]), or null
  *   sourceCount()       cuts made so far (all layers)
  *   stats()             tiles, static tiles, polygonizations, fps, …
  */
@@ -23,6 +27,7 @@ export interface BloodstreamHook {
   organScreenCenter(): { x: number; y: number } | null;
   organScreenBox(): { left: number; top: number; right: number; bottom: number } | null;
   hits(x: number, y: number): boolean;
+  normalAt(x: number, y: number): [number, number, number] | null;
   sourceCount(): number;
   stats(): ReturnType<Demo["stats"]>;
 }
@@ -36,9 +41,11 @@ declare global {
 const $ = <T extends HTMLElement>(id: string) => document.getElementById(id) as T;
 const statusEl = $("status");
 const errorEl = $("error");
+const eventEl = $("event");
 const fileInput = $<HTMLInputElement>("file");
 
 let hook: BloodstreamHook | undefined;
+let shownSource: ModelSource | null = null;
 
 function showError(message: string | null): void {
   if (hook) hook.error = message;
@@ -50,8 +57,10 @@ errorEl.querySelector("button")!.addEventListener("click", () => showError(null)
 async function main(): Promise<void> {
   let demo: Demo;
   try {
-    demo = new Demo($("view"), { status: (t) => (statusEl.textContent = t), error: showError });
+    const ui = { status: (t: string) => (statusEl.textContent = t), error: showError, event: showEvent };
+    demo = new Demo($("view"), ui);
   } catch (e) {
+    statusEl.textContent = "not loaded";
     showError(`WebGL is not available: ${errorMessage(e)}`);
     return;
   }
@@ -60,7 +69,8 @@ async function main(): Promise<void> {
     error: null,
     organScreenCenter: () => demo.organScreenCenter(),
     organScreenBox: () => demo.organScreenBox(),
-    hits: (x, y) => demo.pick(x, y) !== null,
+    hits: (x, y) => demo.stage.pick(x, y) !== null,
+    normalAt: (x, y) => demo.stage.pick(x, y)?.normal.toArray() ?? null,
     sourceCount: () => demo.sourceCount,
     stats: () => demo.stats(),
   };
@@ -71,22 +81,48 @@ async function main(): Promise<void> {
   try {
     await initCore();
   } catch (e) {
+    demo.idleStatus = statusEl.textContent = "not loaded";
     showError(`could not load the WASM core (run \`npm run build\`): ${errorMessage(e)}`);
     return;
   }
+  // public/organ.glb, next to the page (relative: the built site works from any folder).
+  const shown = await show(demo, { url: new URL("organ.glb", document.baseURI), name: "organ.glb" });
+  if (shown) hook.ready = true;
+  else demo.idleStatus = statusEl.textContent = "no organ: open a model";
+}
+
+/** Loads a model from `source` with the units chosen and shows it; false (with a message) when it fails. */
+async function show(demo: Demo, source: ModelSource): Promise<boolean> {
+  const units = demo.params.units;
   try {
-    const url = new URL("organ.glb", document.baseURI); // public/organ.glb, next to the page
-    demo.setSurface(await fetchSurface(url), "organ.glb");
-    hook.ready = true;
+    if ("url" in source) {
+      demo.setSurface(await fetchSurface(source.url, { units }), source.name);
+    } else {
+      const { surface, name } = await surfaceFromFiles(source.files, { units });
+      demo.setSurface(surface, name);
+    }
+    shownSource = source;
+    showError(null);
+    return true;
   } catch (e) {
-    showError(`could not load the default organ: ${errorMessage(e)} — open a model instead`);
+    const name = "url" in source ? source.name : source.files.map((f) => f.name).join(", ");
+    showError(`could not load ${name}: ${errorMessage(e)}`);
+    return false;
   }
+}
+
+function showEvent(text: string): void {
+  eventEl.textContent = text;
 }
 
 function setupGui(demo: Demo): void {
   const p = demo.params;
   const gui = new GUI({ title: "bloodstream" });
   const changed = () => demo.bleedingOptionsChanged();
+  const reload = () => {
+    if (shownSource) void show(demo, shownSource);
+  };
+  gui.add(p, "units", ["auto", "m", "cm", "mm"]).name("model units").onChange(reload);
   const cuts = gui.addFolder("new cuts");
   cuts.add(p, "c1", 0.005, 0.2, 0.001).name("c1 (m/s)").onChange(changed);
   cuts.add(p, "c2", 0, 4, 0.05).name("c2").onChange(changed);
@@ -107,9 +143,11 @@ function setupGui(demo: Demo): void {
     .add(
       {
         defaults: () => {
+          const units = p.units;
           Object.assign(p, DEFAULT_PARAMS);
           turn();
           changed();
+          if (p.units !== units) reload();
           gui.controllersRecursive().forEach((c) => c.updateDisplay());
         },
       },
@@ -120,14 +158,7 @@ function setupGui(demo: Demo): void {
 
 function setupFiles(demo: Demo): void {
   const load = async (files: File[]) => {
-    if (files.length === 0) return;
-    try {
-      const { surface, name } = await surfaceFromFiles(files);
-      demo.setSurface(surface, name);
-      showError(null);
-    } catch (e) {
-      showError(`could not load ${files.map((f) => f.name).join(", ")}: ${errorMessage(e)}`);
-    }
+    if (files.length > 0) await show(demo, { files });
   };
   $("open").addEventListener("click", () => fileInput.click());
   fileInput.addEventListener("change", () => {

@@ -19,6 +19,8 @@ const POOLING: (StopReason | null)[] = ["minimum", "flat"];
 
 export class BleedSource {
   readonly id: number;
+  /** The view's clock when the cut was made, seconds. */
+  readonly startTime: number;
   /** Keeps this source's droplet wobble out of step with the others'. */
   readonly phase: number;
   stop: StopReason | null = null;
@@ -31,8 +33,9 @@ export class BleedSource {
   private poolNormal: Vec3;
   private dripAt: Vec3;
 
-  constructor(id: number, start: DropletState, options: SourceOptions) {
+  constructor(id: number, start: DropletState, startTime: number, options: SourceOptions) {
     this.id = id;
+    this.startTime = startTime;
     this.phase = id * 2.39996;
     this.options = options;
     this.poolAt = start.position;
@@ -45,11 +48,16 @@ export class BleedSource {
     return this.dripAt;
   }
 
-  /** The groove balls for the core's new balls (BALL_STRIDE floats each). */
-  grooveBalls(balls: Float32Array): FieldBall[] {
+  /**
+   * The groove balls for the core's new balls of this source: `stride` floats each, the
+   * ball's BALL_STRIDE floats (centre xyz and normal xyz first) at the end of each record
+   * (so SOURCE_BALL_STRIDE records, with the source id first, work as well).
+   */
+  grooveBalls(balls: Float32Array, stride = BALL_STRIDE): FieldBall[] {
     const nominal = this.options.ballSpacing;
     const out: FieldBall[] = [];
-    for (let i = 0; i + BALL_STRIDE <= balls.length; i += BALL_STRIDE) {
+    for (let at = 0; at + stride <= balls.length; at += stride) {
+      const i = at + stride - BALL_STRIDE;
       const p: Vec3 = [balls[i], balls[i + 1], balls[i + 2]];
       const n: Vec3 = [balls[i + 3], balls[i + 4], balls[i + 5]];
       const last = this.last;

@@ -1,32 +1,45 @@
 // BleedingView: draws a `Bleeding` (any number of cuts on one surface) as metaballs
 // (paper §1.3) through three.js MarchingCubes, tiled so that the groove is static.
 //
-//   const view = new BleedingView(bleeding, { surface });
-//   organ.add(view);                 // the view lives in the organ's (model) space
-//   view.addSource([x, y, z]);       // a cut, in model coordinates
-//   each frame: view.setGravity(modelSpaceDown); view.update(dt);
-//   view.dispose();                  // frees what the view made; the caller frees bleeding/surface
+//   On your own mesh (the view makes and frees the Surface and the Bleeding):
+//     const blood = new BleedingView(mesh);        // a child of the mesh: follows it
+//     blood.cut(raycastHit.point);                 // a world point
+//     each frame: blood.update(dt);  at the end: blood.dispose();
+//   On a Bleeding you made (the caller frees it and its surface):
+//     const view = new BleedingView(bleeding, { surface });
+//     organ.add(view); view.addSource([x, y, z]);  // in the surface's frame, meters
 //
-// Per frame the view steps the bleeding, takes the new groove balls of every source
-// (BleedSource) into a TileGrid, adds the front droplets as moving balls, and has
-// TileMeshes polygonize only the tiles the grid names (near the fronts and growing pools);
-// tiles left behind freeze into static meshes. Wound marks and falling drops are drawn beside.
+// Gravity is a world direction (default down): every update turns it into the view's own
+// frame, so blood laid stays on the tissue while new blood runs toward the new "down".
+// Per frame the view steps the bleeding, takes every source's new groove balls into a
+// TileGrid, adds the front droplets as moving balls, and has TileMeshes polygonize only the
+// tiles the grid names (near the fronts and growing pools); tiles left behind freeze into
+// static meshes. Wound marks and falling drops are drawn beside. It tells what happens as
+// events (start, stop, pool, drip, error: see events.ts).
 
-import { Object3D, Vector3, type Material } from "three";
-import type { Bleeding } from "../core/stream.js";
+import { Matrix4, Object3D, Vector3, type Material, type Mesh } from "three";
+import { bloodstreamError, errorMessage, isBloodstreamError } from "../core/errors.js";
+import { Bleeding, SOURCE_BALL_STRIDE } from "../core/stream.js";
 import type { Surface } from "../core/surface.js";
 import type { Vec3 } from "../core/types.js";
 import { dropletRadius, movingDropletBall } from "./balls.js";
 import { BleedSource } from "./BleedSource.js";
 import { Drops } from "./Drops.js";
+import type { BleedingEventDetails, BleedingEventType, BleedingViewEventMap } from "./events.js";
 import type { FieldBall } from "./field.js";
 import { createBloodMaterial } from "./materials.js";
+import { surfaceFromMesh, worldScale } from "./meshSurface.js";
 import { TileGrid } from "./TileGrid.js";
 import { TileMeshes } from "./TileMeshes.js";
-import { resolveViewOptions, type BleedingViewOptions, type ResolvedViewOptions } from "./viewOptions.js";
+import {
+  resolveViewOptions,
+  type BleedingViewOptions,
+  type MeshBleedingOptions,
+  type ResolvedViewOptions,
+} from "./viewOptions.js";
 import { WoundMarks } from "./WoundMarks.js";
 
-export type { BleedingViewOptions } from "./viewOptions.js";
+export type { BleedingViewOptions, MeshBleedingOptions } from "./viewOptions.js";
 
 export interface BleedingViewStats {
   sources: number;
@@ -43,86 +56,127 @@ export interface BleedingViewStats {
   drops: number;
 }
 
-export class BleedingView extends Object3D {
+const DOWN: Vec3 = [0, -1, 0];
+
+/** What the view bleeds on, and what of it the view made (and so frees). */
+interface Target {
+  bleeding: Bleeding;
+  surface: Surface | null;
+  owned: boolean;
+  /** Mesh-local units per surface meter (mesh targets): the view's scale in the mesh. */
+  scale: number;
+}
+
+export class BleedingView extends Object3D<BleedingViewEventMap> {
   readonly bleeding: Bleeding;
   readonly grid: TileGrid;
   readonly material: Material;
-  surface: Surface | null;
-  /** Blood rate after the front stopped (model units³/s: m³/s in meters); applies to pools and drips at once. */
+  readonly surface: Surface | null;
+  /** Blood rate after the front stopped (m³/s); applies to pools and drips at once. */
   bleedRate: number;
+  /** World direction of gravity (normalized by the core). */
+  readonly gravity: Vector3;
   readonly ballRadius: number;
   readonly ballSpacing: number;
-  readonly normalOffset: number;
+  /** Bleeding or drawing threw: the view stopped (an "error" event said why). */
+  failed = false;
 
   private readonly options: ResolvedViewOptions;
+  private readonly owned: boolean;
   private readonly ownsMaterial: boolean;
   private readonly tiles: TileMeshes;
   private readonly wounds: WoundMarks;
   private readonly drops: Drops;
   private readonly sources: BleedSource[] = [];
-  private gravity = new Vector3(0, -1, 0);
+  /** Gravity in the view's frame, as last given to the bleeding. */
+  private readonly localDown: Vector3;
+  private readonly inverseWorld = new Matrix4();
   private time = 0;
   private ballCount = 0;
   private polygonizedLast = 0;
 
-  constructor(bleeding: Bleeding, options: BleedingViewOptions = {}) {
+  /** On a Mesh: makes the Surface and Bleeding, becomes the mesh's child. */
+  constructor(mesh: Mesh, options?: MeshBleedingOptions);
+  /** On a Bleeding you made (and free): put the view in the surface's frame yourself. */
+  constructor(bleeding: Bleeding, options?: BleedingViewOptions);
+  constructor(on: Mesh | Bleeding, options: BleedingViewOptions | MeshBleedingOptions = {}) {
     super();
     this.name = "BleedingView";
-    this.bleeding = bleeding;
-    this.surface = options.surface ?? null;
-    const o = resolveViewOptions(options);
+    const target = isMesh(on) ? meshTarget(on, options as MeshBleedingOptions) : bleedingTarget(on, options);
+    this.bleeding = target.bleeding;
+    this.surface = target.surface;
+    this.owned = target.owned;
+    const core = target.bleeding.options;
+    const o = resolveViewOptions(options, core);
     this.options = o;
     this.ballRadius = o.ballRadius;
     this.ballSpacing = o.ballSpacing;
     this.bleedRate = o.bleedRate;
-    this.normalOffset = o.normalOffset;
+    this.gravity = new Vector3(...(options.gravity ?? DOWN));
+    this.localDown = new Vector3(...core.gravity).normalize();
     this.grid = new TileGrid({ cellSize: o.ballRadius / o.cellsPerRadius, tileCells: o.tileCells });
     this.ownsMaterial = !options.material;
     this.material = options.material ?? createBloodMaterial();
     this.tiles = new TileMeshes(this.grid, this.material);
     this.wounds = new WoundMarks(o.ballRadius);
-    this.drops = new Drops(this.material, {
-      radius: 1.2 * o.ballRadius,
-      fall: o.dropFall,
-      unitsPerMeter: o.unitsPerMeter,
-    });
+    this.drops = new Drops(this.material, { radius: 1.2 * o.ballRadius, fall: o.dropFall });
     this.add(this.tiles, this.wounds, this.drops);
+    if (isMesh(on)) {
+      this.scale.setScalar(target.scale);
+      on.add(this);
+    }
   }
 
-  /** Starts a cut at the surface point closest to `at` (model space); returns its source id. */
+  /** Starts a cut at the surface point closest to `at` (the view's frame, meters); returns its source id. */
   addSource(at: Vec3): number {
+    this.followGravity();
     const id = this.bleeding.addSource(at);
     this.syncSources();
     return id;
   }
 
-  /** Model-space gravity (world down seen from the organ): new cuts and moving fronts follow it, drops fall along it. */
+  /** Starts a cut at the surface point closest to a world point (e.g. a raycast hit); returns its source id. */
+  cut(world: Vector3 | Vec3): number {
+    this.updateWorldMatrix(true, false);
+    const p = Array.isArray(world) ? new Vector3(...world) : world.clone();
+    const local = this.worldToLocal(p);
+    return this.addSource([local.x, local.y, local.z]);
+  }
+
+  /** Sets the world direction of gravity: new cuts and moving fronts follow it, drops fall along it. */
   setGravity(g: Vec3): void {
-    this.bleeding.setGravity(g);
-    this.gravity.set(g[0], g[1], g[2]).normalize();
+    this.gravity.set(g[0], g[1], g[2]);
+    this.followGravity();
   }
 
-  /** Advances the blood by `dt` seconds (clamped to `maxStep`) and redraws the tiles that changed. */
+  /**
+   * Advances the blood by `dt` seconds (clamped to `maxStep`) and redraws the tiles that
+   * changed. A failure stops the view and is sent as an "error" event, never thrown.
+   */
   update(dt: number): void {
-    const step = Math.min(Math.max(0, Number.isFinite(dt) ? dt : 0), this.options.maxStep);
-    if (this.options.stepBleeding && step > 0) this.bleeding.step(step);
-    this.time += step;
-    this.syncSources();
-    const dynamic: FieldBall[] = [];
-    for (const source of this.sources) {
-      const moving = this.updateSource(source, step);
-      if (moving) dynamic.push(moving);
+    if (this.failed) return;
+    try {
+      this.advance(Math.min(Math.max(0, Number.isFinite(dt) ? dt : 0), this.options.maxStep));
+    } catch (e) {
+      this.failed = true;
+      const kind = isBloodstreamError(e) ? e.kind : "internal";
+      this.emit("error", { message: errorMessage(e), kind, error: e });
     }
-    this.drops.update(step, this.gravity);
-    const todo = this.grid.plan(dynamic);
-    for (const tile of todo) this.tiles.draw(tile);
-    this.polygonizedLast = todo.length;
   }
 
-  /** Removes all blood (and the cuts from the bleeding). */
+  /** Removes all blood (and the cuts from the bleeding); a failed view runs again. */
   reset(): void {
     this.bleeding.clear();
     this.clearDrawing();
+    this.failed = false;
+  }
+
+  /** Something still changes on screen: a front moves, a pool grows, a drop falls or tiles were redrawn. */
+  get busy(): boolean {
+    if (this.failed) return false;
+    if (this.polygonizedLast > 0 || this.drops.count > 0) return true;
+    const bleeding = this.bleedRate > 0;
+    return this.sources.some((s) => s.stop === null || (bleeding && ((s.pool && !s.pool.done) || s.drip)));
   }
 
   stats(): BleedingViewStats {
@@ -141,6 +195,7 @@ export class BleedingView extends Object3D {
     };
   }
 
+  /** Frees what the view made: meshes, geometries, its material, and (on a Mesh) the Bleeding and Surface. */
   dispose(): void {
     this.clearDrawing();
     this.tiles.dispose();
@@ -148,6 +203,40 @@ export class BleedingView extends Object3D {
     this.drops.dispose();
     if (this.ownsMaterial) this.material.dispose();
     this.removeFromParent();
+    if (this.owned) {
+      this.bleeding.free();
+      this.surface?.free();
+    }
+  }
+
+  private advance(step: number): void {
+    this.followGravity();
+    if (this.options.stepBleeding && step > 0) this.bleeding.step(step);
+    this.time += step;
+    this.syncSources();
+    this.layGrooves();
+    const dynamic: FieldBall[] = [];
+    for (const source of this.sources) {
+      const moving = this.updateSource(source, step);
+      if (moving) dynamic.push(moving);
+    }
+    this.drops.update(step, this.localDown);
+    const todo = this.grid.plan(dynamic);
+    for (const tile of todo) this.tiles.draw(tile);
+    this.polygonizedLast = todo.length;
+  }
+
+  /** World gravity seen from the view (its world matrix may have changed since the last frame). */
+  private followGravity(): void {
+    this.updateWorldMatrix(true, false);
+    const down = this.gravity.clone().transformDirection(this.inverseWorld.copy(this.matrixWorld).invert());
+    if (down.lengthSq() === 0 || down.distanceToSquared(this.localDown) < 1e-18) return;
+    this.localDown.copy(down);
+    this.bleeding.setGravity([down.x, down.y, down.z]);
+  }
+
+  private emit<K extends BleedingEventType>(type: K, detail: BleedingEventDetails[K]): void {
+    this.dispatchEvent({ type, detail } as never);
   }
 
   private clearDrawing(): void {
@@ -166,25 +255,82 @@ export class BleedingView extends Object3D {
     while (this.sources.length < count) {
       const id = this.sources.length;
       const d = this.bleeding.droplet(id);
-      this.sources.push(new BleedSource(id, d, this.options));
-      if (this.options.woundMarks) this.wounds.mark(d.position, d.normal, this.gravity);
+      this.sources.push(new BleedSource(id, d, this.time, this.options));
+      if (this.options.woundMarks) this.wounds.mark(d.position, d.normal, this.localDown);
+      this.emit("start", { source: id, position: d.position, normal: d.normal });
     }
   }
 
-  /** Lays one source's new static balls and drops; returns its front droplet while it moves. */
+  /** Every source's new groove balls, taken from the core in one call. */
+  private layGrooves(): void {
+    const all = this.bleeding.takeAllNewBalls();
+    let i = 0;
+    while (i < all.length) {
+      const id = all[i];
+      let end = i;
+      while (end < all.length && all[end] === id) end += SOURCE_BALL_STRIDE;
+      const source = this.sources[id];
+      if (source) this.addStatic(source.grooveBalls(all.subarray(i, end), SOURCE_BALL_STRIDE));
+      i = end;
+    }
+  }
+
+  /** A source's front, pool and drops; returns its front droplet while it moves. */
   private updateSource(source: BleedSource, step: number): FieldBall | null {
-    this.addStatic(source.grooveBalls(this.bleeding.takeNewBalls(source.id)));
     const d = this.bleeding.droplet(source.id);
-    const radius = dropletRadius(d, this.options.dropletScale * this.ballRadius);
+    const radius = dropletRadius(d, this.options.dropletRadius);
     // A droplet come to rest becomes a static ball, so its tiles can freeze.
-    if (d.stop !== null && source.stop === null) this.addStatic([source.rest(d, radius, this.bleedRate)]);
+    if (d.stop !== null && source.stop === null) {
+      this.addStatic([source.rest(d, radius, this.bleedRate)]);
+      const { id } = source;
+      this.emit("stop", {
+        source: id,
+        reason: d.stop,
+        length: d.travelled,
+        time: this.time - source.startTime,
+        position: d.position,
+      });
+      if (source.pool) this.emit("pool", { source: id, position: d.position });
+    }
     this.addStatic(source.poolBalls(step, this.bleedRate, this.surface));
-    this.drops.spawn(source.dropStart, source.dropsDue(step, this.bleedRate));
+    const drops = source.dropsDue(step, this.bleedRate);
+    if (drops > 0) {
+      this.drops.spawn(source.dropStart, drops);
+      this.emit("drip", { source: source.id, position: source.dropStart, drops });
+    }
     return d.stop === null ? movingDropletBall(d, radius, this.time, source.phase, this.options) : null;
   }
 
   private addStatic(balls: FieldBall[]): void {
     for (const ball of balls) this.grid.addBall(ball);
     this.ballCount += balls.length;
+  }
+}
+
+function isMesh(on: unknown): on is Mesh {
+  return (on as { isMesh?: boolean } | null)?.isMesh === true;
+}
+
+function bleedingTarget(bleeding: Bleeding, options: BleedingViewOptions): Target {
+  const b = bleeding as Partial<Bleeding> | null;
+  if (typeof b?.takeAllNewBalls !== "function" || typeof b?.addSource !== "function") {
+    const what = b === null || typeof b !== "object" ? String(b) : ((b as { type?: string }).type ?? "another object");
+    throw bloodstreamError("argument", `BleedingView draws on a THREE.Mesh or a Bleeding, got ${what}`);
+  }
+  return { bleeding, surface: options.surface ?? null, owned: false, scale: 1 };
+}
+
+/** A Surface of the mesh and a Bleeding on it; the surface is freed if the bleeding cannot be made. */
+function meshTarget(mesh: Mesh, options: MeshBleedingOptions): Target {
+  const { units, weldTolerance, maxTriangles } = options;
+  const surface = surfaceFromMesh(mesh, { units, weldTolerance, maxTriangles });
+  try {
+    const bleeding = new Bleeding(surface, options.bleeding ?? {});
+    // Surface meters per mesh-local unit: the world scale baked in, then the scene's unit.
+    const metersPerLocalUnit = worldScale(mesh) * surface.info().metersPerUnit;
+    return { bleeding, surface, owned: true, scale: 1 / metersPerLocalUnit };
+  } catch (e) {
+    surface.free();
+    throw e;
   }
 }

@@ -10,12 +10,10 @@ const MAX_DROPS = 64;
 const UP = new Vector3(0, 1, 0);
 
 export interface DropsOptions {
-  /** Radius of a drop, model units. */
+  /** Radius of a drop, meters. */
   radius: number;
-  /** Drops fade out after falling this far, model units. */
+  /** Drops fade out after falling this far, meters. */
   fall: number;
-  /** Model units per meter: how fast they fall and stretch. */
-  unitsPerMeter: number;
 }
 
 interface Drop {
@@ -56,16 +54,16 @@ export class Drops extends Group {
 
   /** Moves every drop `dt` seconds along unit `down`; removes those that have faded out. */
   update(dt: number, down: Vector3): void {
-    const { radius: r, fall, unitsPerMeter: u } = this.options;
+    const { radius: r, fall } = this.options;
     for (let i = this.falling.length - 1; i >= 0; i--) {
       const drop = this.falling[i];
-      drop.velocity.addScaledVector(down, G * u * dt);
+      drop.velocity.addScaledVector(down, G * dt);
       const move = drop.velocity.length() * dt;
       drop.mesh.position.addScaledVector(drop.velocity, dt);
       drop.fallen += move;
       // Stretched along its fall, shrinking away once it has fallen `fall` (below the organ).
       const fade = Math.max(0, 1 - Math.max(0, drop.fallen - fall) / (0.5 * fall));
-      const stretch = 1 + Math.min(1.2, drop.velocity.length() * (0.6 / u));
+      const stretch = 1 + Math.min(1.2, drop.velocity.length() * 0.6);
       if (drop.velocity.lengthSq() > 0) drop.mesh.quaternion.setFromUnitVectors(UP, drop.velocity.clone().normalize());
       drop.mesh.scale.set(r * fade, r * fade * stretch, r * fade);
       if (fade <= 0) {

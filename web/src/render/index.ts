@@ -1,11 +1,19 @@
-// Rendering helpers: drop `BleedingView` into any three.js scene.
+// `bloodstream/three`: the three.js add-on. Drop a BleedingView on any Mesh (or on a
+// Bleeding you made) in any scene; nothing here knows about a page, a canvas or a camera.
 export { BleedingView } from "./BleedingView.js";
-export type { BleedingViewOptions, BleedingViewStats } from "./BleedingView.js";
-export { TileGrid, Tile } from "./TileGrid.js";
-export type { TileGridOptions, TileGridStats } from "./TileGrid.js";
-export * from "./field.js";
-export { PoolGrowth, DripTimer, tangentFrame } from "./pool.js";
-export type { PoolGrowthOptions } from "./pool.js";
-export { createTissueMaterial, createBloodMaterial, createWoundMaterial } from "./materials.js";
+export type { BleedingViewOptions, MeshBleedingOptions, BleedingViewStats } from "./BleedingView.js";
+export { BLEEDING_EVENTS } from "./events.js";
+export type {
+  BleedingViewEventMap,
+  BleedingEventDetails,
+  BleedingEventType,
+  StartDetail,
+  StopDetail,
+  PoolDetail,
+  DripDetail,
+  ErrorDetail,
+} from "./events.js";
+export { surfaceFromMesh, worldScale } from "./meshSurface.js";
 export { geometryFromMesh } from "./surfaceGeometry.js";
-export { unitsPerMeter, bleedingOptionsIn, MAX_ORGAN_METERS } from "./units.js";
+export { createTissueMaterial, createBloodMaterial, createWoundMaterial } from "./materials.js";
+export type { TissueMaterialOptions, BloodMaterialOptions } from "./materials.js";

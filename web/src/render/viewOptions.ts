@@ -1,18 +1,17 @@
-// BleedingView's options: what each one means and its default. Lengths are model units
-// (meters unless `unitsPerMeter` says otherwise); the defaults given in meters follow it.
+// BleedingView's options: what each one means and its default. Everything is in meters and
+// seconds. The blood's sizes are not options here: the view reads the ball radius, ball
+// spacing, droplet radius and c1 from the Bleeding it draws (one source for each setting).
 import type { Material } from "three";
-import type { Surface } from "../core/surface.js";
+import type { BleedingOptions } from "../core/stream.js";
+import type { Surface, SurfaceLimits } from "../core/surface.js";
+import type { Vec3 } from "../core/types.js";
 
 export interface BleedingViewOptions {
   /** Lets pools hug the tissue (their balls are put on the closest surface point). */
   surface?: Surface | null;
-  /** Model units per meter (default 1; 1000 for a model in millimetres): scales the defaults below given in meters and the drops' fall. */
-  unitsPerMeter?: number;
-  /** Groove ball radius r, meters: give the Bleeding's own `ballRadius` (core default 0.002). */
-  ballRadius?: number;
-  /** Nominal groove ball spacing, meters (the Bleeding's; default r/4). Weights use the actual spacing. */
-  ballSpacing?: number;
-  /** Marching-cubes resolution per world size: field cells per ball radius (default 3.5). */
+  /** World direction of gravity (default [0, -1, 0]); the view turns it into its own frame every update. */
+  gravity?: Vec3;
+  /** Marching-cubes resolution: field cells per ball radius (default 3.5). */
   cellsPerRadius?: number;
   /** Field samples per tile edge (default 24: a tile draws 21 cells, 6 radii at 3.5 cells/r). */
   tileCells?: number;
@@ -20,19 +19,17 @@ export interface BleedingViewOptions {
   normalOffset?: number;
   /** Groove height / width: < 1 squashes the tube along the normal into a flatter rivulet (default 0.7). */
   flatten?: number;
-  /** Front droplet radius / r when the core does not give one (default 1.6). */
-  dropletScale?: number;
   /** How much the droplet elongates at `referenceSpeed` (default 0.9: 1.9× as long). */
   elongation?: number;
-  /** Speed (m/s) of full elongation (default 0.04, the core's c1). */
+  /** Speed (m/s) of full elongation (default: the Bleeding's c1). */
   referenceSpeed?: number;
   /** Wobble of the droplet's size and stretch, fraction (default 0.06). */
   wobble?: number;
   /** m³/s of blood still coming out of each cut once its front stopped (default 2e-8, 0.02 mL/s). */
   bleedRate?: number;
-  /** Pools stop growing at this radius, meters (default 6·r). */
+  /** Pools stop growing at this radius, meters (default 6 ball radii). */
   poolMaxRadius?: number;
-  /** Volume of one drop that drips off a mesh boundary, m³ (default: a sphere of radius 1.5·r). */
+  /** Volume of one drop that drips off a mesh boundary, m³ (default: a sphere of 1.5 ball radii). */
   dropVolume?: number;
   /** Drops fade out after falling this far, meters (default 0.08). */
   dropFall?: number;
@@ -46,28 +43,43 @@ export interface BleedingViewOptions {
   maxStep?: number;
 }
 
-/** Every option but the surface and the material, defaults filled in. */
-export type ResolvedViewOptions = Required<Omit<BleedingViewOptions, "surface" | "material">>;
+/**
+ * Options of a view made on a three.js Mesh: the view makes (and frees) the Surface and the
+ * Bleeding itself. `units` is what one scene unit is (default "m", three.js's convention;
+ * "auto" guesses from the mesh's size in the scene, see SurfaceLimits).
+ */
+export interface MeshBleedingOptions extends Omit<BleedingViewOptions, "surface">, SurfaceLimits {
+  /** The Bleeding's options (c1, c2, speed model, ball radius, …; the core's defaults). */
+  bleeding?: Omit<BleedingOptions, "gravity">;
+}
 
-export function resolveViewOptions(options: BleedingViewOptions): ResolvedViewOptions {
-  const u = options.unitsPerMeter ?? 1;
-  const r = options.ballRadius ?? 0.002 * u;
+/** What the view reads from the Bleeding it draws. */
+export interface BleedingSizes {
+  ballRadius: number;
+  ballSpacing: number;
+  dropletRadius: number;
+  c1: number;
+}
+
+/** Every option but the surface, gravity and the material, defaults filled in, with the Bleeding's sizes. */
+export type ResolvedViewOptions = Required<Omit<BleedingViewOptions, "surface" | "material" | "gravity">> &
+  BleedingSizes;
+
+export function resolveViewOptions(options: BleedingViewOptions, sizes: BleedingSizes): ResolvedViewOptions {
+  const r = sizes.ballRadius;
   return {
-    unitsPerMeter: u,
-    ballRadius: r,
-    ballSpacing: options.ballSpacing ?? r / 4,
+    ...sizes,
     cellsPerRadius: options.cellsPerRadius ?? 3.5,
     tileCells: options.tileCells ?? 24,
     normalOffset: options.normalOffset ?? 0.35,
     flatten: Math.min(1, Math.max(0.2, options.flatten ?? 0.7)),
-    dropletScale: options.dropletScale ?? 1.6,
     elongation: options.elongation ?? 0.9,
-    referenceSpeed: options.referenceSpeed ?? 0.04 * u,
+    referenceSpeed: options.referenceSpeed ?? sizes.c1,
     wobble: options.wobble ?? 0.06,
-    bleedRate: options.bleedRate ?? 2e-8 * u ** 3,
+    bleedRate: options.bleedRate ?? 2e-8,
     poolMaxRadius: options.poolMaxRadius ?? 6 * r,
     dropVolume: options.dropVolume ?? (4 / 3) * Math.PI * (1.5 * r) ** 3,
-    dropFall: options.dropFall ?? 0.08 * u,
+    dropFall: options.dropFall ?? 0.08,
     woundMarks: options.woundMarks ?? true,
     stepBleeding: options.stepBleeding ?? true,
     maxStep: options.maxStep ?? 1 / 20,

@@ -1,7 +1,7 @@
-// What the demo and the widget share to show an organ: a renderer, lights for wet
-// tissue and a camera framed on the model. Two looks: "studio" (the demo: tone mapping,
-// room reflections, key, fill and rim lights) and "simple" (the widget: a hemisphere and a
-// key light, cheap enough for several on one page).
+// The organ stage's looks: a renderer, lights for wet tissue and a camera framed on the
+// model. Two looks: "studio" (the demo: tone mapping, room reflections, key, fill and rim
+// lights) and "simple" (the element: a hemisphere and a key light, cheap enough for many
+// on one page).
 import {
   Color,
   DirectionalLight,
@@ -21,9 +21,9 @@ export type Look = "studio" | "simple";
 /** The page background behind the organ. */
 export const BACKGROUND = 0x16191d;
 
-/** An antialiased sRGB renderer; throws when WebGL is not available. */
-export function createRenderer(look: Look): WebGLRenderer {
-  const renderer = new WebGLRenderer({ antialias: true });
+/** An antialiased sRGB renderer (on `canvas` when given); throws when WebGL is not available. */
+export function createRenderer(look: Look, canvas?: HTMLCanvasElement | OffscreenCanvas): WebGLRenderer {
+  const renderer = new WebGLRenderer({ antialias: true, canvas });
   renderer.setPixelRatio(Math.min(window.devicePixelRatio, 2));
   renderer.outputColorSpace = SRGBColorSpace;
   if (look === "studio") {

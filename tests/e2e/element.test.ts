@@ -1,13 +1,13 @@
-// The <bloodstream-organ> widget end to end (web/widget.html: an article with two widgets):
+// The <bloodstream-organ> element end to end (web/element.html: an article with two elements):
 // the first shows the default organ, bleeds from a click inside its own box and downhill;
 // the second has a src that is not there and shows a readable error; the page carries on.
 import { afterAll, beforeAll, describe, expect, inject, it } from "vitest";
 import type { Page } from "playwright-core";
 import { launch, type Browser, type Problem } from "./browser.js";
 import { bloodPixels, type Region } from "./pixels.js";
-import type { BloodstreamOrgan } from "../../web/src/widget/BloodstreamOrgan.js";
+import type { BloodstreamOrgan } from "../../web/src/element/BloodstreamOrgan.js";
 
-interface WidgetEvent {
+interface OrganEvent {
   type: string;
   id: string;
   detail: unknown;
@@ -15,11 +15,11 @@ interface WidgetEvent {
 
 declare global {
   interface Window {
-    /** Every event the widgets sent, in order. */
-    widgetEvents: WidgetEvent[];
-    /** The widget with this id. */
-    widget(id: string): BloodstreamOrgan;
-    /** A widget taken out of the page. */
+    /** Every load and error event the elements sent, in order. */
+    organEvents: OrganEvent[];
+    /** The element with this id. */
+    organ(id: string): BloodstreamOrgan;
+    /** An element taken out of the page. */
     detached?: BloodstreamOrgan;
   }
 }
@@ -33,14 +33,21 @@ let box: Region;
 beforeAll(async () => {
   browser = await launch();
   page = browser.page;
-  // Runs before the page's own scripts: records every event the widgets send.
+  // Runs before the page's own scripts: records every load and error the elements send
+  // (they do not bubble: a capturing listener on the document sees them on the way down;
+  // not one on the window, which load events never reach).
   await page.addInitScript(() => {
-    window.widget = (id) => document.getElementById(id) as BloodstreamOrgan;
-    const events: WidgetEvent[] = (window.widgetEvents = []);
-    for (const type of ["bloodstream-ready", "bloodstream-error"]) {
-      window.addEventListener(type, (e) => {
-        events.push({ type, id: (e.target as HTMLElement).id, detail: (e as CustomEvent).detail ?? null });
-      });
+    window.organ = (id) => document.getElementById(id) as BloodstreamOrgan;
+    const events: OrganEvent[] = (window.organEvents = []);
+    for (const type of ["load", "error"]) {
+      document.addEventListener(
+        type,
+        (e) => {
+          const id = (e.target as HTMLElement).id;
+          if (e instanceof CustomEvent) events.push({ type, id, detail: e.detail });
+        },
+        true,
+      );
     }
   });
 });
@@ -49,36 +56,36 @@ afterAll(async () => {
   await browser?.close();
 });
 
-describe("widget page", () => {
-  it("shows the default organ in the first widget, ready to cut", async () => {
-    await page.goto(`${inject("baseUrl")}widget.html`);
-    await page.waitForFunction(() => window.widget("organ")?.ready === true, null, { timeout: 180_000 });
+describe("element page", () => {
+  it("shows the default organ in the first element, ready to cut", async () => {
+    await page.goto(`${inject("baseUrl")}element.html`);
+    await page.waitForFunction(() => window.organ("organ")?.loaded === true, null, { timeout: 180_000 });
     box = (await page.locator("#organ").boundingBox())!;
     expect(box).toMatchObject({ width: 640, height: 360 });
     expect(box.y + box.height).toBeLessThanOrEqual(640); // on screen without scrolling
-    expect(await page.evaluate(() => window.widget("organ").sourceCount)).toBe(0);
+    expect(await page.evaluate(() => window.organ("organ").sourceCount)).toBe(0);
   });
 
-  it("bleeds from a click on the organ's middle, inside the widget's box, downhill over time", async () => {
+  it("bleeds from a click on the organ's middle, inside the element's box, downhill over time", async () => {
     const middle = { x: Math.round(box.x + box.width / 2), y: Math.round(box.y + box.height / 2) };
-    expect(await page.evaluate(({ x, y }) => window.widget("organ").pick(x, y) !== null, middle)).toBe(true);
-    const beforeShot = await browser.shot("widget-0-before");
-    // Count only what changed in the widget's box (the camera stays put until the drag below).
+    expect(await page.evaluate(({ x, y }) => window.organ("organ").pick(x, y) !== null, middle)).toBe(true);
+    const beforeShot = await browser.shot("element-0-before");
+    // Count only what changed in the element's box (the camera stays put until the drag below).
     const options = { region: box, baseline: beforeShot };
     await page.mouse.click(middle.x, middle.y);
-    await page.waitForFunction(() => window.widget("organ").sourceCount === 1, null, { timeout: 30_000 });
+    await page.waitForFunction(() => window.organ("organ").sourceCount === 1, null, { timeout: 30_000 });
 
     // Wait for the blood to get somewhere, not for a time: software WebGL runs at a few fps
     // and the view never steps more than 1/20 s per frame. One ball is laid every 0.5 mm.
     const laid = (balls: number) =>
-      page.waitForFunction((n) => (window.widget("organ").stats()?.balls ?? 0) >= n, balls, { timeout: 90_000 });
+      page.waitForFunction((n) => (window.organ("organ").stats()?.balls ?? 0) >= n, balls, { timeout: 90_000 });
     await laid(12); // 6 mm of track
-    const early = await bloodPixels(page, await browser.shot("widget-1-early"), [middle], options);
+    const early = await bloodPixels(page, await browser.shot("element-1-early"), [middle], options);
     await laid(50); // 2.5 cm
-    const lateShot = await browser.shot("widget-2-late");
+    const lateShot = await browser.shot("element-2-late");
     const late = await bloodPixels(page, lateShot, [middle], options);
     const wholePage = await bloodPixels(page, lateShot, [], { baseline: beforeShot });
-    console.log("widget blood pixels", { early, late, wholePage: wholePage.count });
+    console.log("element blood pixels", { early, late, wholePage: wholePage.count });
 
     // Blood appears at the cut…
     expect(early.count).toBeGreaterThan(40);
@@ -88,11 +95,11 @@ describe("widget page", () => {
     expect(late.bottom).toBeGreaterThan(early.bottom + 5);
     expect(late.cy).toBeGreaterThan(early.cy);
     expect(late.bottom).toBeGreaterThan(middle.y + 10);
-    // …all of it inside the widget's box.
+    // …all of it inside the element's box.
     expect(wholePage.count).toBe(late.count);
 
-    const stats = (await page.evaluate(() => window.widget("organ").stats()))!;
-    console.log("widget stats", stats);
+    const stats = (await page.evaluate(() => window.organ("organ").stats()))!;
+    console.log("element stats", stats);
     expect(stats.sources).toBe(1);
     expect(stats.moving).toBe(1);
     expect(stats.frozenTiles).toBeGreaterThan(0);
@@ -106,50 +113,52 @@ describe("widget page", () => {
     await page.mouse.move(x + 40, y + 10, { steps: 5 });
     await page.mouse.up();
     await browser.wait(300);
-    expect(await page.evaluate(() => window.widget("organ").sourceCount)).toBe(1);
+    expect(await page.evaluate(() => window.organ("organ").sourceCount)).toBe(1);
   });
 
-  it("shows a readable error in the widget with a bad src, and sends it as an event", async () => {
-    await page.waitForFunction(() => window.widget("broken").error !== null, null, { timeout: 30_000 });
+  it("shows a readable error in the element with a bad src, and sends it as an event", async () => {
+    await page.locator("#broken").scrollIntoViewIfNeeded(); // it loads once on screen
+    await page.waitForFunction(() => window.organ("broken").error !== null, null, { timeout: 30_000 });
     const message = `could not load ${BAD_SRC}: could not fetch ${inject("baseUrl")}${BAD_SRC}: HTTP 404`;
     const shown = page.locator("#broken").locator(".error"); // inside its (open) shadow root
     expect(await shown.textContent()).toBe(message);
     expect(await shown.isVisible()).toBe(true);
-    expect(await page.evaluate(() => window.widget("broken").ready)).toBe(false);
-    await shown.scrollIntoViewIfNeeded();
-    await browser.shot("widget-3-error");
-    const events = await page.evaluate(() => window.widgetEvents);
+    expect(await page.evaluate(() => window.organ("broken").loaded)).toBe(false);
+    await browser.shot("element-3-error");
+    const events = await page.evaluate(() => window.organEvents);
     expect(events.sort((a, b) => a.id.localeCompare(b.id))).toEqual([
-      { type: "bloodstream-error", id: "broken", detail: message },
-      { type: "bloodstream-ready", id: "organ", detail: null },
+      { type: "error", id: "broken", detail: { message, kind: "io", src: BAD_SRC } },
+      {
+        type: "load",
+        id: "organ",
+        detail: expect.objectContaining({ src: `${inject("baseUrl")}organ.glb`, units: "m", unitsGuessed: true }),
+      },
     ]);
   });
 
-  it("reloads when src changes: the broken widget shows the default organ", async () => {
-    await page.evaluate(() => (window.widget("broken").src = "organ.glb"));
-    await page.waitForFunction(() => window.widget("broken").ready, null, { timeout: 60_000 });
-    expect(await page.evaluate(() => window.widget("broken").error)).toBeNull();
+  it("reloads when src changes: the broken element shows the default organ", async () => {
+    await page.evaluate(() => (window.organ("broken").src = "organ.glb"));
+    await page.waitForFunction(() => window.organ("broken").loaded, null, { timeout: 60_000 });
+    expect(await page.evaluate(() => window.organ("broken").error)).toBeNull();
     expect(await page.locator("#broken").locator(".error").isVisible()).toBe(false);
   });
 
-  it("frees its WebGL context and organ when removed from the page", async () => {
+  it("frees its organ when removed from the page; the other element carries on", async () => {
     const after = await page.evaluate(() => {
-      const el = (window.detached = window.widget("organ"));
-      const canvas = el.shadowRoot!.querySelector("canvas")!;
+      const el = (window.detached = window.organ("organ"));
       el.remove();
-      const gl = canvas.getContext("webgl2");
-      return { ready: el.ready, stats: el.stats(), canvasGone: !canvas.isConnected, lost: gl?.isContextLost() ?? null };
+      return { loaded: el.loaded, stats: el.stats(), info: el.info };
     });
-    expect(after).toEqual({ ready: false, stats: null, canvasGone: true, lost: true });
+    expect(after).toEqual({ loaded: false, stats: null, info: null });
     await browser.wait(500); // the page keeps running without it
-    expect(await page.evaluate(() => window.widget("broken").ready)).toBe(true);
+    expect(await page.evaluate(() => window.organ("broken").loaded)).toBe(true);
   });
 
   it("loads afresh when put back into the page", async () => {
     await page.evaluate(() => document.querySelector("figure")!.prepend(window.detached!));
-    await page.waitForFunction(() => window.widget("organ")?.ready === true, null, { timeout: 60_000 });
+    await page.waitForFunction(() => window.organ("organ")?.loaded === true, null, { timeout: 60_000 });
     const state = await page.evaluate(() => {
-      const el = window.widget("organ");
+      const el = window.organ("organ");
       return { sources: el.sourceCount, canvases: el.shadowRoot!.querySelectorAll("canvas").length, error: el.error };
     });
     expect(state).toEqual({ sources: 0, canvases: 1, error: null });

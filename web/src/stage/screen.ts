@@ -13,14 +13,20 @@ export interface ClientBox {
   bottom: number;
 }
 
-/** The world point of `object` under a client point of `canvas`, or null. */
+/** A point of an object on screen and the world normal of the face there. */
+export interface ScreenHit {
+  point: Vector3;
+  normal: Vector3;
+}
+
+/** The world point (and face normal) of `object` under a client point of `canvas`, or null. */
 export function pickAt(
   raycaster: Raycaster,
   camera: Camera,
   canvas: HTMLElement,
   object: Object3D,
   client: ClientPoint,
-): Vector3 | null {
+): ScreenHit | null {
   const rect = canvas.getBoundingClientRect();
   if (rect.width === 0 || rect.height === 0) return null;
   const ndc = new Vector2(
@@ -29,7 +35,9 @@ export function pickAt(
   );
   raycaster.setFromCamera(ndc, camera);
   const hit = raycaster.intersectObject(object, false)[0];
-  return hit ? hit.point.clone() : null;
+  if (!hit) return null;
+  const normal = (hit.face?.normal.clone() ?? new Vector3()).transformDirection(object.matrixWorld);
+  return { point: hit.point.clone(), normal };
 }
 
 /** Where a world point shows on `canvas`, client px. */
