@@ -3,19 +3,36 @@
 import { describe, expect, it } from "vitest";
 import { Mesh } from "three";
 import { MarchingCubes } from "three/examples/jsm/objects/MarchingCubes.js";
-import { BALL_STRIDE, SOURCE_BALL_STRIDE, type Bleeding, type DropletState } from "../../web/src/core/stream.js";
+import {
+  BALL_STRIDE,
+  SOURCE_BALL_STRIDE,
+  type Bleeding,
+  type BleedingEvent,
+  type DropletState,
+  type FallingDrop,
+  type PoolShape,
+} from "../../web/src/core/stream.js";
 import type { StopReason, Vec3 } from "../../web/src/core/types.js";
 import { BleedingView } from "../../web/src/render/BleedingView.js";
 import { BLEEDING_EVENTS } from "../../web/src/render/events.js";
 
 const r = 0.002;
 
+/** A pool's wetted area stops growing at this, m² (a disc of 1.2 cm radius). */
+const POOL_AREA = Math.PI * 0.012 ** 2;
+
 /**
  * Fronts that run straight down the plane z = 0 at `speed`, laying balls every r/4, stopping
  * after `length`. The view reads the ball radius, spacing and droplet radius from `options`.
+ * What the core reports past the stop is scripted too: a pool whose area grows to POOL_AREA,
+ * or a drop letting go every half second and falling (the physics is the core's, tested there).
  */
 class ScriptedBleeding {
-  sources: { start: Vec3; travelled: number; sent: number; stop: StopReason | null }[] = [];
+  sources: { start: Vec3; travelled: number; sent: number; stop: StopReason | null; stopped: number }[] = [];
+  time = 0;
+  events: BleedingEvent[] = [];
+  /** Drops let go while true. */
+  dripping = true;
   gravity: Vec3 = [0, -1, 0];
   readonly options = { ballRadius: r, ballSpacing: r / 4, dropletRadius: 1.6 * r, c1: 0.04, gravity: [0, -1, 0] };
   constructor(
@@ -24,18 +41,55 @@ class ScriptedBleeding {
     readonly speed = 0.04,
   ) {}
   addSource(at: Vec3): number {
-    this.sources.push({ start: [at[0], at[1], 0], travelled: 0, sent: 0, stop: null });
+    this.sources.push({ start: [at[0], at[1], 0], travelled: 0, sent: 0, stop: null, stopped: 0 });
     return this.sources.length - 1;
   }
   get sourceCount(): number {
     return this.sources.length;
   }
   step(dt: number): void {
-    for (const s of this.sources) {
-      if (s.stop) continue;
+    const before = this.time;
+    this.time += dt;
+    this.sources.forEach((s, id) => {
+      if (s.stop) {
+        const drops = (t: number) => Math.floor((t - s.stopped) / 0.5);
+        if (s.stop === "boundary" && drops(this.time) > drops(before)) this.event("drip", id, this.end(s));
+        return;
+      }
       s.travelled = Math.min(this.length, s.travelled + this.speed * dt);
-      if (s.travelled >= this.length) s.stop = this.stopAs;
+      if (s.travelled >= this.length) {
+        s.stop = this.stopAs;
+        s.stopped = this.time;
+        if (s.stop === "minimum") this.event("pool", id, this.end(s));
+      }
+    });
+  }
+  private end(s: { start: Vec3; travelled: number }): Vec3 {
+    return [s.start[0], s.start[1] - s.travelled, 0];
+  }
+  private event(kind: BleedingEvent["kind"], stream: number, position: Vec3): void {
+    this.events.push({ time: this.time, kind, stream, source: stream, position, volume: 0.05 });
+  }
+  takeEvents(): BleedingEvent[] {
+    return this.events.splice(0);
+  }
+  pool(id: number): PoolShape | null {
+    const s = this.sources[id];
+    if (s.stop !== "minimum") return null;
+    const area = Math.min(POOL_AREA, 2e-5 * (this.time - s.stopped));
+    return { level: 0, depth: 0.001, area, volume: area * 1e3, full: area >= POOL_AREA };
+  }
+  /** Drops let go every 0.5 s at the stop and fall for 0.3 s. */
+  fallingDrops(): FallingDrop[] {
+    const out: FallingDrop[] = [];
+    for (const s of this.sources) {
+      if (s.stop !== "boundary" || !this.dripping) continue;
+      const since = (this.time - s.stopped) % 0.5;
+      if (this.time - s.stopped < 0.5 || since > 0.3) continue;
+      const [x, y] = this.end(s);
+      out.push({ position: [x, y - 4.9 * since * since, 0], velocity: [0, -9.81 * since, 0], volume: 0.05 });
     }
+    return out;
   }
   setGravity(g: Vec3): void {
     this.gravity = g;
@@ -69,12 +123,13 @@ class ScriptedBleeding {
   }
   clear(): void {
     this.sources = [];
+    this.events = [];
   }
 }
 
 function makeView(length: number, stop: StopReason) {
   const bleeding = new ScriptedBleeding(length, stop);
-  const view = new BleedingView(bleeding as unknown as Bleeding, { bleedRate: 2e-8 });
+  const view = new BleedingView(bleeding as unknown as Bleeding);
   return { bleeding, view };
 }
 
@@ -128,7 +183,7 @@ describe("BleedingView", () => {
     view.dispose();
   });
 
-  it("pools where the front stops at a minimum, growing to a limit, then goes static", () => {
+  it("draws the pool the core fills where the front stops, growing with its area, then goes static", () => {
     const { view } = makeView(0.01, "minimum");
     const events = record(view);
     view.addSource([0, 0, 0]);
@@ -142,7 +197,7 @@ describe("BleedingView", () => {
     const full = view.stats();
     expect(full.balls).toBeGreaterThan(balls);
     for (let i = 0; i < 100; i++) view.update(1 / 20);
-    expect(view.stats().balls).toBe(full.balls); // at its maximum radius: no more balls
+    expect(view.stats().balls).toBe(full.balls); // the core's pool stopped growing: no more balls
     expect(view.stats().frozenTiles).toBe(view.stats().tiles);
     expect(view.busy).toBe(false);
     // One start, one stop (1 cm at 4 cm/s: 0.25 s, within a frame), one pool; nothing else.
@@ -156,8 +211,8 @@ describe("BleedingView", () => {
     view.dispose();
   });
 
-  it("drips off a mesh boundary: drops fall and disappear", () => {
-    const { view } = makeView(0.01, "boundary");
+  it("draws the drops the core lets fall from a boundary, and forwards its drip events", () => {
+    const { bleeding, view } = makeView(0.01, "boundary");
     const events = record(view);
     view.addSource([0, 0, 0]);
     let maxDrops = 0;
@@ -175,9 +230,8 @@ describe("BleedingView", () => {
     expect(drips.length).toBeGreaterThan(0);
     expect(drips.length).toBe(events.length - 2);
     for (const drip of drips) expect(drip.detail).toMatchObject({ source: 0, drops: 1 });
-    view.setGravity([0, -1, 0]);
-    view.bleedRate = 0;
-    for (let i = 0; i < 60 * 5; i++) view.update(1 / 60);
+    bleeding.dripping = false; // the core has no drop in the air: none is drawn
+    view.update(1 / 60);
     expect(view.stats().drops).toBe(0);
     view.dispose();
   });

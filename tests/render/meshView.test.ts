@@ -164,3 +164,34 @@ describe("BleedingView on a Mesh", () => {
     expect(() => new BleedingView(flat)).toThrow(/world scale is 0/);
   });
 });
+
+describe("BleedingView draws what the core reports", () => {
+  /** A bowl y = 20 (x² + z²) over a 10 cm square, normals up. */
+  function bowlMesh(): Mesh {
+    const geometry = new PlaneGeometry(0.1, 0.1, 30, 30);
+    geometry.rotateX(-Math.PI / 2);
+    const p = geometry.attributes.position;
+    for (let i = 0; i < p.count; i++) p.setY(i, 20 * (p.getX(i) ** 2 + p.getZ(i) ** 2));
+    const mesh = new Mesh(geometry, new MeshBasicMaterial());
+    mesh.updateMatrixWorld(true);
+    return mesh;
+  }
+
+  it("draws the pool the core fills at the bottom of a bowl, as large as its wetted area", () => {
+    const mesh = bowlMesh();
+    const view = new BleedingView(mesh, { bleeding: { rate: 120, clotHalfLife: 0 } });
+    views.push(view);
+    const pools: unknown[] = [];
+    view.addEventListener("pool", (e) => pools.push(e.detail));
+    const id = view.cut(new Vector3(0.03, 0.1, 0.01));
+    for (let i = 0; i < 6 * 20; i++) view.update(1 / 20);
+    expect(pools).toHaveLength(1);
+    const pool = view.bleeding.pool(id);
+    expect(pool?.area).toBeGreaterThan(0);
+    const stats = view.stats();
+    expect(stats.pools).toBe(1);
+    // The drawn pool's balls cover the core's area at one ball per (0.6 r)².
+    const r = view.ballRadius;
+    expect(stats.balls).toBeGreaterThan(0.8 * ((pool?.area ?? 0) / (0.6 * r) ** 2));
+  }, 60_000);
+});

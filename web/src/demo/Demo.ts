@@ -31,7 +31,7 @@ export interface DemoParams {
   ballRadiusMm: number;
   /** Ball spacing as a fraction of the radius (≤ 1/3). */
   spacing: number;
-  /** mL/s still bleeding from each cut after its front stopped (pools, drips). */
+  /** mL/min a new cut bleeds (the core fills pools and lets drops go from it). */
   bleedRate: number;
   paused: boolean;
   /** Degrees. */
@@ -47,7 +47,7 @@ export const DEFAULT_PARAMS: DemoParams = {
   drag: 8,
   ballRadiusMm: 2,
   spacing: 0.25,
-  bleedRate: 0.02,
+  bleedRate: 2,
   paused: false,
   yaw: 0,
   pitch: 0,
@@ -177,7 +177,7 @@ export class Demo {
   private frame(time: number): void {
     this.timer.update(time);
     const dt = Math.min(this.timer.getDelta(), 0.25);
-    this.stage.bleedRate = this.params.bleedRate * 1e-6;
+    this.stage.bleedRate = this.params.bleedRate;
     try {
       this.stage.update(this.params.paused ? 0 : dt);
       this.renderer.render(this.stage.scene, this.stage.camera);

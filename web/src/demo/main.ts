@@ -131,7 +131,7 @@ function setupGui(demo: Demo): void {
   cuts.add(p, "ballRadiusMm", 0.5, 5, 0.1).name("ball radius (mm)").onChange(changed);
   cuts.add(p, "spacing", 0.05, 0.33, 0.01).name("spacing (× radius)").onChange(changed);
   const blood = gui.addFolder("blood");
-  blood.add(p, "bleedRate", 0, 0.2, 0.001).name("bleed rate (mL/s)");
+  blood.add(p, "bleedRate", 0.2, 60, 0.1).name("bleed rate of new cuts (mL/min)");
   blood.add(p, "paused").name("pause");
   blood.add({ reset: () => demo.reset() }, "reset").name("reset (clear all blood)");
   const organ = gui.addFolder("turn organ");

@@ -1,21 +1,21 @@
-// One cut as BleedingView draws it: its groove balls, weighted by their actual spacing,
-// and what happens once its front stops: a pool grows (at a minimum or a flat place) or
-// drops leave (at the mesh boundary). Pure logic: it hands out field balls and drop counts.
+// One stream as BleedingView draws it: its groove balls, weighted by their actual spacing,
+// its resting droplet once the front stops, and the pool the core fills there. Pure logic:
+// it hands out field balls.
 import { BALL_STRIDE, type DropletState } from "../core/stream.js";
 import type { Surface } from "../core/surface.js";
+import type { PoolShape } from "../core/stream.js";
 import type { StopReason, Vec3 } from "../core/types.js";
 import { grooveBall, normalized, poolBall, poolBallWeight, restingDropletBall, type GrooveShape } from "./balls.js";
 import type { FieldBall } from "./field.js";
-import { DripTimer, PoolGrowth, tangentFrame } from "./pool.js";
+import { PoolPattern, tangentFrame } from "./pool.js";
 
 /** The view's options a source uses. */
 export interface SourceOptions extends GrooveShape {
   ballSpacing: number;
-  poolMaxRadius: number;
-  dropVolume: number;
 }
 
-const POOLING: (StopReason | null)[] = ["minimum", "flat"];
+/** A pool is drawn with at most this many balls. */
+const MAX_POOL_BALLS = 4000;
 
 export class BleedSource {
   readonly id: number;
@@ -24,14 +24,15 @@ export class BleedSource {
   /** Keeps this source's droplet wobble out of step with the others'. */
   readonly phase: number;
   stop: StopReason | null = null;
-  pool: PoolGrowth | null = null;
-  drip: DripTimer | null = null;
+  pool: PoolPattern | null = null;
+  /** The view's clock when its pool was last looked at, and whether it grew then. */
+  polled = -Infinity;
+  poolGrew = false;
   private readonly options: SourceOptions;
   /** The previous groove ball's surface point, for the spacing weight. */
   private last: Vec3 | null = null;
   private poolAt: Vec3;
   private poolNormal: Vec3;
-  private dripAt: Vec3;
 
   constructor(id: number, start: DropletState, startTime: number, options: SourceOptions) {
     this.id = id;
@@ -40,12 +41,6 @@ export class BleedSource {
     this.options = options;
     this.poolAt = start.position;
     this.poolNormal = start.normal;
-    this.dripAt = start.position;
-  }
-
-  /** Where drops leave: the resting droplet's centre. */
-  get dropStart(): Vec3 {
-    return this.dripAt;
   }
 
   /**
@@ -70,39 +65,27 @@ export class BleedSource {
     return out;
   }
 
-  /**
-   * The front stopped: its droplet (radius `radius`) comes to rest as a static ball,
-   * returned so its tiles can freeze, and the blood still coming starts a pool or a drip.
-   */
-  rest(d: DropletState, radius: number, bleedRate: number): FieldBall {
+  /** The front stopped: its droplet (radius `radius`) comes to rest as a static ball, returned so its tiles can freeze. */
+  rest(d: DropletState, radius: number): FieldBall {
     this.stop = d.stop;
-    const ball = restingDropletBall(d, radius, this.options.normalOffset);
-    if (POOLING.includes(d.stop)) {
-      const r = this.options.ballRadius;
-      this.pool = new PoolGrowth({
-        bleedRate,
-        thickness: 1.2 * r,
-        maxRadius: this.options.poolMaxRadius,
-        spacing: 0.6 * r,
-      });
-      this.poolAt = d.position;
-      this.poolNormal = d.normal;
-    } else if (d.stop === "boundary") {
-      this.drip = new DripTimer(bleedRate, this.options.dropVolume);
-      this.dripAt = [ball.x, ball.y, ball.z];
-    }
-    return ball;
+    this.poolAt = d.position;
+    this.poolNormal = d.normal;
+    return restingDropletBall(d, radius, this.options.normalOffset);
   }
 
-  /** The pool's new balls after `dt` seconds of bleeding, put on `surface` when given. */
-  poolBalls(dt: number, bleedRate: number, surface: Surface | null): FieldBall[] {
-    const pool = this.pool;
-    if (!pool || pool.done) return [];
-    pool.bleedRate = bleedRate;
-    const offsets = pool.advance(dt);
-    if (offsets.length === 0) return [];
+  /** Its front stopped where blood pools (a minimum or a flat) and the pool is not fully drawn. */
+  get pools(): boolean {
+    return (this.stop === "minimum" || this.stop === "flat") && !this.pool?.done;
+  }
+
+  /** The new balls of the pool the core reports here, put on `surface` when given. */
+  poolBalls(shape: PoolShape, surface: Surface | null): FieldBall[] {
     const r = this.options.ballRadius;
-    const weight = poolBallWeight(pool.spacing, r);
+    this.pool ??= new PoolPattern({ spacing: 0.6 * r, maxBalls: MAX_POOL_BALLS });
+    const offsets = this.pool.growTo(shape.area);
+    this.poolGrew = offsets.length > 0;
+    if (offsets.length === 0) return [];
+    const weight = poolBallWeight(this.pool.spacing, r);
     const [t1, t2] = tangentFrame(normalized(this.poolNormal));
     const o = this.poolAt;
     return offsets.map(([u, v]) => {
@@ -115,12 +98,5 @@ export class BleedSource {
       }
       return poolBall(p, n, r, weight);
     });
-  }
-
-  /** Drops that leave during the next `dt` seconds (none without a drip). */
-  dropsDue(dt: number, bleedRate: number): number {
-    if (!this.drip) return 0;
-    this.drip.bleedRate = bleedRate;
-    return this.drip.advance(dt);
   }
 }

@@ -19,7 +19,7 @@
 
 import { Matrix4, Object3D, Vector3, type Material, type Mesh } from "three";
 import { bloodstreamError, errorMessage, isBloodstreamError } from "../core/errors.js";
-import { Bleeding, SOURCE_BALL_STRIDE } from "../core/stream.js";
+import { Bleeding, SOURCE_BALL_STRIDE, type FlowOptions } from "../core/stream.js";
 import type { Surface } from "../core/surface.js";
 import type { Vec3 } from "../core/types.js";
 import { dropletRadius, movingDropletBall } from "./balls.js";
@@ -57,6 +57,8 @@ export interface BleedingViewStats {
 }
 
 const DOWN: Vec3 = [0, -1, 0];
+/** Seconds between looks at a pool the core fills (it grows slowly). */
+const POOL_POLL = 0.2;
 
 /** What the view bleeds on, and what of it the view made (and so frees). */
 interface Target {
@@ -72,8 +74,6 @@ export class BleedingView extends Object3D<BleedingViewEventMap> {
   readonly grid: TileGrid;
   readonly material: Material;
   readonly surface: Surface | null;
-  /** Blood rate after the front stopped (m³/s); applies to pools and drips at once. */
-  bleedRate: number;
   /** World direction of gravity (normalized by the core). */
   readonly gravity: Vector3;
   readonly ballRadius: number;
@@ -111,7 +111,6 @@ export class BleedingView extends Object3D<BleedingViewEventMap> {
     this.options = o;
     this.ballRadius = o.ballRadius;
     this.ballSpacing = o.ballSpacing;
-    this.bleedRate = o.bleedRate;
     this.gravity = new Vector3(...(options.gravity ?? DOWN));
     this.localDown = new Vector3(...core.gravity).normalize();
     this.grid = new TileGrid({ cellSize: o.ballRadius / o.cellsPerRadius, tileCells: o.tileCells });
@@ -119,7 +118,7 @@ export class BleedingView extends Object3D<BleedingViewEventMap> {
     this.material = options.material ?? createBloodMaterial();
     this.tiles = new TileMeshes(this.grid, this.material);
     this.wounds = new WoundMarks(o.ballRadius);
-    this.drops = new Drops(this.material, { radius: 1.2 * o.ballRadius, fall: o.dropFall });
+    this.drops = new Drops(this.material);
     this.add(this.tiles, this.wounds, this.drops);
     if (isMesh(on)) {
       this.scale.setScalar(target.scale);
@@ -127,20 +126,20 @@ export class BleedingView extends Object3D<BleedingViewEventMap> {
     }
   }
 
-  /** Starts a cut at the surface point closest to `at` (the view's frame, meters); returns its source id. */
-  addSource(at: Vec3): number {
+  /** Starts a cut at the surface point closest to `at` (the view's frame, meters), bleeding `flow` (else the Bleeding's); returns its stream id. */
+  addSource(at: Vec3, flow: FlowOptions = {}): number {
     this.followGravity();
-    const id = this.bleeding.addSource(at);
+    const id = this.bleeding.addSource(at, flow);
     this.syncSources();
     return id;
   }
 
   /** Starts a cut at the surface point closest to a world point (e.g. a raycast hit); returns its source id. */
-  cut(world: Vector3 | Vec3): number {
+  cut(world: Vector3 | Vec3, flow: FlowOptions = {}): number {
     this.updateWorldMatrix(true, false);
     const p = Array.isArray(world) ? new Vector3(...world) : world.clone();
     const local = this.worldToLocal(p);
-    return this.addSource([local.x, local.y, local.z]);
+    return this.addSource([local.x, local.y, local.z], flow);
   }
 
   /** Sets the world direction of gravity: new cuts and moving fronts follow it, drops fall along it. */
@@ -175,8 +174,7 @@ export class BleedingView extends Object3D<BleedingViewEventMap> {
   get busy(): boolean {
     if (this.failed) return false;
     if (this.polygonizedLast > 0 || this.drops.count > 0) return true;
-    const bleeding = this.bleedRate > 0;
-    return this.sources.some((s) => s.stop === null || (bleeding && ((s.pool && !s.pool.done) || s.drip)));
+    return this.sources.some((s) => s.stop === null || (s.pools && s.poolGrew));
   }
 
   stats(): BleedingViewStats {
@@ -217,10 +215,11 @@ export class BleedingView extends Object3D<BleedingViewEventMap> {
     this.layGrooves();
     const dynamic: FieldBall[] = [];
     for (const source of this.sources) {
-      const moving = this.updateSource(source, step);
+      const moving = this.updateSource(source);
       if (moving) dynamic.push(moving);
     }
-    this.drops.update(step, this.localDown);
+    this.forwardCoreEvents();
+    this.drops.show(this.bleeding.fallingDrops());
     const todo = this.grid.plan(dynamic);
     for (const tile of todo) this.tiles.draw(tile);
     this.polygonizedLast = todo.length;
@@ -275,13 +274,21 @@ export class BleedingView extends Object3D<BleedingViewEventMap> {
     }
   }
 
-  /** A source's front, pool and drops; returns its front droplet while it moves. */
-  private updateSource(source: BleedSource, step: number): FieldBall | null {
+  /** Drops letting go and pools starting, as the core tells them. */
+  private forwardCoreEvents(): void {
+    for (const e of this.bleeding.takeEvents()) {
+      if (e.kind === "drip") this.emit("drip", { source: e.stream, position: e.position, drops: 1 });
+      else if (e.kind === "pool") this.emit("pool", { source: e.stream, position: e.position });
+    }
+  }
+
+  /** A stream's front and the pool the core fills where it stopped; returns its front droplet while it moves. */
+  private updateSource(source: BleedSource): FieldBall | null {
     const d = this.bleeding.droplet(source.id);
     const radius = dropletRadius(d, this.options.dropletRadius);
     // A droplet come to rest becomes a static ball, so its tiles can freeze.
     if (d.stop !== null && source.stop === null) {
-      this.addStatic([source.rest(d, radius, this.bleedRate)]);
+      this.addStatic([source.rest(d, radius)]);
       const { id } = source;
       this.emit("stop", {
         source: id,
@@ -290,13 +297,11 @@ export class BleedingView extends Object3D<BleedingViewEventMap> {
         time: this.time - source.startTime,
         position: d.position,
       });
-      if (source.pool) this.emit("pool", { source: id, position: d.position });
     }
-    this.addStatic(source.poolBalls(step, this.bleedRate, this.surface));
-    const drops = source.dropsDue(step, this.bleedRate);
-    if (drops > 0) {
-      this.drops.spawn(source.dropStart, drops);
-      this.emit("drip", { source: source.id, position: source.dropStart, drops });
+    if (source.pools && this.time - source.polled >= POOL_POLL) {
+      source.polled = this.time;
+      const pool = this.bleeding.pool(source.id);
+      if (pool) this.addStatic(source.poolBalls(pool, this.surface));
     }
     return d.stop === null ? movingDropletBall(d, radius, this.time, source.phase, this.options) : null;
   }

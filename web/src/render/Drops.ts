@@ -1,81 +1,55 @@
-// Drops that drip off a mesh boundary: small spheres that fall under gravity, stretch
-// along their fall and shrink away once they have fallen below the organ.
+// Drops in flight, as the core reports them (Bleeding.fallingDrops(): position,
+// velocity, volume): spheres of their volume, stretched along their speed.
 import { Group, Mesh, SphereGeometry, Vector3, type Material } from "three";
-import type { Vec3 } from "../core/types.js";
+import type { FallingDrop } from "../core/stream.js";
 
-/** Gravity, m/s². */
-const G = 9.81;
 /** More drops than this in the air at once are not drawn. */
 const MAX_DROPS = 64;
 const UP = new Vector3(0, 1, 0);
 
-export interface DropsOptions {
-  /** Radius of a drop, meters. */
-  radius: number;
-  /** Drops fade out after falling this far, meters. */
-  fall: number;
-}
-
-interface Drop {
-  mesh: Mesh;
-  velocity: Vector3;
-  fallen: number;
-}
-
 export class Drops extends Group {
-  private readonly options: DropsOptions;
   private readonly bloodMaterial: Material;
   private readonly dropGeometry = new SphereGeometry(1, 14, 10);
-  private readonly falling: Drop[] = [];
+  private readonly meshes: Mesh[] = [];
+  private readonly direction = new Vector3();
 
-  constructor(material: Material, options: DropsOptions) {
+  constructor(material: Material) {
     super();
     this.name = "drops";
     this.bloodMaterial = material;
-    this.options = options;
   }
 
-  /** Drops in the air. */
+  /** Drops drawn now. */
   get count(): number {
-    return this.falling.length;
+    return this.meshes.filter((m) => m.visible).length;
   }
 
-  /** Lets `count` drops go at `at`. */
-  spawn(at: Vec3, count: number): void {
-    for (let i = 0; i < count && this.falling.length < MAX_DROPS; i++) {
+  /** Draws these drops (and hides the rest). */
+  show(drops: readonly FallingDrop[]): void {
+    const shown = Math.min(drops.length, MAX_DROPS);
+    while (this.meshes.length < shown) {
       const mesh = new Mesh(this.dropGeometry, this.bloodMaterial);
       mesh.name = "drop";
-      mesh.position.set(...at);
-      mesh.scale.setScalar(this.options.radius);
+      this.meshes.push(mesh);
       this.add(mesh);
-      this.falling.push({ mesh, velocity: new Vector3(), fallen: 0 });
     }
-  }
-
-  /** Moves every drop `dt` seconds along unit `down`; removes those that have faded out. */
-  update(dt: number, down: Vector3): void {
-    const { radius: r, fall } = this.options;
-    for (let i = this.falling.length - 1; i >= 0; i--) {
-      const drop = this.falling[i];
-      drop.velocity.addScaledVector(down, G * dt);
-      const move = drop.velocity.length() * dt;
-      drop.mesh.position.addScaledVector(drop.velocity, dt);
-      drop.fallen += move;
-      // Stretched along its fall, shrinking away once it has fallen `fall` (below the organ).
-      const fade = Math.max(0, 1 - Math.max(0, drop.fallen - fall) / (0.5 * fall));
-      const stretch = 1 + Math.min(1.2, drop.velocity.length() * 0.6);
-      if (drop.velocity.lengthSq() > 0) drop.mesh.quaternion.setFromUnitVectors(UP, drop.velocity.clone().normalize());
-      drop.mesh.scale.set(r * fade, r * fade * stretch, r * fade);
-      if (fade <= 0) {
-        drop.mesh.removeFromParent();
-        this.falling.splice(i, 1);
-      }
-    }
+    this.meshes.forEach((mesh, i) => {
+      const drop = drops[i];
+      mesh.visible = i < shown && drop !== undefined;
+      if (!mesh.visible || !drop) return;
+      // A sphere of its volume (mL → m³), stretched along its fall.
+      const r = Math.cbrt((3 * drop.volume * 1e-6) / (4 * Math.PI));
+      const speed = Math.hypot(...drop.velocity);
+      const stretch = 1 + Math.min(1.2, speed * 0.6);
+      mesh.position.set(...drop.position);
+      if (speed > 0) mesh.quaternion.setFromUnitVectors(UP, this.direction.set(...drop.velocity).normalize());
+      mesh.scale.set(r, r * stretch, r);
+    });
   }
 
   removeAll(): void {
-    for (const drop of this.falling) drop.mesh.removeFromParent();
-    this.falling.length = 0;
+    for (const mesh of this.meshes) mesh.removeFromParent();
+    this.meshes.length = 0;
   }
 
   dispose(): void {

@@ -1,48 +1,25 @@
-// What happens after the front droplet stops: blood keeps coming. Pure logic, no WebGL.
-//
-// At a minimum or a flat place it pools: the bled volume spreads as a layer of fixed
-// thickness, so the pool's radius grows as sqrt(volume / (π · thickness)) up to a limit.
-// The pool is drawn as balls spread evenly over that disc (a sunflower pattern, so each
-// new ring of growth only adds balls: the old ones never move and the tiles can freeze).
-// At the mesh boundary it drips: one drop leaves each time a drop's worth has bled.
-
-export interface PoolGrowthOptions {
-  /** m³/s of blood reaching the pool. */
-  bleedRate: number;
-  /** Thickness of the spread layer, meters. */
-  thickness: number;
-  /** The pool stops growing at this radius, meters. */
-  maxRadius: number;
-  /** Mean distance between the pool's balls, meters. */
-  spacing: number;
-}
+// How a pool the core reports is drawn: balls spread evenly over the disc of its wetted
+// area (a sunflower pattern, so each new ring of growth only adds balls: the old ones never
+// move and the tiles can freeze). The volume, level and area are the core's (basin.rs).
 
 const GOLDEN_ANGLE = Math.PI * (3 - Math.sqrt(5));
 
-export class PoolGrowth {
-  bleedRate: number;
-  readonly thickness: number;
-  readonly maxRadius: number;
+export interface PoolPatternOptions {
+  /** Mean distance between the pool's balls, meters. */
+  spacing: number;
+  /** No more balls than this (a pool larger than the view can draw stays at this size). */
+  maxBalls: number;
+}
+
+export class PoolPattern {
   readonly spacing: number;
-  /** m³ bled into the pool so far. */
-  volume = 0;
+  readonly maxBalls: number;
   /** Balls handed out so far. */
   emitted = 0;
 
-  constructor(options: PoolGrowthOptions) {
-    this.bleedRate = Math.max(0, options.bleedRate);
-    this.thickness = options.thickness;
-    this.maxRadius = options.maxRadius;
+  constructor(options: PoolPatternOptions) {
     this.spacing = options.spacing;
-  }
-
-  /** The pool's radius for a bled volume (default: the current one), capped at `maxRadius`. */
-  radiusFor(volume = this.volume): number {
-    return Math.min(this.maxRadius, Math.sqrt(Math.max(0, volume) / (Math.PI * this.thickness)));
-  }
-
-  get radius(): number {
-    return this.radiusFor();
+    this.maxBalls = options.maxBalls;
   }
 
   /** Distance from the centre of ball `k` of the pattern. */
@@ -50,21 +27,14 @@ export class PoolGrowth {
     return this.spacing * Math.sqrt((k + 0.5) / Math.PI);
   }
 
-  /** Balls in a full-size pool. */
-  get maxBalls(): number {
-    // ballRadius(k) ≤ maxRadius  ⇔  k ≤ π·(maxRadius/spacing)² − 0.5
-    return Math.floor(Math.PI * (this.maxRadius / this.spacing) ** 2 - 0.5) + 1;
-  }
-
-  /** Fully grown: every ball handed out. */
+  /** Every ball drawn. */
   get done(): boolean {
     return this.emitted >= this.maxBalls;
   }
 
-  /** Lets `dt` seconds of bleeding in; returns the new balls as (u, v) offsets in the pool's plane. */
-  advance(dt: number): [number, number][] {
-    this.volume += this.bleedRate * Math.max(0, dt);
-    const radius = this.radius;
+  /** Grows to a wetted `area` (m²): the new balls as (u, v) offsets in the pool's plane. */
+  growTo(area: number): [number, number][] {
+    const radius = Math.sqrt(Math.max(0, area) / Math.PI);
     const out: [number, number][] = [];
     while (this.emitted < this.maxBalls && this.ballRadius(this.emitted) <= radius) {
       const k = this.emitted++;
@@ -72,28 +42,6 @@ export class PoolGrowth {
       out.push([rho * Math.cos(k * GOLDEN_ANGLE), rho * Math.sin(k * GOLDEN_ANGLE)]);
     }
     return out;
-  }
-}
-
-/** Counts drops leaving a boundary: one per `dropVolume` bled. */
-export class DripTimer {
-  bleedRate: number;
-  readonly dropVolume: number;
-  private volume: number;
-
-  /** The first drop leaves after `firstFraction` of a drop's volume (it was already hanging). */
-  constructor(bleedRate: number, dropVolume: number, firstFraction = 0.5) {
-    this.bleedRate = Math.max(0, bleedRate);
-    this.dropVolume = dropVolume;
-    this.volume = dropVolume * (1 - firstFraction);
-  }
-
-  /** Drops that leave during the next `dt` seconds. */
-  advance(dt: number): number {
-    this.volume += this.bleedRate * Math.max(0, dt);
-    const drops = Math.floor(this.volume / this.dropVolume);
-    this.volume -= drops * this.dropVolume;
-    return drops;
   }
 }
 

@@ -25,14 +25,6 @@ export interface BleedingViewOptions {
   referenceSpeed?: number;
   /** Wobble of the droplet's size and stretch, fraction (default 0.06). */
   wobble?: number;
-  /** m³/s of blood still coming out of each cut once its front stopped (default 2e-8, 0.02 mL/s). */
-  bleedRate?: number;
-  /** Pools stop growing at this radius, meters (default 6 ball radii). */
-  poolMaxRadius?: number;
-  /** Volume of one drop that drips off a mesh boundary, m³ (default: a sphere of 1.5 ball radii). */
-  dropVolume?: number;
-  /** Drops fade out after falling this far, meters (default 0.08). */
-  dropFall?: number;
   /** Draw a dark slit where each cut is (default true). */
   woundMarks?: boolean;
   /** Material of the blood (default: createBloodMaterial(); a given one is not disposed). */
@@ -66,7 +58,6 @@ export type ResolvedViewOptions = Required<Omit<BleedingViewOptions, "surface" |
   BleedingSizes;
 
 export function resolveViewOptions(options: BleedingViewOptions, sizes: BleedingSizes): ResolvedViewOptions {
-  const r = sizes.ballRadius;
   return {
     ...sizes,
     cellsPerRadius: options.cellsPerRadius ?? 3.5,
@@ -76,10 +67,6 @@ export function resolveViewOptions(options: BleedingViewOptions, sizes: Bleeding
     elongation: options.elongation ?? 0.9,
     referenceSpeed: options.referenceSpeed ?? sizes.c1,
     wobble: options.wobble ?? 0.06,
-    bleedRate: options.bleedRate ?? 2e-8,
-    poolMaxRadius: options.poolMaxRadius ?? 6 * r,
-    dropVolume: options.dropVolume ?? (4 / 3) * Math.PI * (1.5 * r) ** 3,
-    dropFall: options.dropFall ?? 0.08,
     woundMarks: options.woundMarks ?? true,
     stepBleeding: options.stepBleeding ?? true,
     maxStep: options.maxStep ?? 1 / 20,

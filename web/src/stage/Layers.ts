@@ -4,7 +4,7 @@
 // A layer whose view fails stops (its "error" event says why); the others carry on.
 // Events of every layer come out of one listener, with source ids counted across layers.
 import type { Object3D } from "three";
-import { Bleeding, type BleedingOptions } from "../core/stream.js";
+import { Bleeding, type BleedingOptions, type FlowOptions } from "../core/stream.js";
 import type { Surface } from "../core/surface.js";
 import type { Vec3 } from "../core/types.js";
 import { BleedingView, type BleedingViewOptions, type BleedingViewStats } from "../render/BleedingView.js";
@@ -71,16 +71,13 @@ export class Layers {
   }
 
   /** Starts a cut at `at` (the surface's frame) with `settings` for a new layer; throws a readable Error. */
-  cut(at: Vec3, settings: () => LayerSettings): void {
-    this.layerForNewCut(settings).view.addSource(at);
+  cut(at: Vec3, settings: () => LayerSettings, flow: FlowOptions = {}): void {
+    this.layerForNewCut(settings).view.addSource(at, flow);
   }
 
-  /** Advances every running layer by `dt` with the given blood rate (m³/s). */
-  update(dt: number, bleedRate?: number): void {
-    for (const { view } of this.layers) {
-      if (bleedRate !== undefined) view.bleedRate = bleedRate;
-      view.update(dt);
-    }
+  /** Advances every running layer by `dt`. */
+  update(dt: number): void {
+    for (const { view } of this.layers) view.update(dt);
   }
 
   /** Something still changes on screen: a front moves, a pool grows or a drop falls. */

@@ -48,7 +48,7 @@ export class OrganStage {
   /** Shifts the model's centre to the origin. */
   readonly model = new Group();
   controls: OrbitControls | null = null;
-  /** m³/s of blood from each cut after its front stopped (pools, drips); undefined: the view's default. */
+  /** mL/min a new cut bleeds (undefined: the Bleeding's default, a 2 mL/min ooze). */
   bleedRate: number | undefined;
 
   private readonly tissueMaterial = createTissueMaterial();
@@ -184,7 +184,8 @@ export class OrganStage {
   cut(at: Vec3): void {
     const shown = this.shown;
     if (!shown) throw new Error("no organ is shown");
-    shown.layers.cut(at, () => ({ bleeding: this.cutOptions, view: this.viewOptions() }));
+    const flow = this.bleedRate === undefined ? {} : { rate: this.bleedRate };
+    shown.layers.cut(at, () => ({ bleeding: this.cutOptions, view: {} }), flow);
     this.dirty = true;
   }
 
@@ -205,7 +206,7 @@ export class OrganStage {
   update(dt: number): boolean {
     if (this.controls?.update(dt)) this.dirty = true;
     const layers = this.shown?.layers;
-    layers?.update(dt, this.bleedRate);
+    layers?.update(dt);
     const changed = this.dirty || (layers?.busy ?? false);
     this.dirty = false;
     return changed;
@@ -243,9 +244,5 @@ export class OrganStage {
     if (!box) return;
     this.model.position.copy(box.getCenter(new Vector3())).negate();
     frameCamera(this.camera, this.controls, box.getSize(new Vector3()).length() / 2);
-  }
-
-  private viewOptions(): { bleedRate?: number } {
-    return this.bleedRate === undefined ? {} : { bleedRate: this.bleedRate };
   }
 }
