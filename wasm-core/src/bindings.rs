@@ -376,17 +376,27 @@ fn droplet_array(d: &Droplet) -> Vec<f64> {
     out
 }
 
-/// Matches `STOPS` in web/src/core/stream.ts.
+/// Stop reasons by the code `droplet` reports (0: still moving). JavaScript reads
+/// the names from `stopNamesJson`, so the codes have one source.
+const STOPS: [Stop; 8] = [
+    Stop::Minimum,
+    Stop::Flat,
+    Stop::Boundary,
+    Stop::MaxSteps,
+    Stop::MaxLength,
+    Stop::MaxTime,
+    Stop::Overhang,
+    Stop::Dry,
+];
+
 fn stop_code(stop: Option<Stop>) -> f64 {
-    match stop {
-        None => 0.0,
-        Some(Stop::Minimum) => 1.0,
-        Some(Stop::Flat) => 2.0,
-        Some(Stop::Boundary) => 3.0,
-        Some(Stop::MaxSteps) => 4.0,
-        Some(Stop::MaxLength) => 5.0,
-        Some(Stop::MaxTime) => 6.0,
-        Some(Stop::Overhang) => 7.0,
-        Some(Stop::Dry) => 8.0,
-    }
+    stop.and_then(|s| STOPS.iter().position(|&t| t == s))
+        .map_or(0.0, |i| (i + 1) as f64)
+}
+
+/// `[null, "minimum", …]`: the stop reason of each code `droplet` reports.
+#[wasm_bindgen(js_name = stopNamesJson)]
+pub fn stop_names_json() -> String {
+    let names: Vec<Option<Stop>> = std::iter::once(None).chain(STOPS.map(Some)).collect();
+    serde_json::to_string(&names).unwrap_or_default()
 }

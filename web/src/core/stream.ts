@@ -126,17 +126,9 @@ export const BALL_STRIDE = 10;
 /** Floats per ball in `takeAllNewBalls`: the stream id, then BALL_STRIDE floats. */
 export const SOURCE_BALL_STRIDE = BALL_STRIDE + 1;
 
-const STOPS: (StopReason | null)[] = [
-  null,
-  "minimum",
-  "flat",
-  "boundary",
-  "max-steps",
-  "max-length",
-  "max-time",
-  "overhang",
-  "dry",
-];
+/** Stop reasons by the code the core's droplet reports: read from the core (one source). */
+let stops: (StopReason | null)[] | undefined;
+const stopOf = (code: number): StopReason | null => (stops ??= JSON.parse(raw.stopNamesJson()))[code] ?? null;
 
 /**
  * Any number of bleeding sources on one surface. Only the front droplets move;
@@ -233,7 +225,7 @@ export class Bleeding {
       speed: d[6],
       normal: [d[7], d[8], d[9]],
       travelled: d[10],
-      stop: STOPS[d[11]] ?? null,
+      stop: stopOf(d[11]),
       radius: d[12],
       volume: d[13],
     };
