@@ -55,3 +55,31 @@ export const BAD_GLTF: [string, Uint8Array, RegExp][] = [
   ["JSON that is not glTF", new TextEncoder().encode('{"hello": 1}'), /glTF|asset/i],
   ["truncated JSON", gltfJson({}).subarray(0, 40), /JSON|glTF/i],
 ];
+
+/** A GLB built in the test: `doc` with `bin` as its binary chunk. */
+export function glb(doc: object, bin: Uint8Array): Uint8Array {
+  const pad = (bytes: Uint8Array, fill: number) => {
+    const out = new Uint8Array(Math.ceil(bytes.length / 4) * 4).fill(fill);
+    out.set(bytes);
+    return out;
+  };
+  const json = pad(
+    new TextEncoder().encode(
+      JSON.stringify({ asset: { version: "2.0" }, buffers: [{ byteLength: bin.length }], ...doc }),
+    ),
+    0x20,
+  );
+  const body = pad(bin, 0);
+  const out = new Uint8Array(12 + 8 + json.length + 8 + body.length);
+  const view = new DataView(out.buffer);
+  out.set(new TextEncoder().encode("glTF"), 0);
+  view.setUint32(4, 2, true);
+  view.setUint32(8, out.length, true);
+  view.setUint32(12, json.length, true);
+  out.set(new TextEncoder().encode("JSON"), 16);
+  out.set(json, 20);
+  view.setUint32(20 + json.length, body.length, true);
+  out.set(new TextEncoder().encode("BIN\0"), 24 + json.length);
+  out.set(body, 28 + json.length);
+  return out;
+}

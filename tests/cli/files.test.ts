@@ -7,6 +7,7 @@ import { mkdirSync, mkdtempSync, symlinkSync, writeFileSync } from "node:fs";
 import { tmpdir } from "node:os";
 import { join } from "node:path";
 import { corpusPath } from "../corpus.js";
+import { glb } from "../fixtures.js";
 
 const BIN = fileURLToPath(new URL("../../dist/cli/bin.js", import.meta.url));
 
@@ -132,34 +133,6 @@ describe("the CLI honours every option it takes", () => {
   });
 });
 
-/** A GLB built in the test: `doc` with `bin` as its binary chunk. */
-function glb(doc: object, bin: Uint8Array): Uint8Array {
-  const pad = (bytes: Uint8Array, fill: number) => {
-    const out = new Uint8Array(Math.ceil(bytes.length / 4) * 4).fill(fill);
-    out.set(bytes);
-    return out;
-  };
-  const json = pad(
-    new TextEncoder().encode(
-      JSON.stringify({ asset: { version: "2.0" }, buffers: [{ byteLength: bin.length }], ...doc }),
-    ),
-    0x20,
-  );
-  const body = pad(bin, 0);
-  const out = new Uint8Array(12 + 8 + json.length + 8 + body.length);
-  const view = new DataView(out.buffer);
-  out.set(new TextEncoder().encode("glTF"), 0);
-  view.setUint32(4, 2, true);
-  view.setUint32(8, out.length, true);
-  view.setUint32(12, json.length, true);
-  out.set(new TextEncoder().encode("JSON"), 16);
-  out.set(json, 20);
-  view.setUint32(20 + json.length, body.length, true);
-  out.set(new TextEncoder().encode("BIN\0"), 24 + json.length);
-  out.set(body, 28 + json.length);
-  return out;
-}
-
 function writeTemp(name: string, bytes: Uint8Array): string {
   const path = join(mkdtempSync(join(tmpdir(), "bloodstream-defect-")), name);
   writeFileSync(path, bytes);
@@ -198,5 +171,25 @@ describe("the CLI's units", () => {
     expect([asIs.units, asIs.unitsGuessed, auto.units, auto.unitsGuessed]).toEqual(["m", false, "mm", true]);
     expect(auto.bbox.max[1]).toBeCloseTo(asIs.bbox.max[1] / 1000, 6);
     expectError(cli("info", liver, "--units", "inch"), /--units must be m, cm, mm or auto/);
+  });
+});
+
+describe("the CLI on extreme values and lenient files", () => {
+  const BOX = corpusPath("khronos/Box/glTF-Binary/Box.glb");
+
+  it("traces the same under huge gravity, and starts far query points on the near side", () => {
+    const unit = JSON.parse(cli("trace", BOX, "--at", "0.6,0.2,0.1").stdout);
+    const huge = JSON.parse(cli("trace", BOX, "--at", "0.6,0.2,0.1", "--gravity", "0,-1e200,0").stdout);
+    expect(huge).toEqual(unit);
+    const far = JSON.parse(cli("trace", BOX, "--at", "1e300,0,0").stdout);
+    expect(far.start[0]).toBe(0.5);
+  });
+
+  it("reads a binary STL with a zero count and an OBJ with CR line ends", () => {
+    const stl = new Uint8Array(84 + 50);
+    new Float32Array(stl.buffer, 84 + 12, 9).set([0, 0, 0, 1, 0, 0, 0, 1, 0]);
+    expect(JSON.parse(cli("info", writeTemp("zero.stl", stl)).stdout).triangles).toBe(1);
+    const obj = new TextEncoder().encode("v 0 0 0\rv 1 0 0\rv 0 1 0\rf 1 2 3\r");
+    expect(JSON.parse(cli("info", writeTemp("mac.obj", obj)).stdout).triangles).toBe(1);
   });
 });

@@ -9,9 +9,11 @@ import {
   isBloodstreamError,
   Surface,
   trace,
+  wasmMemoryBytes,
   type BloodstreamError,
 } from "../../web/src/core/node.js";
 import { corpusBytes } from "../corpus.js";
+import { glb } from "../fixtures.js";
 import { slope } from "../meshes.js";
 
 beforeAll(initNode);
@@ -212,3 +214,68 @@ describe("extreme values", () => {
 function surface() {
   return Surface.fromBytes(BOX());
 }
+
+describe("files other readers take, and files that used to cost too much", () => {
+  const two = [0, 0, 0, 1, 0, 0, 0, 1, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0];
+
+  function binaryStl(count: number, trailing = 0): Uint8Array {
+    const bytes = new Uint8Array(84 + 100 + trailing);
+    const view = new DataView(bytes.buffer);
+    view.setUint32(80, count, true);
+    for (let t = 0; t < 2; t++)
+      for (let k = 0; k < 9; k++) view.setFloat32(84 + t * 50 + 12 + k * 4, two[t * 9 + k], true);
+    return bytes;
+  }
+
+  it("reads binary STL with trailing bytes or a zero count, and OBJ with CR line ends or colours", () => {
+    const shapes = [binaryStl(2), binaryStl(2, 37), binaryStl(0)].map((b) => {
+      const s = Surface.fromBytes(b);
+      const info = s.info();
+      s.free();
+      return info.triangles;
+    });
+    expect(shapes).toEqual([2, 2, 2]);
+    const obj = "v 0 0 0\rv 1 0 0 0.9 0.1 0.1\rv 0 1 0\rv 1 1 0\rf 1 2 3\rf 2 4 3\rl 1 4\r";
+    const s = Surface.fromBytes(new TextEncoder().encode(obj));
+    expect([s.info().triangles, s.info().skippedPrimitives]).toEqual([2, 1]);
+    s.free();
+  });
+
+  it("loads a node cycle of 200,000 links at once, and copies a shared accessor only where used", () => {
+    const children = (c: number) => Array(200_000).fill(c);
+    const cycle = glb(
+      { nodes: [{ children: children(1) }, { children: children(0) }], scenes: [{ nodes: [0, 1] }] },
+      new Uint8Array(4),
+    );
+    thrown(() => Surface.fromBytes(cycle), "invalid", /no triangles/);
+    const n = 100_000;
+    const positions = new Float32Array(n * 3).map(
+      (_, i) => (i % 3 === 0 ? Math.floor(i / 3) * 1e-5 : ((i % 3) * Math.floor(i / 3)) % 7) * 1e-3,
+    );
+    const indices = Uint32Array.from({ length: 1200 }, (_, k) => Math.floor(k / 3) * 200 + (k % 3));
+    const bin = new Uint8Array(positions.byteLength + indices.byteLength);
+    bin.set(new Uint8Array(positions.buffer), 0);
+    bin.set(new Uint8Array(indices.buffer), positions.byteLength);
+    const accessors = [{ bufferView: 0, componentType: 5126, count: n, type: "VEC3" }];
+    for (let p = 0; p < 400; p++)
+      accessors.push({ bufferView: 1, byteOffset: p * 12, componentType: 5125, count: 3, type: "SCALAR" } as never);
+    const doc = {
+      bufferViews: [
+        { buffer: 0, byteLength: positions.byteLength },
+        { buffer: 0, byteOffset: positions.byteLength, byteLength: indices.byteLength },
+      ],
+      accessors,
+      meshes: [
+        { primitives: Array.from({ length: 400 }, (_, p) => ({ attributes: { POSITION: 0 }, indices: p + 1 })) },
+      ],
+      nodes: [{ mesh: 0 }],
+      scenes: [{ nodes: [0] }],
+    };
+    const before = wasmMemoryBytes();
+    const s = Surface.fromBytes(glb(doc, bin));
+    expect(s.info().triangles + s.info().degenerateTriangles).toBe(400);
+    s.free();
+    // 400 copies of the accessor would be 400 × 2.4 MB; one is all it may take.
+    expect(wasmMemoryBytes() - before).toBeLessThan(64 * 2 ** 20);
+  });
+});

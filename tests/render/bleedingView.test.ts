@@ -42,6 +42,7 @@ class ScriptedBleeding {
   ) {}
   addSource(at: Vec3): number {
     this.sources.push({ start: [at[0], at[1], 0], travelled: 0, sent: 0, stop: null, stopped: 0 });
+    this.event("cut", this.sources.length - 1, [at[0], at[1], 0]);
     return this.sources.length - 1;
   }
   get sourceCount(): number {

@@ -255,7 +255,6 @@ export class BleedingView extends Object3D<BleedingViewEventMap> {
       const id = this.sources.length;
       const d = this.bleeding.droplet(id);
       this.sources.push(new BleedSource(id, d, this.time, this.options));
-      if (this.options.woundMarks) this.wounds.mark(d.position, d.normal, this.localDown);
       this.emit("start", { source: id, position: d.position, normal: d.normal });
     }
   }
@@ -274,9 +273,13 @@ export class BleedingView extends Object3D<BleedingViewEventMap> {
     }
   }
 
-  /** Drops letting go and pools starting, as the core tells them. */
+  /** Wounds cut, drops letting go and pools starting, as the core tells them. */
   private forwardCoreEvents(): void {
     for (const e of this.bleeding.takeEvents()) {
+      // Only wounds get a mark: streams from spills and landed drops start without one.
+      if (e.kind === "cut" && this.options.woundMarks) {
+        this.wounds.mark(e.position, this.bleeding.droplet(e.stream).normal, this.localDown);
+      }
       if (e.kind === "drip") this.emit("drip", { source: e.stream, position: e.position, drops: 1 });
       else if (e.kind === "pool") this.emit("pool", { source: e.stream, position: e.position });
     }
