@@ -83,3 +83,30 @@ export function glb(doc: object, bin: Uint8Array): Uint8Array {
   out.set(body, 28 + json.length);
   return out;
 }
+
+/** A .gltf (JSON text) whose one buffer is the external file `uri`: one triangle and its u32 indices. */
+export function externalGltfText(uri: string, byteLength = 48): string {
+  return JSON.stringify({
+    asset: { version: "2.0" },
+    buffers: [{ uri, byteLength }],
+    bufferViews: [
+      { buffer: 0, byteOffset: 0, byteLength: 36 },
+      { buffer: 0, byteOffset: 36, byteLength: 12 },
+    ],
+    accessors: [
+      { bufferView: 0, componentType: 5126, count: 3, type: "VEC3" },
+      { bufferView: 1, componentType: 5125, count: 3, type: "SCALAR" },
+    ],
+    meshes: [{ primitives: [{ attributes: { POSITION: 0 }, indices: 1 }] }],
+    nodes: [{ mesh: 0 }],
+    scenes: [{ nodes: [0] }],
+  });
+}
+
+/** The buffer `externalGltfText` describes (48 bytes), and `extra` zero bytes after it. */
+export function triangleBuffer(extra = 0): Uint8Array {
+  const bytes = new Uint8Array(48 + extra);
+  new Float32Array(bytes.buffer, 0, 9).set([0, 0, 0, 0.1, 0, 0, 0, 0, 0.1]);
+  new Uint32Array(bytes.buffer, 36, 3).set([0, 1, 2]);
+  return bytes;
+}

@@ -7,7 +7,7 @@ import { mkdirSync, mkdtempSync, symlinkSync, writeFileSync } from "node:fs";
 import { tmpdir } from "node:os";
 import { join } from "node:path";
 import { corpusPath } from "../corpus.js";
-import { glb } from "../fixtures.js";
+import { externalGltfText, glb, triangleBuffer } from "../fixtures.js";
 
 const BIN = fileURLToPath(new URL("../../dist/cli/bin.js", import.meta.url));
 
@@ -29,32 +29,10 @@ function modelFolder(uri: string, byteLength = 48) {
   const root = mkdtempSync(join(tmpdir(), "bloodstream-files-"));
   const folder = join(root, "models");
   mkdirSync(folder);
-  const json = {
-    asset: { version: "2.0" },
-    buffers: [{ uri, byteLength }],
-    bufferViews: [
-      { buffer: 0, byteOffset: 0, byteLength: 36 },
-      { buffer: 0, byteOffset: 36, byteLength: 12 },
-    ],
-    accessors: [
-      { bufferView: 0, componentType: 5126, count: 3, type: "VEC3" },
-      { bufferView: 1, componentType: 5125, count: 3, type: "SCALAR" },
-    ],
-    meshes: [{ primitives: [{ attributes: { POSITION: 0 }, indices: 1 }] }],
-    nodes: [{ mesh: 0 }],
-    scenes: [{ nodes: [0] }],
-  };
   const model = join(folder, "model.gltf");
-  writeFileSync(model, JSON.stringify(json));
+  writeFileSync(model, externalGltfText(uri, byteLength));
   writeFileSync(join(root, "secret.bin"), triangleBuffer());
   return { root, folder, model };
-}
-
-function triangleBuffer(extra = 0): Uint8Array {
-  const bytes = new Uint8Array(48 + extra);
-  new Float32Array(bytes.buffer, 0, 9).set([0, 0, 0, 0.1, 0, 0, 0, 0, 0.1]);
-  new Uint32Array(bytes.buffer, 36, 3).set([0, 1, 2]);
-  return bytes;
 }
 
 describe("the CLI reads only inside the model's folder", () => {

@@ -13,7 +13,9 @@ import {
   type BloodstreamError,
 } from "../../web/src/core/node.js";
 import { corpusBytes } from "../corpus.js";
-import { glb } from "../fixtures.js";
+import { externalGltfText, glb, triangleBuffer } from "../fixtures.js";
+
+const externalGltf = (uri: string) => new TextEncoder().encode(externalGltfText(uri));
 import { slope } from "../meshes.js";
 
 beforeAll(initNode);
@@ -32,33 +34,6 @@ function thrown(f: () => unknown, kind: BloodstreamError["kind"], message: RegEx
     return error;
   }
   throw new Error("expected a throw");
-}
-
-/** A .gltf with one external buffer `uri` holding one triangle. */
-function externalGltf(uri: string): Uint8Array {
-  const json = {
-    asset: { version: "2.0" },
-    buffers: [{ uri, byteLength: 48 }],
-    bufferViews: [
-      { buffer: 0, byteOffset: 0, byteLength: 36 },
-      { buffer: 0, byteOffset: 36, byteLength: 12 },
-    ],
-    accessors: [
-      { bufferView: 0, componentType: 5126, count: 3, type: "VEC3" },
-      { bufferView: 1, componentType: 5125, count: 3, type: "SCALAR" },
-    ],
-    meshes: [{ primitives: [{ attributes: { POSITION: 0 }, indices: 1 }] }],
-    nodes: [{ mesh: 0 }],
-    scenes: [{ nodes: [0] }],
-  };
-  return new TextEncoder().encode(JSON.stringify(json));
-}
-
-function triangleBuffer(): Uint8Array {
-  const bytes = new Uint8Array(48);
-  new Float32Array(bytes.buffer, 0, 9).set([0, 0, 0, 0.1, 0, 0, 0, 0, 0.1]);
-  new Uint32Array(bytes.buffer, 36, 3).set([0, 1, 2]);
-  return bytes;
 }
 
 /** The module is usable: a fresh surface loads and traces. */

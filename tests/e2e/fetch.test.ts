@@ -3,34 +3,12 @@
 // are refused before any request; oversized bodies are refused.
 import { afterAll, beforeAll, describe, expect, inject, it } from "vitest";
 import { launch, type Browser } from "./browser.js";
+import { externalGltfText as gltf, triangleBuffer as triangle } from "../fixtures.js";
+
+const triangleBuffer = () => Buffer.from(triangle());
 
 let browser: Browser;
 const requested: string[] = [];
-
-function gltf(uri: string): string {
-  return JSON.stringify({
-    asset: { version: "2.0" },
-    buffers: [{ uri, byteLength: 48 }],
-    bufferViews: [
-      { buffer: 0, byteOffset: 0, byteLength: 36 },
-      { buffer: 0, byteOffset: 36, byteLength: 12 },
-    ],
-    accessors: [
-      { bufferView: 0, componentType: 5126, count: 3, type: "VEC3" },
-      { bufferView: 1, componentType: 5125, count: 3, type: "SCALAR" },
-    ],
-    meshes: [{ primitives: [{ attributes: { POSITION: 0 }, indices: 1 }] }],
-    nodes: [{ mesh: 0 }],
-    scenes: [{ nodes: [0] }],
-  });
-}
-
-function triangleBuffer(): Buffer {
-  const bytes = new Uint8Array(48);
-  new Float32Array(bytes.buffer, 0, 9).set([0, 0, 0, 0.1, 0, 0, 0, 0, 0.1]);
-  new Uint32Array(bytes.buffer, 36, 3).set([0, 1, 2]);
-  return Buffer.from(bytes);
-}
 
 /** Files the fake server holds, by URL path. */
 const FILES: Record<string, string | Buffer> = {
