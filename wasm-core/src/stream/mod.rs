@@ -493,7 +493,9 @@ impl Bleeding {
                 return;
             };
             if let Some(pool) = &stream.pool {
-                if pool.is_full() && pool.volume > pool.capacity {
+                // Full to within rounding spills: waiting for the last ulp could take
+                // for ever once the wound has clotted.
+                if pool.is_full() {
                     self.spill(surface, id);
                 }
                 return;
@@ -537,13 +539,13 @@ impl Bleeding {
         let Some(pool) = stream.pool.as_mut() else {
             return;
         };
-        let excess = pool.volume - pool.capacity;
+        let excess = (pool.volume - pool.capacity).max(0.0);
         let (Some(at), source) = (pool.spill, stream.source) else {
             // A sealed component filled to its top: it holds what comes.
             pool.capacity = f64::INFINITY;
             return;
         };
-        pool.volume = pool.capacity;
+        pool.volume = pool.volume.min(pool.capacity);
         let downstream = match stream.spill {
             Some(d) => d,
             None => {
@@ -927,18 +929,25 @@ fn next_time(source: &Source, room: f64, now: f64) -> Option<f64> {
         return None;
     }
     if room <= 0.0 {
-        return Some(now + MIN_WAKE);
+        return Some(later(now, MIN_WAKE));
     }
-    let mut high = now + 1e-3;
-    while bled(high) < target {
+    let mut high = later(now, 1e-3);
+    for _ in 0..200 {
+        if bled(high) >= target {
+            break;
+        }
         high = now + (high - now) * 2.0;
         if high - now > 1e9 {
             return None;
         }
     }
     let mut low = now;
-    // To a microsecond: wake-up times need no more.
-    while high - low > 1e-6 {
+    // To a microsecond (wake-up times need no more), or as close as f64 gets
+    // after a very long simulated time: at most 80 halvings either way.
+    for _ in 0..80 {
+        if high - low <= 1e-6 {
+            break;
+        }
         let mid = 0.5 * (low + high);
         if bled(mid) < target {
             low = mid;
@@ -946,7 +955,13 @@ fn next_time(source: &Source, room: f64, now: f64) -> Option<f64> {
             high = mid;
         }
     }
-    Some(high.max(now + MIN_WAKE))
+    Some(high.max(later(now, MIN_WAKE)))
+}
+
+/// `now + gap`, and at least one part in 10¹² later: far out in simulated time a
+/// microsecond is below f64's resolution and would not move the clock.
+fn later(now: f64, gap: f64) -> f64 {
+    now + gap.max(now.abs() * 1e-12)
 }
 
 /// Wake-ups of one resting wound are at least this far apart, seconds.

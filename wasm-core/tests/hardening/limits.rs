@@ -233,3 +233,32 @@ fn a_resting_wound_with_a_hair_of_room_left_does_not_stall_a_step() {
     assert!(ledger.imbalance() < 1e-9, "{ledger:?}");
     assert!(ledger.lost > 0.0, "it dripped off the edge: {ledger:?}");
 }
+
+#[test]
+fn a_step_after_an_astronomically_long_simulated_time_ends() {
+    // Found by the stream fuzz target (fuzz/regressions/stream-huge-time-bisection.bin):
+    // after a step of 2.4e24 s, finding a wake-up time to a microsecond never ended
+    // (f64 is coarser than that so far out).
+    let s = surface(&soup(
+        &[
+            DVec3::new(0.0, 0.0359375, 0.0),
+            DVec3::new(0.01, 0.035, 0.0),
+            DVec3::new(0.0, 0.0346875, 0.01),
+            DVec3::new(0.01, 0.034375, 0.01),
+        ],
+        &[[0, 1, 3], [0, 3, 2]],
+    ));
+    let mut b = Bleeding::new(StreamOptions::default()).unwrap();
+    b.add_source(&s, DVec3::new(0.001, 0.04, 0.001)).unwrap();
+    for dt in [69.27, 69.27, 2.4178516392292583e24, 69.27, 69.27] {
+        // A front still moving makes the huge step too large to take: refused, not hung.
+        if let Err(e) = b.step(&s, dt) {
+            assert_eq!(e.kind, ErrorKind::Limit, "{}", e.message);
+        }
+        b.add_source(&s, DVec3::new(0.005, 0.04, 0.005)).unwrap();
+    }
+    b.step(&s, 1e30)
+        .unwrap_or_else(|e| assert_eq!(e.kind, ErrorKind::Limit));
+    let ledger = b.ledger();
+    assert!(ledger.imbalance() < 1e-6, "{ledger:?}");
+}
