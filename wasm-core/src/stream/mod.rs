@@ -708,23 +708,17 @@ impl Bleeding {
         Ok(())
     }
 
+    /// An event about a stream, where its front is now.
     fn event(&mut self, kind: EventKind, stream: u32, volume: f64, stop: Option<Stop>) {
-        let source = self.streams.get(stream as usize).map_or(0, |s| s.source);
-        let position = self
-            .streams
-            .get(stream as usize)
-            .map_or(DVec3::ZERO, |s| s.front.here().0);
-        self.events.push(Event {
-            time: self.time,
-            kind,
-            stream,
-            source,
-            position: position.to_array(),
-            volume: ml(volume),
-            stop,
-        });
+        let of = self.streams.get(stream as usize);
+        let (source, at) = of.map_or((0, DVec3::ZERO), |s| (s.source, s.front.here().0));
+        self.record(self.time, kind, stream, source, at, volume);
+        if let Some(last) = self.events.last_mut() {
+            last.stop = stop;
+        }
     }
 
+    /// An event at a given time and place (a landing within the step).
     fn record(
         &mut self,
         time: f64,
