@@ -2,6 +2,7 @@
 //! every `Error` into a JavaScript exception carrying its message.
 
 use crate::error::Error;
+use crate::flow::{FLOW_PRESETS, VIBE_NAMES, VIBE_THRESHOLDS};
 use crate::load::{self, BufferRequest};
 use crate::options::{JsFlowOptions, JsOptions, JsSurfaceOptions};
 use crate::stream::{timed_trace, Ball, Bleeding, Droplet, StreamOptions, TimedTrack};
@@ -339,6 +340,109 @@ impl RawBleeding {
     pub fn clear(&mut self) {
         self.inner.clear();
     }
+
+    /// Suction at (x, y, z) within `radius` m, up to `max_ml`: `Removed` JSON (mL).
+    pub fn suction(
+        &mut self,
+        x: f64,
+        y: f64,
+        z: f64,
+        radius: f64,
+        max_ml: f64,
+    ) -> JsResult<String> {
+        let at = DVec3::new(x, y, z);
+        let removed = self.inner.suction(&self.surface, at, radius, max_ml)?;
+        Ok(serde_json::to_string(&removed).unwrap_or_default())
+    }
+
+    /// Gauze at (x, y, z) within `radius` m, soaking up to `capacity_ml`: `Removed` JSON.
+    pub fn blot(
+        &mut self,
+        x: f64,
+        y: f64,
+        z: f64,
+        radius: f64,
+        capacity_ml: f64,
+    ) -> JsResult<String> {
+        let at = DVec3::new(x, y, z);
+        let removed = self.inner.blot(&self.surface, at, radius, capacity_ml)?;
+        Ok(serde_json::to_string(&removed).unwrap_or_default())
+    }
+
+    pub fn press(&mut self, source: f64, factor: f64) -> JsResult<()> {
+        Ok(self
+            .inner
+            .press(&self.surface, source_id(source)?, factor)?)
+    }
+
+    pub fn release(&mut self, source: f64) -> JsResult<()> {
+        Ok(self.inner.release(&self.surface, source_id(source)?)?)
+    }
+
+    pub fn clip(&mut self, source: f64) -> JsResult<()> {
+        Ok(self.inner.clip(&self.surface, source_id(source)?)?)
+    }
+
+    pub fn cauterize(&mut self, source: f64) -> JsResult<()> {
+        Ok(self.inner.cauterize(&self.surface, source_id(source)?)?)
+    }
+
+    /// Removes a wound with its blood: `Removed` JSON.
+    #[wasm_bindgen(js_name = removeSource)]
+    pub fn remove_source(&mut self, source: f64) -> JsResult<String> {
+        let removed = self
+            .inner
+            .remove_source(&self.surface, source_id(source)?)?;
+        Ok(serde_json::to_string(&removed).unwrap_or_default())
+    }
+
+    /// Balls taken away since the last call, as `takeAllNewBalls` gave them.
+    #[wasm_bindgen(js_name = takeRemovedBalls)]
+    pub fn take_removed_balls(&mut self) -> Vec<f32> {
+        let taken = self.inner.take_removed_balls();
+        let mut out = Vec::with_capacity(taken.len() * (BALL_FLOATS + 1));
+        for (id, ball) in &taken {
+            out.push(*id as f32);
+            out.extend(ball_floats(ball));
+        }
+        out
+    }
+
+    /// Every wound: `[SourceInfo]` JSON.
+    #[wasm_bindgen(js_name = sourcesJson)]
+    pub fn sources_json(&self) -> String {
+        serde_json::to_string(&self.inner.sources()).unwrap_or_default()
+    }
+
+    /// The wound cut nearest (x, y, z) within `radius`: its id, or undefined.
+    #[wasm_bindgen(js_name = sourceAt)]
+    pub fn source_at(&self, x: f64, y: f64, z: f64, radius: f64) -> JsResult<Option<u32>> {
+        Ok(self.inner.source_at(DVec3::new(x, y, z), radius)?)
+    }
+}
+
+/// The flow presets: `[{name, label, rate, pulse, heartRate, clotHalfLife}]` JSON
+/// (mL/min, beats/min, s; clotHalfLife 0: never clots).
+#[wasm_bindgen(js_name = flowPresetsJson)]
+pub fn flow_presets_json() -> String {
+    let presets: Vec<serde_json::Value> = FLOW_PRESETS
+        .iter()
+        .map(|p| {
+            let mut v = serde_json::to_value(JsFlowOptions::from_flow(&p.flow)).unwrap_or_default();
+            if let Some(map) = v.as_object_mut() {
+                map.insert("name".into(), p.name.into());
+                map.insert("label".into(), p.label.into());
+            }
+            v
+        })
+        .collect();
+    serde_json::to_string(&presets).unwrap_or_default()
+}
+
+/// `{thresholds, names}` of the VIBe grades, as JSON.
+#[wasm_bindgen(js_name = vibeScaleJson)]
+pub fn vibe_scale_json() -> String {
+    serde_json::json!({ "thresholds": VIBE_THRESHOLDS, "names": VIBE_NAMES }).to_string()
 }
 
 /// Floats per ball: centre, normal, width and depth (m), volume (µL), born (s).

@@ -85,7 +85,8 @@ impl JsFlowOptions {
         Ok(flow)
     }
 
-    fn from_flow(flow: &SourceFlow) -> Self {
+    /// The flow as JavaScript reads it (mL/min, beats/min, 0: never clots).
+    pub fn from_flow(flow: &SourceFlow) -> Self {
         Self {
             rate: Some(flow.rate / ML_PER_MIN),
             pulse: Some(flow.pulse),

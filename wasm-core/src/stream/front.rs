@@ -73,6 +73,11 @@ pub(super) struct Front {
     pub volume: f64,
     /// Blood held by the groove it laid, m³.
     pub groove: f64,
+    /// Arc of its start on the track it lies on (0, or where a re-forming
+    /// stream starts re-laying), and the distance it stops after (a re-forming
+    /// stream's stretch; infinite otherwise).
+    pub offset: f64,
+    pub until: f64,
 }
 
 impl Front {
@@ -93,12 +98,46 @@ impl Front {
             speed: 0.0,
             travelled: 0.0,
             stop: None,
-            balls: vec![Ball::new(centre, normal, section.with_area(0.0), 0.0, born)],
+            balls: vec![Ball::new(
+                centre,
+                normal,
+                section.with_area(0.0),
+                0.0,
+                born,
+                0.0,
+            )],
             sent: 0,
             queued: true,
             volume: 0.0,
             groove: 0.0,
+            offset: 0.0,
+            until: f64::INFINITY,
         }
+    }
+
+    /// Walks again from `start`, a point on its own track upstream of where it
+    /// is (a re-forming stream whose fresh groove was cleared again): its track
+    /// counts from there, at arc `offset`.
+    pub fn restart(
+        &mut self,
+        surface: &Surface,
+        start: SurfacePoint,
+        gravity: DVec3,
+        max_steps: u32,
+        offset: f64,
+    ) {
+        self.walker = Walker::new(surface, start, gravity, max_steps);
+        self.rest = (surface.point_position(&start), surface.point_normal(&start));
+        self.progress = None;
+        self.stop = None;
+        self.speed = 0.0;
+        self.travelled = 0.0;
+        self.offset = offset;
+    }
+
+    /// Has walked as far as it may (a re-forming stream at the end of its stretch).
+    pub fn reached(&self) -> bool {
+        self.until - self.travelled <= 1e-12
     }
 
     /// Centre and normal of the droplet now.
@@ -119,7 +158,7 @@ impl Front {
     pub fn advance(&mut self, surface: &Surface, pace: &Pace, mut dt: f64) {
         let law = &pace.options.speed;
         let start = dt;
-        while dt > 0.0 && self.stop.is_none() {
+        while dt > 0.0 && self.stop.is_none() && !self.reached() {
             if !pace.fed && self.volume <= DRY {
                 self.stop = Some(Stop::Dry);
                 return;
@@ -129,7 +168,7 @@ impl Front {
                 return;
             };
             let terminal = law.terminal(progress.segment.slope);
-            let left = progress.left();
+            let left = progress.left().min(self.until - self.travelled);
             let (moved, took) = match law.time_to_cover(self.speed, terminal, left) {
                 Some(t) if t <= dt => (left, t),
                 _ => (law.distance_after(self.speed, terminal, dt).min(left), dt),
@@ -193,8 +232,9 @@ impl Front {
                 WidthModel::ThinFilm => section.with_area(volume / spacing),
                 WidthModel::Fixed => section,
             };
+            let arc = self.offset + next;
             self.balls
-                .push(Ball::new(centre, normal, shape, volume, now));
+                .push(Ball::new(centre, normal, shape, volume, now, arc));
             next += spacing;
         }
     }

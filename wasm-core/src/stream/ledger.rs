@@ -2,7 +2,8 @@
 
 use crate::walk::Stop;
 
-/// Every volume in millilitres. `bled` equals the sum of the rest.
+/// Every volume in millilitres. `bled` equals on_tissue + in_flight + on_floor +
+/// lost + suctioned + blotted + removed.
 #[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize)]
 #[serde(rename_all = "camelCase")]
 pub struct Ledger {
@@ -24,12 +25,24 @@ pub struct Ledger {
     pub on_floor: f64,
     /// Dripped off into nothing.
     pub lost: f64,
+    /// Taken by suction.
+    pub suctioned: f64,
+    /// Soaked up by gauze.
+    pub blotted: f64,
+    /// Taken away with cuts that were removed (undone).
+    pub removed: f64,
 }
 
 impl Ledger {
     /// The ledger's imbalance, relative to what bled (0 when nothing has).
     pub fn imbalance(&self) -> f64 {
-        let rest = self.on_tissue + self.in_flight + self.on_floor + self.lost;
+        let rest = self.on_tissue
+            + self.in_flight
+            + self.on_floor
+            + self.lost
+            + self.suctioned
+            + self.blotted
+            + self.removed;
         if self.bled > 0.0 {
             (self.bled - rest).abs() / self.bled
         } else {
@@ -61,6 +74,24 @@ pub enum EventKind {
     Drain,
     /// A wound's rate fell below 5 % of its first: it has clotted.
     Clot,
+    /// Suction took blood within `radius` of `position` (`volume`: mL taken).
+    Suction,
+    /// Gauze soaked up blood within `radius` of `position`.
+    Gauze,
+    /// Pressure held on a wound: its rate is scaled by `factor` while held.
+    Pressure,
+    /// Pressure released: the wound bleeds at its own rate again.
+    Release,
+    /// A wound clipped: it bleeds no more.
+    Clip,
+    /// A wound burnt shut (`position`: the burn mark): it bleeds no more.
+    Cautery,
+    /// A cut removed with its blood (`volume`: mL taken away with it).
+    Remove,
+    /// A cleared stretch of groove starts re-forming from its upstream end.
+    Reform,
+    /// A re-forming stream reached the end of its stretch: it joins the flow below.
+    Rejoin,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
@@ -78,6 +109,12 @@ pub struct Event {
     pub volume: f64,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub stop: Option<Stop>,
+    /// For suction and gauze: the radius, meters.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub radius: Option<f64>,
+    /// For pressure: what the rate is scaled by.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub factor: Option<f64>,
 }
 
 /// m³ → mL.

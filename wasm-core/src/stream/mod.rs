@@ -14,13 +14,16 @@ mod front;
 mod ledger;
 mod options;
 mod pool;
+mod reform;
 mod timed;
+mod tools;
 
 pub use drops::{FallingDrop, Floor, Landing};
 pub use ledger::{Event, EventKind, Ledger};
 pub use options::{check_gravity, StreamLimits, StreamOptions};
 pub use pool::PoolShape;
 pub use timed::{timed_trace, TimedTrack};
+pub use tools::{Removed, SourceInfo, SourceState, Tool};
 
 use crate::error::{Error, Result};
 use crate::film::{detach_volume, Section};
@@ -46,10 +49,20 @@ pub struct Ball {
     pub volume: f64,
     /// Simulation time it was laid, seconds.
     pub born: f64,
+    /// Where along its path it lies: meters from the start of the stream whose
+    /// track it is on (a re-forming stream's balls count along the track it re-lays).
+    pub arc: f64,
 }
 
 impl Ball {
-    fn new(centre: DVec3, normal: DVec3, section: Section, volume: f64, born: f64) -> Ball {
+    fn new(
+        centre: DVec3,
+        normal: DVec3,
+        section: Section,
+        volume: f64,
+        born: f64,
+        arc: f64,
+    ) -> Ball {
         Ball {
             centre,
             normal,
@@ -57,6 +70,7 @@ impl Ball {
             depth: section.depth,
             volume,
             born,
+            arc,
         }
     }
 }
@@ -89,16 +103,43 @@ struct Source {
     first: u32,
     sink: u32,
     clotted: bool,
+    /// The surface point of the cut (where a clip or burn goes).
+    at: DVec3,
+    /// Open, clipped, cauterized or removed.
+    state: SourceState,
+    /// Pressure held on it: its rate is scaled by this while held.
+    pressed: Option<f64>,
+    /// The stream re-laying a cleared stretch of its groove, which its blood
+    /// feeds first (`reform`), and the cleared stretches waiting for one.
+    reform: Option<u32>,
+    gaps: Vec<reform::Gap>,
+    /// Counts its wake-up changes: a queued wake-up of an older count is stale.
+    wake: u32,
 }
 
 impl Source {
-    /// Volume it bleeds from `settled` to `t`, and the new totals.
+    /// What its rate is scaled by now: 0 once stopped, the pressure while pressed.
+    fn factor(&self) -> f64 {
+        match self.state {
+            SourceState::Open => self.pressed.unwrap_or(1.0),
+            _ => 0.0,
+        }
+    }
+
+    /// Volume it bleeds from `settled` to `t`, and the new totals. The factor is
+    /// constant in between: whatever changes it settles first.
     fn bleed_until(&mut self, t: f64) -> f64 {
+        let t = t.max(self.settled);
         let (a, b) = (self.settled - self.born, t - self.born);
-        let v = (self.flow.bled_by(b) - self.flow.bled_by(a)).max(0.0);
+        let v = self.factor() * (self.flow.bled_by(b) - self.flow.bled_by(a)).max(0.0);
         self.bled += v;
         self.settled = t;
         v
+    }
+
+    /// The stream its blood goes to first: the re-forming one, or its sink.
+    fn feeds(&self) -> u32 {
+        self.reform.unwrap_or(self.sink)
     }
 }
 
@@ -112,6 +153,13 @@ struct Stream {
     hanging: f64,
     /// The stream its full pool spills into.
     spill: Option<u32>,
+    /// Carries its wound's flow (the first stream, spills, re-forming streams),
+    /// unlike a landed drop's: a cleared stretch of it re-forms while the wound bleeds.
+    fed_path: bool,
+    /// The stream whose track it lies on (itself, or the one a re-forming stream
+    /// re-lays), and that track's place downstream of the cut (0: the first).
+    base: u32,
+    rank: u32,
 }
 
 /// Any number of wounds on one surface. The surface is passed to each call
@@ -130,9 +178,15 @@ pub struct Bleeding {
     /// Streams with balls not yet taken.
     pending: Vec<u32>,
     /// Wounds whose blood rests (a pool, a hanging drop), by when it next acts.
-    waking: BinaryHeap<Reverse<(Time, u32)>>,
+    waking: BinaryHeap<Reverse<(Time, u32, u32)>>,
     on_floor: f64,
     lost: f64,
+    /// m³ taken by suction, by gauze, and with removed cuts.
+    suctioned: f64,
+    blotted: f64,
+    removed: f64,
+    /// Balls taken away that the caller had been given, for `take_removed_balls`.
+    removed_balls: Vec<(u32, Ball)>,
     events: Vec<Event>,
 }
 
@@ -166,6 +220,10 @@ impl Bleeding {
             waking: BinaryHeap::new(),
             on_floor: 0.0,
             lost: 0.0,
+            suctioned: 0.0,
+            blotted: 0.0,
+            removed: 0.0,
+            removed_balls: Vec::new(),
             events: Vec::new(),
         })
     }
@@ -213,7 +271,11 @@ impl Bleeding {
         flow.validate()?;
         self.check_room(1)?;
         let source = self.sources.len() as u32;
-        let stream = self.start_stream(surface, surface.closest_point(at), source, 0.0);
+        let point = surface.closest_point(at);
+        let stream = self.start_stream(surface, point, source, 0.0);
+        if let Some(s) = self.streams.get_mut(stream as usize) {
+            s.fed_path = true;
+        }
         self.sources.push(Source {
             flow,
             born: self.time,
@@ -222,6 +284,12 @@ impl Bleeding {
             first: stream,
             sink: stream,
             clotted: false,
+            at: surface.point_position(&point),
+            state: SourceState::Open,
+            pressed: None,
+            reform: None,
+            gaps: Vec::new(),
+            wake: 0,
         });
         self.event(EventKind::Cut, stream, 0.0, None);
         Ok(stream)
@@ -243,6 +311,9 @@ impl Bleeding {
             pool: None,
             hanging: 0.0,
             spill: None,
+            fed_path: false,
+            base: id,
+            rank: 0,
         });
         self.balls += 1;
         self.moving.push(id);
@@ -283,9 +354,16 @@ impl Bleeding {
             }
         }
         // Every wound feeds its first stream again; resting ones wake as they stop.
+        // Cleared stretches no longer lie on the paths blood takes: none re-forms.
         self.waking.clear();
         for source in &mut self.sources {
             source.sink = source.first;
+            source.gaps.clear();
+            if let Some(r) = source.reform.take() {
+                if let Some(stream) = self.streams.get_mut(r as usize) {
+                    stream.front.until = f64::INFINITY;
+                }
+            }
         }
         Ok(())
     }
@@ -311,6 +389,7 @@ impl Bleeding {
         let stopped = self.advance_fronts(surface, dt);
         self.time = end;
         self.rest_stopped(surface, &stopped);
+        self.rejoin_reformed(surface);
         self.wake_until(surface, end);
         self.fly_drops(surface, end);
         self.mark_clots();
@@ -327,7 +406,7 @@ impl Bleeding {
             let Some(source) = self.sources.get_mut(stream.source as usize) else {
                 continue;
             };
-            if source.sink == id {
+            if source.feeds() == id {
                 stream.front.volume += source.bleed_until(end);
             }
         }
@@ -347,10 +426,10 @@ impl Bleeding {
             let source = sources.get(stream.source as usize);
             let pace = Pace {
                 options,
-                flow: source.map_or(0.0, |s| s.flow.rate_at(time - s.born)),
+                flow: source.map_or(0.0, |s| s.factor() * s.flow.rate_at(time - s.born)),
                 time,
                 down,
-                fed: source.is_some_and(|s| s.sink == id),
+                fed: source.is_some_and(|s| s.state == SourceState::Open && s.feeds() == id),
             };
             let front = &mut stream.front;
             let before = front.balls.len();
@@ -366,6 +445,8 @@ impl Bleeding {
             front.stop.is_none()
         });
         self.balls += laid;
+        // A re-forming stream that stops early rejoins instead (`rejoin_reformed`).
+        stopped.retain(|&id| !self.is_reforming(id));
         for &id in &stopped {
             let stop = self.streams.get(id as usize).and_then(|s| s.front.stop);
             self.event(EventKind::Stop, id, 0.0, stop);
@@ -436,8 +517,11 @@ impl Bleeding {
         let Some(s) = self.sources.get(source as usize) else {
             return;
         };
+        if s.reform.is_some() {
+            return;
+        }
         if let Some(when) = next_time(s, room, now) {
-            self.waking.push(Reverse((Time(when), source)));
+            self.waking.push(Reverse((Time(when), source, s.wake)));
         }
     }
 
@@ -558,7 +642,15 @@ impl Bleeding {
         };
         if let Some(d) = self.streams.get_mut(downstream as usize) {
             d.front.volume += excess;
+            d.fed_path = true;
         }
+        let rank = self.streams.get(id as usize).map_or(0, |s| s.rank);
+        if let Some(d) = self.streams.get_mut(downstream as usize) {
+            if d.base == downstream {
+                d.rank = rank + 1;
+            }
+        }
+        self.revive(downstream);
         if let Some(s) = self.sources.get_mut(source as usize) {
             if s.sink == id {
                 s.sink = downstream;
@@ -572,13 +664,20 @@ impl Bleeding {
         // Each wake-up moves its wound at least `MIN_WAKE` on, so this ends; the
         // cap only guards against a wound whose every wake-up acts at once.
         for _ in 0..MAX_WAKES_PER_STEP {
-            let Some(&Reverse((Time(when), source))) = self.waking.peek() else {
+            let Some(&Reverse((Time(when), source, wake))) = self.waking.peek() else {
                 break;
             };
             if when > end {
                 break;
             }
             self.waking.pop();
+            if self
+                .sources
+                .get(source as usize)
+                .is_none_or(|s| s.wake != wake)
+            {
+                continue;
+            }
             // Acts at its own time within the step (events say when).
             let end = self.time;
             self.time = when;
@@ -663,7 +762,10 @@ impl Bleeding {
         let time = self.time;
         let mut clotted = Vec::new();
         for (i, s) in self.sources.iter_mut().enumerate() {
-            if !s.clotted && s.flow.rate > 0.0 && s.flow.rate_at(time - s.born) < 0.05 * s.flow.rate
+            if !s.clotted
+                && s.state == SourceState::Open
+                && s.flow.rate > 0.0
+                && s.flow.rate_at(time - s.born) < 0.05 * s.flow.rate
             {
                 // A pulsing wound dips every beat; only the clotting envelope counts.
                 let envelope = s.flow.rate
@@ -736,6 +838,8 @@ impl Bleeding {
             position: at.to_array(),
             volume: ml(volume),
             stop: None,
+            radius: None,
+            factor: None,
         });
     }
 
@@ -767,6 +871,9 @@ impl Bleeding {
         l.in_flight = self.drops.iter().map(|d| d.volume).sum();
         l.on_floor = self.on_floor;
         l.lost = self.lost;
+        l.suctioned = self.suctioned;
+        l.blotted = self.blotted;
+        l.removed = self.removed;
         l.on_tissue = l.groove + l.fronts + l.pools + l.hanging;
         let to_ml = |v: &mut f64| *v = ml(*v);
         for v in [
@@ -779,6 +886,9 @@ impl Bleeding {
             &mut l.in_flight,
             &mut l.on_floor,
             &mut l.lost,
+            &mut l.suctioned,
+            &mut l.blotted,
+            &mut l.removed,
         ] {
             to_ml(v);
         }
@@ -799,7 +909,8 @@ impl Bleeding {
 
     /// What a resting wound has bled since it was last brought up to date.
     fn unsettled(&self, s: &Source) -> f64 {
-        (s.flow.bled_by(self.time - s.born) - s.flow.bled_by(s.settled - s.born)).max(0.0)
+        s.factor()
+            * (s.flow.bled_by(self.time - s.born) - s.flow.bled_by(s.settled - s.born)).max(0.0)
     }
 
     /// Drops in flight: position, velocity and volume (m³) now.
@@ -888,6 +999,10 @@ impl Bleeding {
         self.waking.clear();
         self.on_floor = 0.0;
         self.lost = 0.0;
+        self.suctioned = 0.0;
+        self.blotted = 0.0;
+        self.removed = 0.0;
+        self.removed_balls.clear();
         self.events.clear();
     }
 
@@ -913,11 +1028,12 @@ impl Bleeding {
 /// When the wound will have bled `room` more after `now` (bisection on its
 /// monotone bled volume), or never (it clots before it gets there).
 fn next_time(source: &Source, room: f64, now: f64) -> Option<f64> {
-    if !room.is_finite() {
+    let factor = source.factor();
+    if !room.is_finite() || factor <= 0.0 {
         return None;
     }
     let bled = |t: f64| source.flow.bled_by(t - source.born);
-    let target = bled(now) + room;
+    let target = bled(now) + room / factor;
     // A clotting wound bleeds a finite total: it may never get there.
     if source.flow.clot_half_life.is_finite() && bled(now + 1e12) < target {
         return None;

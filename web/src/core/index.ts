@@ -14,6 +14,9 @@ export type {
 export { trace } from "./walk.js";
 export type { TraceOptions, TraceResult } from "./walk.js";
 export { Bleeding, BALL_STRIDE, SOURCE_BALL_STRIDE, defaultBleedingOptions } from "./stream.js";
+// Exercise (#11): tools' results, wounds' states, named bleeds and the VIBe grade.
+export { flowPresets, vibeGrade, vibeThresholds, vibeNames } from "./stream.js";
+export type { RemovedBlood, SourceState, SourceStateName, BleedType, FlowPreset, VibeGrade } from "./stream.js";
 export type {
   BleedingOptions,
   BleedingEvent,

@@ -62,7 +62,10 @@ export interface DropletState {
   volume: number;
 }
 
-/** Where all the blood is, mL. `bled` equals onTissue + inFlight + onFloor + lost. */
+/**
+ * Where all the blood is, mL. `bled` equals onTissue + inFlight + onFloor + lost +
+ * suctioned + blotted + removed.
+ */
 export interface Ledger {
   bled: number;
   groove: number;
@@ -73,10 +76,41 @@ export interface Ledger {
   inFlight: number;
   onFloor: number;
   lost: number;
+  /** Taken by suction. */
+  suctioned: number;
+  /** Soaked up by gauze. */
+  blotted: number;
+  /** Taken away with removed (undone) cuts. */
+  removed: number;
 }
 
+/**
+ * What happened: the blood's own events, the tools' ("suction", "gauze": `volume` mL
+ * taken within `radius` of `position`; "pressure" with its `factor`, "release", "clip",
+ * "cautery" (at the wound: the burn mark), "remove" with the mL taken away), and a
+ * cleared stretch of groove re-laying ("reform" where it starts, "rejoin" where it
+ * joins the flow below).
+ */
 export type BleedingEventKind =
-  "cut" | "stop" | "pool" | "spill" | "drip" | "land" | "floor" | "lost" | "drain" | "clot";
+  | "cut"
+  | "stop"
+  | "pool"
+  | "spill"
+  | "drip"
+  | "land"
+  | "floor"
+  | "lost"
+  | "drain"
+  | "clot"
+  | "suction"
+  | "gauze"
+  | "pressure"
+  | "release"
+  | "clip"
+  | "cautery"
+  | "remove"
+  | "reform"
+  | "rejoin";
 
 export interface BleedingEvent {
   /** Simulation seconds. */
@@ -91,6 +125,90 @@ export interface BleedingEvent {
   volume: number;
   /** For "stop": why. */
   stop?: StopReason;
+  /** For "suction" and "gauze": the radius, meters. */
+  radius?: number;
+  /** For "pressure": the share of its rate the wound still bleeds. */
+  factor?: number;
+}
+
+/** What a suction, a gauze or a removed cut took, mL; `balls`: groove balls taken. */
+export interface RemovedBlood {
+  total: number;
+  groove: number;
+  fronts: number;
+  pools: number;
+  hanging: number;
+  inFlight: number;
+  balls: number;
+}
+
+/** A wound's state: "open" (bleeding; it may be pressed), stopped for good, or removed. */
+export type SourceStateName = "open" | "clipped" | "cauterized" | "removed";
+
+/** A wound as a panel shows it. */
+export interface SourceState {
+  /** Its id: what addSource returned. */
+  id: number;
+  /** Where it was cut (the surface point). */
+  position: Vec3;
+  state: SourceStateName;
+  /** The pressure's factor while pressed, else null. */
+  pressed: number | null;
+  /** mL/min now, pressure and clotting included (a pulsing bleed's mean over a beat). */
+  rate: number;
+  /** VIBe grade of that rate (see `vibeGrade`). */
+  grade: VibeGrade;
+  /** mL bled since the cut. */
+  bled: number;
+  clotted: boolean;
+}
+
+/** The named bleeds (the core's presets). */
+export type BleedType = "capillary" | "venous" | "arterial-pulsatile";
+
+/** A named bleed: the flow a cut of that kind gets (its width follows from the rate, thin-film). */
+export interface FlowPreset extends Required<FlowOptions> {
+  name: BleedType;
+  label: string;
+}
+
+/** Validated Intraoperative Bleeding scale grade: 0 none … 4 life-threatening. */
+export type VibeGrade = 0 | 1 | 2 | 3 | 4;
+
+interface VibeScale {
+  thresholds: [number, number, number, number];
+  names: [string, string, string, string, string];
+}
+let vibe: VibeScale | undefined;
+const vibeScale = (): VibeScale => (vibe ??= JSON.parse(raw.vibeScaleJson()) as VibeScale);
+
+/**
+ * mL/min above which a bleed is VIBe grade 1, 2, 3, 4 (Lewis et al., Surgery 2017:
+ * ≤1 none, 1–5 mild, 5–10 moderate, 10–50 severe, >50 life-threatening). From the core.
+ */
+export function vibeThresholds(): readonly [number, number, number, number] {
+  return vibeScale().thresholds;
+}
+
+/** The grades' names, 0 to 4. */
+export function vibeNames(): readonly string[] {
+  return vibeScale().names;
+}
+
+/** The VIBe grade of a bleed of `rate` mL/min (its rate alone; the scale is judged by eye). */
+export function vibeGrade(rate: number): VibeGrade {
+  return vibeScale().thresholds.filter((t) => rate > t).length as VibeGrade;
+}
+
+let presets: Record<BleedType, FlowPreset> | undefined;
+
+/** The named bleeds, from the core: capillary ooze, venous, arterial (pulsing). */
+export function flowPresets(): Readonly<Record<BleedType, FlowPreset>> {
+  if (!presets) {
+    const list = JSON.parse(raw.flowPresetsJson()) as FlowPreset[];
+    presets = Object.fromEntries(list.map((p) => [p.name, Object.freeze(p)])) as Record<BleedType, FlowPreset>;
+  }
+  return presets;
 }
 
 export interface PoolShape {
@@ -229,6 +347,68 @@ export class Bleeding {
       radius: d[12],
       volume: d[13],
     };
+  }
+
+  /**
+   * Suction at `center`: takes up to `maxMl` (the suction's rate × dt) of the blood within
+   * `radius` m, nearest first: groove balls whose centres lie inside (each whole or not at
+   * all), pools, front and hanging drops and falling drops that reach inside. While the
+   * wound still bleeds, a cleared stretch of its groove re-forms from its upstream end
+   * ("reform" and "rejoin" events). Taken balls come back from `takeRemovedBalls`.
+   */
+  suction(center: Vec3, radius: number, maxMl: number): RemovedBlood {
+    const [x, y, z] = vec3Arg(center, "suction position");
+    return JSON.parse(this.raw.suction(x, y, z, radius, maxMl)) as RemovedBlood;
+  }
+
+  /** Gauze pressed at `center`: soaks up to `capacityMl` (what it can still hold) within `radius`, as suction does. */
+  blot(center: Vec3, radius: number, capacityMl: number): RemovedBlood {
+    const [x, y, z] = vec3Arg(center, "gauze position");
+    return JSON.parse(this.raw.blot(x, y, z, radius, capacityMl)) as RemovedBlood;
+  }
+
+  /** Pressure on a wound (`source`: its id, or any of its streams'): it bleeds `factor` (0–1) of its rate while held. */
+  press(source: number, factor: number): void {
+    this.raw.press(source, factor);
+  }
+
+  /** Lets go of the pressure: the wound bleeds at its own rate again (a wound not pressed stays as it is). */
+  release(source: number): void {
+    this.raw.release(source);
+  }
+
+  /** Clips a wound: it bleeds no more (blood already out runs on). Again: nothing. */
+  clip(source: number): void {
+    this.raw.clip(source);
+  }
+
+  /** Burns a wound shut: as `clip`; its "cautery" event's position is the burn mark's. */
+  cauterize(source: number): void {
+    this.raw.cauterize(source);
+  }
+
+  /** Removes a wound (undo a cut) with its blood on the tissue and in the air; its balls come back from `takeRemovedBalls`. */
+  removeSource(source: number): RemovedBlood {
+    return JSON.parse(this.raw.removeSource(source)) as RemovedBlood;
+  }
+
+  /**
+   * Balls taken away since the last call (suction, gauze, removed cuts) that takeAllNewBalls
+   * or takeNewBalls had given: SOURCE_BALL_STRIDE floats each, exactly as given.
+   */
+  takeRemovedBalls(): Float32Array {
+    return this.raw.takeRemovedBalls();
+  }
+
+  /** Every wound, in the order cut: state, rate now, VIBe grade, blood lost. */
+  sources(): SourceState[] {
+    return JSON.parse(this.raw.sourcesJson()) as SourceState[];
+  }
+
+  /** The wound cut nearest `point` within `radius` m (not a removed one): its id, or null. */
+  sourceAt(point: Vec3, radius: number): number | null {
+    const [x, y, z] = vec3Arg(point, "point");
+    return this.raw.sourceAt(x, y, z, radius) ?? null;
   }
 
   /** Removes every source. */
