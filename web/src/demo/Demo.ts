@@ -1,7 +1,8 @@
-// The training demo: one organ you can turn, cut and watch bleed, full window. The organ
-// stage (stage/OrganStage.ts) does the work, as it does for <bloodstream-organ>; the demo
-// adds the studio look (its own renderer, room reflections), the GUI's parameters and a
-// status line.
+// The training demo: one organ you can turn, cut and watch bleed, full window, and the
+// exercise around it (Training: tools, HUD, scenarios, the event log). The organ stage
+// (stage/OrganStage.ts) does the work, as it does for <bloodstream-organ>; the demo adds
+// the studio look (its own renderer, room reflections), the GUI's parameters and a status
+// line. The blood steps by the frame's time (at most MAX_STEP), each step logged.
 //
 // Changing the bleeding parameters (c1, c2, speed model, drag, ball radius, spacing)
 // applies to new cuts: the next cut starts a new layer. "reset" clears every layer.
@@ -14,9 +15,14 @@ import type { Surface, Unit } from "../core/surface.js";
 import type { SpeedModel } from "../core/types.js";
 import type { BleedingEventDetails, BleedingEventType } from "../render/events.js";
 import { addReflections, createRenderer } from "../stage/lights.js";
-import { OrganStage } from "../stage/OrganStage.js";
+import { OrganStage, type CutOptions } from "../stage/OrganStage.js";
 import { clientBox, toClient, type ClientBox, type ClientPoint } from "../stage/screen.js";
+import { presetRate, type BleedType } from "../exercise/presets.js";
 import { FrameRate } from "./frameRate.js";
+import { Training } from "./Training.js";
+
+/** Longest step of the blood, seconds: a slow frame runs the blood slower, not coarser (the views' own cap). */
+const MAX_STEP = 1 / 20;
 
 export interface DemoParams {
   /** The model's unit: "auto" guesses it from the organ's size. */
@@ -31,12 +37,16 @@ export interface DemoParams {
   ballRadiusMm: number;
   /** Ball spacing as a fraction of the radius (≤ 1/3). */
   spacing: number;
-  /** mL/min a new cut bleeds (the core fills pools and lets drops go from it). */
+  /** The next cut's kind: its preset sets the pulsation and the rate below. */
+  bleedType: BleedType;
+  /** mL/min the next cut bleeds (a click; a drag scales it by its length). */
   bleedRate: number;
   paused: boolean;
-  /** Degrees. */
-  yaw: number;
+  /** Degrees: the organ's pitch (about the screen's x) and roll (about its z). */
   pitch: number;
+  roll: number;
+  /** Shows tile statistics and frame rate in the status line. */
+  debug: boolean;
 }
 
 export const DEFAULT_PARAMS: DemoParams = {
@@ -47,14 +57,19 @@ export const DEFAULT_PARAMS: DemoParams = {
   drag: 8,
   ballRadiusMm: 2,
   spacing: 0.25,
-  bleedRate: 2,
+  bleedType: "capillary",
+  /** The preset's, once the core is loaded (it holds the presets): see `setBleedType`. */
+  bleedRate: 0,
   paused: false,
-  yaw: 0,
   pitch: 0,
+  roll: 0,
+  debug: false,
 };
 
 export interface DemoUi {
   status: (text: string) => void;
+  /** What the picked tool does. */
+  hint: (text: string) => void;
   error: (message: string | null) => void;
   /** A stream stopped, pooled or dripped: a line for the user. */
   event: (text: string) => void;
@@ -64,6 +79,9 @@ export class Demo {
   readonly renderer: WebGLRenderer;
   readonly stage: OrganStage;
   readonly params: DemoParams = { ...DEFAULT_PARAMS };
+  readonly training: Training;
+  /** SHA-256 of the model file shown (for the log), once hashed. */
+  modelSha256: string | null = null;
   /** The status line while no organ is shown: "loading…", then what went wrong. */
   idleStatus = "loading…";
   private readonly timer = new Timer();
@@ -80,46 +98,75 @@ export class Demo {
     this.stage.attach(this.renderer.domElement);
     this.stage.controls!.enableDamping = true;
     this.bleedingOptionsChanged();
+    this.training = new Training({
+      stage: this.stage,
+      canvas: this.renderer.domElement,
+      nextCut: () => ({ type: this.params.bleedType, rate: this.params.bleedRate }),
+      cutOptions: () => this.cutOptions(),
+      model: () => {
+        const info = this.stage.info;
+        return info ? { name: this.stage.name ?? "model", units: info.units, sha256: this.modelSha256 } : null;
+      },
+      hint: ui.hint,
+      say: ui.event,
+      error: (m) => ui.error(m),
+    });
     window.addEventListener("resize", () => this.resize());
     this.resize();
     this.renderer.setAnimationLoop((t) => this.frame(t));
   }
 
   /** Shows a new organ; the old one (and all blood) is freed. Takes ownership of `surface`. */
-  setSurface(surface: Surface, name: string): void {
+  setSurface(surface: Surface, name: string, sha256: string | null = null): void {
     this.stage.show(surface, name);
+    this.modelSha256 = sha256;
     this.bleedingOptionsChanged();
+    this.training.restart();
   }
 
   /** Turns the organ (degrees); gravity stays world-down. */
-  setTurn(yaw: number, pitch: number): void {
-    this.params.yaw = yaw;
+  setTurn(pitch: number, roll: number): void {
     this.params.pitch = pitch;
-    this.stage.turn(yaw, pitch);
+    this.params.roll = roll;
+    this.stage.turn(0, pitch, roll);
   }
 
   /** The bleeding parameters changed: the next cut starts a new layer with them. */
   bleedingOptionsChanged(): void {
+    this.stage.setCutOptions(this.cutOptions());
+  }
+
+  /** The bleeding options of new cuts, from the parameters. */
+  cutOptions(): CutOptions {
     const p = this.params;
     const r = p.ballRadiusMm / 1000;
-    this.stage.setCutOptions({
+    return {
       c1: p.c1,
       c2: p.c2,
       speedModel: p.speedModel,
       drag: p.drag,
       ballRadius: r,
       ballSpacing: Math.min(p.spacing, 1 / 3) * r,
-    });
+    };
   }
 
-  /** Cuts where a client point lands on the organ (as a click does); returns whether it hit. */
+  /** Picks a preset for the next cut: its rate too. */
+  setBleedType(type: BleedType): void {
+    this.params.bleedType = type;
+    this.params.bleedRate = presetRate(type);
+  }
+
+  /** Cuts where a client point lands on the organ (as a click does), with the next cut's preset; returns whether it hit. */
   cutAt(clientX: number, clientY: number): boolean {
-    return this.stage.cutAt(clientX, clientY);
+    const hit = this.stage.pick(clientX, clientY);
+    if (!hit) return false;
+    this.training.cutNext([hit.local.x, hit.local.y, hit.local.z]);
+    return true;
   }
 
-  /** Clears all blood. */
+  /** Clears all blood: a new exercise. */
   reset(): void {
-    this.stage.reset();
+    this.training.restart();
   }
 
   get sourceCount(): number {
@@ -154,6 +201,8 @@ export class Demo {
     if (type === "error") this.ui.error((detail as BleedingEventDetails["error"]).message);
     else if (type === "stop") {
       const d = detail as BleedingEventDetails["stop"];
+      // A stream that ran dry (a re-formed stretch of groove, a spill) is no news to the trainee.
+      if (d.reason === "dry") return;
       this.ui.event(
         `cut ${d.source + 1}: stopped (${d.reason}) after ${(d.length * 100).toFixed(1)} cm, ${d.time.toFixed(1)} s`,
       );
@@ -177,9 +226,11 @@ export class Demo {
   private frame(time: number): void {
     this.timer.update(time);
     const dt = Math.min(this.timer.getDelta(), 0.25);
-    this.stage.bleedRate = this.params.bleedRate;
+    const step = this.params.paused ? 0 : Math.min(dt, MAX_STEP);
     try {
-      this.stage.update(this.params.paused ? 0 : dt);
+      this.training.beforeStep(step);
+      this.stage.update(step);
+      this.training.afterStep();
       this.renderer.render(this.stage.scene, this.stage.camera);
     } catch (e) {
       this.renderer.setAnimationLoop(null);
@@ -190,6 +241,7 @@ export class Demo {
     if (this.statusTime >= 0.25) {
       this.statusTime = 0;
       this.ui.status(this.statusLine());
+      this.training.updateHud();
     }
   }
 
@@ -198,7 +250,8 @@ export class Demo {
     const info = this.stage.info;
     if (!info) return this.idleStatus;
     const model = `${this.stage.name} (${info.units}${info.unitsGuessed ? ", guessed" : ""})`;
-    const cuts = `${s.sources} cut${s.sources === 1 ? "" : "s"}`;
+    if (!this.params.debug) return model;
+    const cuts = `${s.sources} stream${s.sources === 1 ? "" : "s"}`;
     const tiles = `${s.tiles} tiles (${s.frozenTiles} static, ${s.polygonized} redrawn/frame)`;
     return `${s.fps.toFixed(0)} fps · ${model} · ${cuts} · ${tiles}`;
   }

@@ -6,6 +6,11 @@ import { fetchSurface } from "../core/fetch.js";
 import { Demo, DEFAULT_PARAMS } from "./Demo.js";
 import { errorMessage } from "../core/errors.js";
 import { surfaceFromFiles } from "./files.js";
+import { sha256Hex } from "../exercise/download.js";
+import { BUILT_IN_SCENARIOS, fetchScenario, type Scenario } from "../exercise/scenario.js";
+import { BLEED_TYPES, bleedLabel, type BleedType } from "../exercise/presets.js";
+import { TOOLS, type ToolName } from "../exercise/tools.js";
+import { exerciseHook, type BloodstreamDemoHook } from "./hook.js";
 
 /** Where the organ shown came from: loaded again when the units change. */
 type ModelSource = { url: URL; name: string } | { files: File[] };
@@ -35,6 +40,8 @@ export interface BloodstreamHook {
 declare global {
   interface Window {
     bloodstream?: BloodstreamHook;
+    /** The exercise's test hook: see hook.ts. */
+    bloodstreamDemo?: BloodstreamDemoHook;
   }
 }
 
@@ -42,6 +49,7 @@ const $ = <T extends HTMLElement>(id: string) => document.getElementById(id) as 
 const statusEl = $("status");
 const errorEl = $("error");
 const eventEl = $("event");
+const hintEl = $("hint");
 const fileInput = $<HTMLInputElement>("file");
 
 let hook: BloodstreamHook | undefined;
@@ -57,7 +65,12 @@ errorEl.querySelector("button")!.addEventListener("click", () => showError(null)
 async function main(): Promise<void> {
   let demo: Demo;
   try {
-    const ui = { status: (t: string) => (statusEl.textContent = t), error: showError, event: showEvent };
+    const ui = {
+      status: (t: string) => (statusEl.textContent = t),
+      hint: (t: string) => (hintEl.textContent = t),
+      error: showError,
+      event: showEvent,
+    };
     demo = new Demo($("view"), ui);
   } catch (e) {
     statusEl.textContent = "not loaded";
@@ -75,7 +88,7 @@ async function main(): Promise<void> {
     stats: () => demo.stats(),
   };
   window.bloodstream = hook;
-  setupGui(demo);
+  window.bloodstreamDemo = exerciseHook(demo, (name) => startScenario(demo, name));
   setupFiles(demo);
 
   try {
@@ -85,6 +98,9 @@ async function main(): Promise<void> {
     showError(`could not load the WASM core (run \`npm run build\`): ${errorMessage(e)}`);
     return;
   }
+  // The bleed presets are the core's: the panel is made once it is loaded.
+  demo.setBleedType(demo.params.bleedType);
+  setupGui(demo);
   // public/organ.glb, next to the page (relative: the built site works from any folder).
   const shown = await show(demo, { url: new URL("organ.glb", document.baseURI), name: "organ.glb" });
   if (shown) hook.ready = true;
@@ -96,10 +112,12 @@ async function show(demo: Demo, source: ModelSource): Promise<boolean> {
   const units = demo.params.units;
   try {
     if ("url" in source) {
-      demo.setSurface(await fetchSurface(source.url, { units }), source.name);
+      const surface = await fetchSurface(source.url, { units });
+      demo.setSurface(surface, source.name, await hashOf(fetch(source.url).then((r) => r.arrayBuffer())));
     } else {
       const { surface, name } = await surfaceFromFiles(source.files, { units });
-      demo.setSurface(surface, name);
+      const file = source.files.find((f) => f.name === name);
+      demo.setSurface(surface, name, file ? await hashOf(file.arrayBuffer()) : null);
     }
     shownSource = source;
     showError(null);
@@ -111,8 +129,41 @@ async function show(demo: Demo, source: ModelSource): Promise<boolean> {
   }
 }
 
+/** The model file's SHA-256 for the log (null when it cannot be had: the log then names the model only). */
+async function hashOf(bytes: Promise<ArrayBuffer>): Promise<string | null> {
+  try {
+    return await sha256Hex(await bytes);
+  } catch {
+    return null;
+  }
+}
+
 function showEvent(text: string): void {
   eventEl.textContent = text;
+}
+
+/** Loads a built-in scenario (public/scenarios/NAME.json), its model if another is shown, and shows its brief. */
+async function startScenario(demo: Demo, name: string | null): Promise<boolean> {
+  if (name === null) {
+    demo.training.restart(null);
+    return true;
+  }
+  let scenario: Scenario;
+  try {
+    scenario = await fetchScenario(new URL(`scenarios/${name}.json`, document.baseURI));
+  } catch (e) {
+    showError(errorMessage(e));
+    return false;
+  }
+  demo.params.units = scenario.units;
+  const units = demo.stage.info?.units;
+  if (demo.stage.name !== scenario.model || (scenario.units !== "auto" && units !== scenario.units)) {
+    const shown = await show(demo, { url: new URL(scenario.model, document.baseURI), name: scenario.model });
+    if (!shown) return false;
+  }
+  demo.setTurn(scenario.turn.pitch, scenario.turn.roll);
+  demo.training.restart({ name, scenario });
+  return true;
 }
 
 function setupGui(demo: Demo): void {
@@ -122,33 +173,99 @@ function setupGui(demo: Demo): void {
   const reload = () => {
     if (shownSource) void show(demo, shownSource);
   };
-  gui.add(p, "units", ["auto", "m", "cm", "mm"]).name("model units").onChange(reload);
-  const cuts = gui.addFolder("new cuts");
-  cuts.add(p, "c1", 0.005, 0.2, 0.001).name("c1 (m/s)").onChange(changed);
-  cuts.add(p, "c2", 0, 4, 0.05).name("c2").onChange(changed);
-  cuts.add(p, "speedModel", ["closed-form", "inertial"]).name("speed model").onChange(changed);
-  cuts.add(p, "drag", 0.5, 40, 0.5).name("drag (1/s, inertial)").onChange(changed);
-  cuts.add(p, "ballRadiusMm", 0.5, 5, 0.1).name("ball radius (mm)").onChange(changed);
-  cuts.add(p, "spacing", 0.05, 0.33, 0.01).name("spacing (× radius)").onChange(changed);
-  const blood = gui.addFolder("blood");
-  blood.add(p, "bleedRate", 0.2, 60, 0.1).name("bleed rate of new cuts (mL/min)");
+  const refresh = () => gui.controllersRecursive().forEach((c) => c.updateDisplay());
+
+  const exercise = gui.addFolder("exercise");
+  const names: Record<string, string> = { "free practice": "" };
+  for (const n of BUILT_IN_SCENARIOS) names[n.replace(/-/g, " ")] = n;
+  // The controls show what the page runs (a scenario or tool picked elsewhere too).
+  const pick = {
+    get scenario(): string {
+      return demo.training.scenario?.name ?? "";
+    },
+    set scenario(_: string) {},
+  };
+  exercise
+    .add(pick, "scenario", names)
+    .name("scenario")
+    .onChange((n: string) => void startScenario(demo, n === "" ? null : n))
+    .listen();
+  exercise.add({ finish: () => demo.training.finish() }, "finish").name("finish: show the summary");
+  exercise.add({ download: () => demo.training.download() }, "download").name("download event log");
+  const tools = exercise.addFolder("tool settings").close();
+  const tool = {
+    get name(): ToolName {
+      return demo.training.tool;
+    },
+    set name(t: ToolName) {
+      demo.training.pickTool(t);
+    },
+  };
+  tools
+    .add(tool, "name", Object.fromEntries(TOOLS.map((t) => [`${t.label} (${t.key.toUpperCase()})`, t.name])))
+    .name("tool")
+    .listen();
+  const settings = () => demo.training.exercise?.settings;
+  const s = { suction: 0.5, tipMm: 4, gauzeMm: 12, capacity: 5, pressure: 0.1 };
+  const apply = () => {
+    const x = settings();
+    if (!x) return;
+    Object.assign(x, {
+      suctionRate: s.suction,
+      suctionRadius: s.tipMm / 1000,
+      gauzeRadius: s.gauzeMm / 1000,
+      gauzeCapacity: s.capacity,
+      pressureFactor: s.pressure,
+    });
+  };
+  demo.training.onExercise = apply;
+  tools.add(s, "suction", 0.05, 5, 0.05).name("suction (mL/s)").onChange(apply);
+  tools.add(s, "tipMm", 1, 15, 0.5).name("suction tip radius (mm)").onChange(apply);
+  tools.add(s, "gauzeMm", 4, 30, 1).name("gauze radius (mm)").onChange(apply);
+  tools.add(s, "capacity", 0.5, 20, 0.5).name("gauze holds (mL)").onChange(apply);
+  tools.add(s, "pressure", 0, 1, 0.05).name("pressure: rate × (held)").onChange(apply);
+
+  const cuts = gui.addFolder("next cut (applies to the next cut only)");
+  const labels = Object.fromEntries(BLEED_TYPES.map((t) => [bleedLabel(t), t]));
+  cuts
+    .add(p, "bleedType", labels)
+    .name("bleed")
+    .onChange((t: BleedType) => {
+      demo.setBleedType(t);
+      refresh();
+    });
+  cuts.add(p, "bleedRate", 0.2, 120, 0.1).name("rate (mL/min)");
+  const advanced = cuts.addFolder("advanced (starts a new layer)").close();
+  advanced.add(p, "c1", 0.005, 0.2, 0.001).name("c1 (m/s)").onChange(changed);
+  advanced.add(p, "c2", 0, 4, 0.05).name("c2").onChange(changed);
+  advanced.add(p, "speedModel", ["closed-form", "inertial"]).name("speed model").onChange(changed);
+  advanced.add(p, "drag", 0.5, 40, 0.5).name("drag (1/s, inertial)").onChange(changed);
+  advanced.add(p, "ballRadiusMm", 0.5, 5, 0.1).name("ball radius (mm)").onChange(changed);
+  advanced.add(p, "spacing", 0.05, 0.33, 0.01).name("spacing (× radius)").onChange(changed);
+
+  const blood = gui.addFolder("all blood (applies now)");
   blood.add(p, "paused").name("pause");
-  blood.add({ reset: () => demo.reset() }, "reset").name("reset (clear all blood)");
-  const organ = gui.addFolder("turn organ");
-  const turn = () => demo.setTurn(p.yaw, p.pitch);
-  organ.add(p, "yaw", -180, 180, 1).name("yaw (°)").onChange(turn);
-  organ.add(p, "pitch", -90, 90, 1).name("pitch (°)").onChange(turn);
+  blood.add({ reset: () => demo.reset() }, "reset").name("reset (clear all blood, new exercise)");
+
+  const organ = gui.addFolder("organ and view");
+  const turn = () => demo.setTurn(p.pitch, p.roll);
+  organ.add(p, "pitch", -90, 90, 1).name("pitch (°)").onChange(turn).listen();
+  organ.add(p, "roll", -180, 180, 1).name("roll (°)").onChange(turn).listen();
+  organ.add({ reset: () => demo.stage.resetCamera() }, "reset").name("reset camera (0)");
+  organ.add(p, "units", ["auto", "m", "cm", "mm"]).name("model units").onChange(reload);
   organ.add({ open: () => fileInput.click() }, "open").name("open model…");
+  gui.add(p, "debug").name("debug: tile statistics");
   gui
     .add(
       {
         defaults: () => {
           const units = p.units;
           Object.assign(p, DEFAULT_PARAMS);
+          demo.setBleedType(p.bleedType);
           turn();
           changed();
           if (p.units !== units) reload();
-          gui.controllersRecursive().forEach((c) => c.updateDisplay());
+          refresh();
         },
       },
       "defaults",

@@ -14,7 +14,7 @@ import { Group, Mesh, PerspectiveCamera, Raycaster, Scene, Vector3, type Box3 } 
 import { OrbitControls } from "three/examples/jsm/controls/OrbitControls.js";
 import { errorMessage, isBloodstreamError } from "../core/errors.js";
 import { fetchSurface, type FetchOptions } from "../core/fetch.js";
-import type { BleedingOptions } from "../core/stream.js";
+import type { BleedingOptions, FlowOptions } from "../core/stream.js";
 import type { Surface, SurfaceInfo } from "../core/surface.js";
 import type { Vec3 } from "../core/types.js";
 import type { BleedingViewStats } from "../render/BleedingView.js";
@@ -50,6 +50,8 @@ export class OrganStage {
   controls: OrbitControls | null = null;
   /** mL/min a new cut bleeds (undefined: the Bleeding's default, a 2 mL/min ooze). */
   bleedRate: number | undefined;
+  /** A click on the organ cuts (false: the host handles clicks itself, e.g. the exercise's tools). */
+  cutOnClick = true;
 
   private readonly tissueMaterial = createTissueMaterial();
   private readonly raycaster = new Raycaster();
@@ -96,7 +98,9 @@ export class OrganStage {
     this.target = target;
     this.controls = new OrbitControls(this.camera, target);
     this.controls.addEventListener("change", () => (this.dirty = true));
-    this.stopClicks = listenForClicks(target, (x, y) => this.cutAt(x, y));
+    this.stopClicks = listenForClicks(target, (x, y) => {
+      if (this.cutOnClick) this.cutAt(x, y);
+    });
     this.frame();
   }
 
@@ -180,11 +184,10 @@ export class OrganStage {
     return true;
   }
 
-  /** Cuts at the surface point closest to `at` (the model's frame, meters); throws a readable Error. */
-  cut(at: Vec3): void {
+  /** Cuts at the surface point closest to `at` (the model's frame, meters), bleeding `flow` (else `bleedRate`); throws a readable Error. */
+  cut(at: Vec3, flow: FlowOptions = this.bleedRate === undefined ? {} : { rate: this.bleedRate }): void {
     const shown = this.shown;
     if (!shown) throw new Error("no organ is shown");
-    const flow = this.bleedRate === undefined ? {} : { rate: this.bleedRate };
     shown.layers.cut(at, () => ({ bleeding: this.cutOptions, view: {} }), flow);
     this.dirty = true;
   }
@@ -195,9 +198,10 @@ export class OrganStage {
     this.shown?.layers.changed();
   }
 
-  /** Turns the organ (degrees); gravity stays world-down. */
-  turn(yaw: number, pitch: number): void {
-    this.organ.rotation.set((pitch * Math.PI) / 180, (yaw * Math.PI) / 180, 0);
+  /** Turns the organ (degrees: yaw about the vertical, pitch about the screen's x, roll about its z); gravity stays world-down. */
+  turn(yaw: number, pitch: number, roll = 0): void {
+    const rad = Math.PI / 180;
+    this.organ.rotation.set(pitch * rad, yaw * rad, roll * rad);
     this.organ.updateMatrixWorld(true);
     this.dirty = true;
   }
@@ -235,6 +239,11 @@ export class OrganStage {
     this.clear();
     this.detach();
     this.tissueMaterial.dispose();
+  }
+
+  /** Puts the camera back where it was when the organ was shown. */
+  resetCamera(): void {
+    this.frame();
   }
 
   /** Centres the model and frames the camera on it. */
