@@ -8,7 +8,7 @@ import { BUILT_IN_SCENARIOS, parseScenario } from "../../web/src/exercise/scenar
 import { ExerciseLog, LOG_VERSION, parseLog } from "../../web/src/exercise/log.js";
 import { Exercise, type ExerciseStage } from "../../web/src/exercise/Exercise.js";
 import { replayLog } from "../../web/src/exercise/replay.js";
-import { Bleeding, initCore, Surface } from "../../web/src/core/node.js";
+import { Bleeding, initCore, Surface, type Vec3 } from "../../web/src/core/node.js";
 
 const ORGAN = fileURLToPath(new URL("../../public/organ.glb", import.meta.url));
 
@@ -95,22 +95,38 @@ describe("a logged exercise replays to the same blood", () => {
     const surface = Surface.fromBytes(new Uint8Array(readFileSync(ORGAN)), { units: "auto" });
     const bleeding = new Bleeding(surface, {});
     try {
-      // The stage as the demo's BleedingView drives it: one layer, gravity followed before each step.
+      // The stage as the demo's BleedingView drives it: one layer, world down followed before each step and cut.
+      let down: Vec3 = [0, -1, 0];
+      let taken: Vec3 = [0, -1, 0];
+      const follow = () => {
+        if ((down[0] - taken[0]) ** 2 + (down[1] - taken[1]) ** 2 + (down[2] - taken[2]) ** 2 < 1e-18) return;
+        taken = down;
+        bleeding.setGravity(down);
+      };
       const stage: ExerciseStage = {
         bleedings: () => [bleeding],
-        cut: (at, flow) => void bleeding.addSource(at, flow),
+        cut: (at, flow) => {
+          follow();
+          bleeding.addSource(at, flow);
+        },
         cutOptions: () => ({}),
-        down: () => [0, -1, 0],
+        down: () => down,
       };
       const ex = new Exercise(stage, { model: "organ.glb", units: "m", timeLimit: Infinity });
       const step = (dt: number) => {
         ex.beforeStep(dt);
+        follow();
         bleeding.step(dt);
         ex.afterStep();
       };
       const artery = ex.cut([0, 0.1743, 0.0152], "arterial-pulsatile");
       const ooze = ex.cut([-0.0212, 0.1811, 0.0077], "capillary", 20);
-      for (let k = 0; k < 60; k++) step(k % 2 ? 1 / 20 : 1 / 30);
+      for (let k = 0; k < 40; k++) step(k % 2 ? 1 / 20 : 1 / 30);
+      // The organ turns (pitch and roll): new blood runs toward the new down.
+      const g = [0.3, -1, 0.1];
+      const n = Math.hypot(...g);
+      down = [g[0] / n, g[1] / n, g[2] / n];
+      for (let k = 0; k < 20; k++) step(1 / 20);
       ex.hold("suction", artery.track[Math.floor(artery.track.length / 2)]);
       for (let k = 0; k < 20; k++) step(1 / 25);
       ex.lift();
@@ -126,6 +142,7 @@ describe("a logged exercise replays to the same blood", () => {
       const summary = ex.summary ?? ex.finish();
       expect(summary.reason).toBe("haemostasis");
       expect(summary.totals.suctionedMl).toBeGreaterThan(0);
+      expect(parseLog(ex.log.text()).filter((l) => l.tool === "gravity")).toHaveLength(2);
       expect(summary.totals.actions).toEqual({ cut: 3, suction: 1, pressure: 1, remove: 1, clip: 1, cautery: 1 });
 
       const replay = replayLog(surface, parseLog(ex.log.text()));

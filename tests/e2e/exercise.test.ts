@@ -80,36 +80,38 @@ describe("exercise: pulsing arterial bleed", () => {
 
   it("suction along the rivulet leaves less blood on screen", async () => {
     await page.evaluate(() => window.bloodstreamDemo!.showCursor(false));
-    // Let the rivulet grow, then stop the clock while the screen is counted.
+    // Let the rivulet grow 25 mm or more.
     await page.waitForFunction(() => window.bloodstreamDemo!.trackScreen(1).length >= 25, null, { timeout: 240_000 });
     const track = await page.evaluate(() => window.bloodstreamDemo!.trackScreen(1));
     const wound = (await page.evaluate(() => window.bloodstreamDemo!.woundScreen(1)))!;
     const before = await bloodPixels(page, await shot("exercise-2-before-suction"), [wound]);
     await page.keyboard.press("s");
+    expect((await state()).tool).toBe("suction");
     await page.evaluate(() => window.bloodstreamDemo!.settings({ suctionRate: 5, suctionRadius: 0.008 }));
-    const from = (await state()).totals!.suctionedMl;
-    // Down the rivulet from the cut to the front, held a moment at each point.
-    await page.mouse.move(track[0].x, track[0].y);
+    // Up the rivulet from its front to the cut, a moment at each point, then held at the
+    // cut: what the wound gives is taken there, so the cleared groove does not re-form.
+    const path = [...track].reverse().filter((_, i) => i % 3 === 0);
+    await page.mouse.move(path[0].x, path[0].y);
     await page.mouse.down();
-    for (const p of track.filter((_, i) => i % 3 === 0).concat(track[track.length - 1])) {
+    for (const p of path.concat(wound)) {
       await page.mouse.move(p.x, p.y, { steps: 2 });
       await waitExercise(0.15);
     }
+    await waitExercise(0.5);
+    const after = await bloodPixels(page, await shot("exercise-3-suction-at-the-cut"), [wound]);
     await page.mouse.up();
     const s = await state();
-    expect(s.totals!.suctionedMl).toBeGreaterThan(from + 0.5);
-    expect(s.totals!.suctionSeconds).toBeGreaterThan(1);
-    expect(s.totals!.actions.suction).toBe(1);
-    await waitExercise(0.1);
-    const after = await bloodPixels(page, await shot("exercise-3-after-suction"), [wound]);
     console.log(
-      "blood pixels before / after suction",
+      "blood pixels before / during suction",
       before.count,
       after.count,
       "suctioned mL",
       s.totals!.suctionedMl,
     );
-    expect(after.count).toBeLessThan(before.count * 0.8);
+    expect(s.totals!.suctionedMl).toBeGreaterThan(0.5);
+    expect(s.totals!.suctionSeconds).toBeGreaterThan(1);
+    expect(s.totals!.actions.suction).toBe(1);
+    expect(after.count).toBeLessThan(before.count * 0.6);
   });
 
   it("a clip on the bleeding point stops it: haemostasis, and the summary shows the logged totals", async () => {

@@ -169,6 +169,8 @@ async function startScenario(demo: Demo, name: string | null): Promise<boolean> 
 function setupGui(demo: Demo): void {
   const p = demo.params;
   const gui = new GUI({ title: "bloodstream" });
+  // On a phone the panel would cover the organ: it starts folded.
+  if (window.innerWidth < 700) gui.close();
   const changed = () => demo.bleedingOptionsChanged();
   const reload = () => {
     if (shownSource) void show(demo, shownSource);

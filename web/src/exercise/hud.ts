@@ -67,7 +67,10 @@ export class Hud {
     bar.append(button("reset view", "0", "camera back to the start (key 0)", () => actions.resetCamera()));
     this.intro = el("div", { id: "intro", class: "card", hidden: "" });
     this.summary = el("div", { id: "summary", class: "card", role: "dialog", hidden: "" });
-    this.root.append(panel, bar, this.intro, this.summary);
+    // The measures, and under them the brief or the summary: one column, never overlapping.
+    const column = el("div", { id: "hud-column" });
+    column.append(panel, this.intro, this.summary);
+    this.root.append(column, bar);
     parent.append(this.root);
   }
 

@@ -2,9 +2,10 @@
 // grade as a coloured badge (green 0 … deep red 4).
 export const HUD_CSS = `
 #hud { position: fixed; inset: 0; pointer-events: none; font: 14px/1.35 system-ui, sans-serif; color: #ece6e0; }
-#hud > * { pointer-events: auto; }
+#hud > *, #hud-column > * { pointer-events: auto; }
+#hud-column { position: absolute; left: 12px; top: 44px; display: flex; flex-direction: column; align-items: flex-start; gap: 8px; pointer-events: none; max-height: calc(100% - 120px); }
 #hud .card, #measures, #tools { background: rgba(22, 25, 29, 0.86); border: 1px solid #3a4047; border-radius: 8px; }
-#measures { position: absolute; left: 12px; top: 44px; width: 270px; box-sizing: border-box; padding: 10px 12px; }
+#measures { width: 270px; box-sizing: border-box; padding: 10px 12px; }
 #measures .measure { display: flex; justify-content: space-between; align-items: baseline; }
 #measures .name { color: #a9a39d; }
 #measures .value { font-size: 20px; font-weight: 600; font-variant-numeric: tabular-nums; }
@@ -27,7 +28,7 @@ export const HUD_CSS = `
 #hud button.primary { background: #2f6b45; border-color: #4c9a68; }
 #hud kbd { margin-left: 5px; font: 11px ui-monospace, monospace; color: #a9a39d; border: 1px solid #555; border-radius: 3px; padding: 0 3px; }
 #tools .sep { width: 1px; background: #444b53; margin: 2px 4px; }
-#hud .card { position: absolute; left: 12px; top: 236px; width: min(360px, calc(100% - 48px)); padding: 14px 18px; }
+#hud .card { width: min(360px, calc(100vw - 60px)); padding: 14px 18px; overflow: auto; }
 #hud .card h2 { margin: 0 0 8px; font-size: 20px; }
 #hud .card .small { color: #a9a39d; font-size: 13px; }
 #hud .card dl { display: grid; grid-template-columns: auto 1fr; gap: 4px 16px; margin: 12px 0; }
@@ -35,5 +36,10 @@ export const HUD_CSS = `
 #hud .card dd { margin: 0; font-weight: 600; font-variant-numeric: tabular-nums; }
 #hud .card .row { display: flex; gap: 8px; justify-content: flex-end; flex-wrap: wrap; }
 #hud [hidden] { display: none !important; }
-@media (max-width: 640px) { #measures { top: auto; bottom: 110px; width: 220px; } #hud .card { top: 44px; } }
+@media (max-width: 640px) {
+  #hud-column { top: 64px; }
+  #measures { width: 200px; padding: 6px 8px; font-size: 12px; }
+  #measures .value { font-size: 15px; }
+  #hud button { padding: 4px 6px; }
+}
 `;
