@@ -7,6 +7,7 @@ mod conservation;
 mod drips;
 mod meshes;
 mod pools;
+mod tools;
 mod width;
 
 use bloodstream_core::stream::{Bleeding, Event, EventKind, StreamOptions};
