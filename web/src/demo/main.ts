@@ -227,7 +227,7 @@ function setupGui(demo: Demo): void {
   tools.add(s, "capacity", 0.5, 20, 0.5).name("gauze holds (mL)").onChange(apply);
   tools.add(s, "pressure", 0, 1, 0.05).name("pressure: rate × (held)").onChange(apply);
 
-  const cuts = gui.addFolder("next cut (applies to the next cut only)");
+  const cuts = gui.addFolder("for the next cut");
   const labels = Object.fromEntries(BLEED_TYPES.map((t) => [bleedLabel(t), t]));
   cuts
     .add(p, "bleedType", labels)
@@ -245,7 +245,7 @@ function setupGui(demo: Demo): void {
   advanced.add(p, "ballRadiusMm", 0.5, 5, 0.1).name("ball radius (mm)").onChange(changed);
   advanced.add(p, "spacing", 0.05, 0.33, 0.01).name("spacing (× radius)").onChange(changed);
 
-  const blood = gui.addFolder("all blood (applies now)");
+  const blood = gui.addFolder("for all blood, now");
   blood.add(p, "paused").name("pause");
   blood.add({ reset: () => demo.reset() }, "reset").name("reset (clear all blood, new exercise)");
 
