@@ -89,7 +89,7 @@ function buildWasm() {
 /** The package's built files (what `npm pack` ships) and, in dist/site, the demo site. */
 export const DIST = join(ROOT, "dist");
 const SRC = join(ROOT, "web", "src");
-const LIBRARY = ["core", "render", "stage", "element", "cli"].map((dir) => join(SRC, dir));
+const LIBRARY = ["core", "render", "stage", "element", "cli", "exercise"].map((dir) => join(SRC, dir));
 
 /** The package's modules: core, add-on, stage, element and CLI compiled to JavaScript + .d.ts, next to a copy of the wasm. */
 function buildModules() {

@@ -1,6 +1,8 @@
 // `bloodstream info FILE`, `bloodstream trace FILE --at X,Y,Z` (JSON on stdout) and
 // `bloodstream simulate FILE --script S.json` (JSON lines: every event, then the
-// ledger); bad input exits 2 with one `error:` line on stderr.
+// ledger) or `--script LOG.jsonl` (an exercise log the demo downloaded: its totals
+// replayed, exit 1 when they differ from the log's); bad input exits 2 with one
+// `error:` line on stderr.
 import { createHash } from "node:crypto";
 import {
   DEFAULT_MAX_BYTES,
@@ -14,6 +16,7 @@ import {
 } from "../core/node.js";
 import { parseArgs, parseNumber, parseVec3, UsageError } from "./args.js";
 import { readModel, readSibling } from "./files.js";
+import { isExerciseLog, replayExerciseLog, ReplayMismatch } from "./replay.js";
 
 const USAGE = `usage:
   bloodstream info FILE [--units m|cm|mm|auto] [--weld T] [--max-bytes N] [--max-triangles N]
@@ -22,9 +25,12 @@ const USAGE = `usage:
                     [--max-steps N] [--max-length M] [--max-time S]
                     [--units m|cm|mm|auto] [--weld T] [--max-bytes N] [--max-triangles N]
   bloodstream simulate FILE --script S.json [--units m|cm|mm|auto] [--max-bytes N]
-                    replays timed cuts and gravity changes: one JSON event per line
-                    (cut, stop, pool, spill, drip, land, floor, lost, drain, clot),
-                    then {"ledger": …} (mL) and the simulated time.
+                    replays timed cuts, gravity changes and tools: one JSON event per
+                    line (cut, stop, pool, spill, drip, land, floor, lost, drain, clot,
+                    suction, gauze, pressure, release, clip, cautery, remove, reform,
+                    rejoin), then {"ledger": …} (mL) and the simulated time.
+                    S.jsonl: an exercise log (the demo's download): prints its replayed
+                    {"totals", "ledger", "time", "logged"}; exit 1 if they differ.
 Lengths are meters: a model in other --units is scaled to meters (--at too is in meters).
 FILE is .glb, .gltf (external buffers read only from its folder), .stl or .obj.`;
 
@@ -65,7 +71,7 @@ export async function runCli(argv: string[]): Promise<number> {
     const message = error instanceof Error ? error.message : String(error);
     console.error(`error: ${message.split("\n")[0]}`);
     if (error instanceof UsageError) console.error(USAGE);
-    return 2;
+    return error instanceof ReplayMismatch ? 1 : 2;
   }
 }
 
@@ -91,17 +97,22 @@ function simulateFile(positionals: string[], options: Map<string, string>): unkn
   if (path === undefined) throw new UsageError("simulate needs --script S.json");
   const unused = [...options.keys()].find((name) => !["script", "units", "max-bytes"].includes(name));
   if (unused) throw new UsageError(`simulate does not take --${unused}`);
-  const script = parseReplayScript(new TextDecoder().decode(readModel(path, 16 * 1024 * 1024)));
+  const text = new TextDecoder().decode(readModel(path, 64 * 1024 * 1024));
   const file = positionals[0];
   const bytes = readModel(file, optionalNumber(options)("max-bytes") ?? DEFAULT_MAX_BYTES);
   const hash = createHash("sha256").update(bytes).digest("hex");
-  if (script.modelSha256 && script.modelSha256 !== hash) {
-    throw new Error(`the script was recorded on another model (sha256 ${script.modelSha256}, ${file} has ${hash})`);
-  }
-  const surface = Surface.fromBytes(bytes, {
-    units: units(options.get("units")) ?? script.units,
-    resolve: (p, byteLength) => readSibling(file, p, byteLength),
-  });
+  const load = (recorded: { modelSha256?: string; units?: SurfaceOptions["units"] }) => {
+    if (recorded.modelSha256 && recorded.modelSha256 !== hash) {
+      throw new Error(`the script was recorded on another model (sha256 ${recorded.modelSha256}, ${file} has ${hash})`);
+    }
+    return Surface.fromBytes(bytes, {
+      units: units(options.get("units")) ?? recorded.units,
+      resolve: (p, byteLength) => readSibling(file, p, byteLength),
+    });
+  };
+  if (isExerciseLog(text)) return [replayExerciseLog(text, load)];
+  const script = parseReplayScript(text);
+  const surface = load(script);
   try {
     const result = simulate(surface, script);
     return [...result.events, { ledger: result.ledger, time: result.time }];
