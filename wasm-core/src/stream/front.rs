@@ -78,6 +78,9 @@ pub(super) struct Front {
     /// stream's stretch; infinite otherwise).
     pub offset: f64,
     pub until: f64,
+    /// Box around every ball centre it laid (taken balls included): a tool whose
+    /// reach misses it skips the track.
+    pub bounds: [DVec3; 2],
 }
 
 impl Front {
@@ -112,7 +115,14 @@ impl Front {
             groove: 0.0,
             offset: 0.0,
             until: f64::INFINITY,
+            bounds: [centre, centre],
         }
+    }
+
+    /// Might a ball of this track lie within `radius` of `c`?
+    pub fn may_reach(&self, c: DVec3, radius: f64) -> bool {
+        let [lo, hi] = self.bounds;
+        c.clamp(lo, hi).distance_squared(c) <= radius * radius
     }
 
     /// Walks again from `start`, a point on its own track upstream of where it
@@ -233,6 +243,8 @@ impl Front {
                 WidthModel::Fixed => section,
             };
             let arc = self.offset + next;
+            let [lo, hi] = self.bounds;
+            self.bounds = [lo.min(centre), hi.max(centre)];
             self.balls
                 .push(Ball::new(centre, normal, shape, volume, now, arc));
             next += spacing;

@@ -201,7 +201,11 @@ impl Bleeding {
         let droplet = self.options.droplet_radius;
         for (id, stream) in self.streams.iter().enumerate() {
             let id = id as u32;
-            for (i, ball) in stream.front.balls.iter().enumerate() {
+            let balls = match stream.front.may_reach(c, r) {
+                true => stream.front.balls.as_slice(),
+                false => &[],
+            };
+            for (i, ball) in balls.iter().enumerate() {
                 let d = ball.centre.distance(c);
                 if d <= r {
                     out.push((d, Spot::Ball(id, i), ball.volume));
