@@ -155,3 +155,36 @@ describe("a logged exercise replays to the same blood", () => {
     }
   });
 });
+
+describe("an exercise's end", () => {
+  it("ends at its time limit, counted from the first cut, with no haemostasis", async () => {
+    await initCore();
+    const surface = Surface.fromBytes(new Uint8Array(readFileSync(ORGAN)), { units: "auto" });
+    const bleeding = new Bleeding(surface, {});
+    try {
+      const stage: ExerciseStage = {
+        bleedings: () => [bleeding],
+        cut: (at, flow) => void bleeding.addSource(at, flow),
+        cutOptions: () => ({}),
+        down: () => [0, -1, 0],
+      };
+      const ex = new Exercise(stage, { model: "organ.glb", units: "m", timeLimit: 1 });
+      for (let k = 0; k < 10; k++) ex.afterStep(); // no cut yet: the clock has not started
+      expect(ex.finished).toBe(false);
+      ex.cut([0, 0.1743, 0.0152], "venous");
+      let steps = 0;
+      while (!ex.finished && steps < 100) {
+        ex.beforeStep(0.05);
+        bleeding.step(0.05);
+        ex.afterStep();
+        steps++;
+      }
+      expect(steps).toBe(20);
+      expect(ex.summary).toMatchObject({ reason: "time limit", haemostasisSeconds: null });
+      expect(ex.summary!.totals.lostMl).toBeCloseTo(ex.ledger().bled, 12);
+    } finally {
+      bleeding.free();
+      surface.free();
+    }
+  });
+});

@@ -136,11 +136,13 @@ export class Training {
     const ex = this.exercise;
     if (!ex) return;
     const w = this.guard(() => ex.undo());
+    if (w) this.marks.removeMarks(`wound ${w.number}`);
     this.host.say(w ? `cut #${w.number} taken away` : "no cut to undo");
   }
 
   remove(wound: Wound): void {
     this.guard(() => this.exercise?.remove(wound));
+    this.marks.removeMarks(`wound ${wound.number}`);
   }
 
   /** Before the blood steps by `dt`: scenario cuts due, the held tool, the log. */
@@ -211,8 +213,9 @@ export class Training {
   }
 
   private closed(wound: Wound, tool: "clip" | "cautery"): void {
-    if (tool === "clip") this.marks.clip(wound.position, wound.normal, MARK_SIZE);
-    else this.marks.burn(wound.position, wound.normal, MARK_SIZE * 0.6);
+    const key = `wound ${wound.number}`;
+    if (tool === "clip") this.marks.clip(key, wound.position, wound.normal, MARK_SIZE);
+    else this.marks.burn(key, wound.position, wound.normal, MARK_SIZE * 0.6);
     this.host.say(`#${wound.number} ${tool === "clip" ? "clipped" : "cauterized"}`);
   }
 

@@ -60,7 +60,14 @@ interface Line<T extends string> {
 }
 
 export type LogLine =
-  | (Line<"start"> & { version: number; model: string; modelSha256?: string; units: Unit; scenario?: string })
+  | (Line<"start"> & {
+      version: number;
+      model: string;
+      modelSha256?: string;
+      /** The model's unit as loaded (the demo logs the one it chose; "auto" guesses again). */
+      units: Unit | "auto";
+      scenario?: string;
+    })
   | (Line<"layer"> & { layer: number; options: BleedingOptions })
   | (Line<"step"> & { dt: number[] })
   | (Line<"gravity"> & { gravity: Vec3 })

@@ -21,8 +21,8 @@ export class ToolMarks extends Group {
     this.name = "tool marks";
   }
 
-  /** A clip at `at` (normal `normal`), `size` meters long. */
-  clip(at: Vec3, normal: Vec3, size: number): void {
+  /** A clip at `at` (normal `normal`), `size` meters long; `key` names it for `remove`. */
+  clip(key: string, at: Vec3, normal: Vec3, size: number): void {
     const clip = new Group();
     for (const side of [-1, 1]) {
       const jaw = new Mesh(this.jaw, this.steel);
@@ -30,18 +30,23 @@ export class ToolMarks extends Group {
       jaw.position.set(0, side * size * 0.09, size * 0.08);
       clip.add(jaw);
     }
-    this.place(clip, at, normal);
+    this.place(key, clip, at, normal);
   }
 
-  /** A burn mark of radius `radius` at `at`. */
-  burn(at: Vec3, normal: Vec3, radius: number): void {
+  /** A burn mark of radius `radius` at `at`; `key` names it for `remove`. */
+  burn(key: string, at: Vec3, normal: Vec3, radius: number): void {
     const mark = new Mesh(this.disc, this.char);
     mark.scale.setScalar(radius);
     mark.position.z = radius * 0.02;
     mark.renderOrder = 2;
     const holder = new Group();
     holder.add(mark);
-    this.place(holder, at, normal);
+    this.place(key, holder, at, normal);
+  }
+
+  /** Takes the marks named `key` away (their cut was removed). */
+  removeMarks(key: string): void {
+    for (const m of this.children.filter((c) => c.name === key)) m.removeFromParent();
   }
 
   /** Removes every mark. */
@@ -57,7 +62,8 @@ export class ToolMarks extends Group {
     this.char.dispose();
   }
 
-  private place(object: Group, at: Vec3, normal: Vec3): void {
+  private place(key: string, object: Group, at: Vec3, normal: Vec3): void {
+    object.name = key;
     object.position.set(...at);
     object.quaternion.copy(new Quaternion().setFromUnitVectors(Z, new Vector3(...normal).normalize()));
     this.add(object);
