@@ -489,3 +489,134 @@ fn the_ledger_balances_through_every_tool_at_every_step() {
         assert!(count(&events, kind) > 0, "{kind:?}");
     }
 }
+
+/// A renderer's copy of the groove: what it was given, less what it was told was taken.
+#[derive(Default)]
+struct Mirror(std::collections::HashMap<(u32, [u32; 3]), usize>);
+
+impl Mirror {
+    fn key(stream: u32, ball: &Ball) -> (u32, [u32; 3]) {
+        (stream, ball.centre.as_vec3().to_array().map(f32::to_bits))
+    }
+    fn add(&mut self, stream: u32, ball: &Ball) {
+        *self.0.entry(Self::key(stream, ball)).or_default() += 1;
+    }
+    fn take(&mut self, stream: u32, ball: &Ball) {
+        let n = self
+            .0
+            .get_mut(&Self::key(stream, ball))
+            .expect("a taken ball was given");
+        *n -= 1;
+        if *n == 0 {
+            self.0.remove(&Self::key(stream, ball));
+        }
+    }
+}
+
+#[test]
+fn random_tool_use_keeps_the_ledger_and_a_renderers_copy_of_the_groove_exact() {
+    use super::common::Rng;
+    use super::meshes::sphere;
+    let meshes = [bowl(20.0, 0.05, 30), sphere(0.05, DVec3::ZERO, 16, 24)];
+    let (mut checked, mut seen) = (0, std::collections::HashSet::new());
+    for seed in 0..12u64 {
+        let s = &meshes[seed as usize % 2];
+        let mut rng = Rng(seed);
+        let mut b = steady(rng.range(2.0, 40.0));
+        let mut mirror = Mirror::default();
+        let mut ids = Vec::new();
+        let dt = 1.0 / 30.0;
+        for k in 0..600 {
+            let here =
+                |rng: &mut Rng| DVec3::new(rng.range(-0.05, 0.05), 0.1, rng.range(-0.05, 0.05));
+            let some = |rng: &mut Rng, ids: &Vec<u32>| {
+                ids.get((rng.unit() * ids.len() as f64) as usize).copied()
+            };
+            match (rng.unit() * 40.0) as u32 {
+                0 if ids.len() < 4 => ids.push(b.add_source(s, here(&mut rng)).unwrap()),
+                1..=8 if k > 60 => {
+                    // Over a ball of the groove, if there is one.
+                    let balls = all_balls(&b);
+                    let at = balls
+                        .get((rng.unit() * balls.len() as f64) as usize)
+                        .map_or(DVec3::ZERO, |(_, x)| x.centre);
+                    b.suction(s, at, rng.range(0.001, 0.01), rng.range(0.0, 0.2))
+                        .unwrap();
+                }
+                9 => {
+                    b.blot(
+                        s,
+                        here(&mut rng),
+                        rng.range(0.005, 0.03),
+                        rng.range(0.0, 2.0),
+                    )
+                    .unwrap();
+                }
+                10 | 11 => {
+                    if let Some(id) = some(&mut rng, &ids) {
+                        let f = rng.unit();
+                        // A removed wound refuses every tool, by name.
+                        if let Err(e) = b.press(s, id, f) {
+                            assert!(e.message.contains("removed"), "{e}");
+                        }
+                    }
+                }
+                12 | 13 => {
+                    if let Some(id) = some(&mut rng, &ids) {
+                        let _ = b.release(s, id);
+                    }
+                }
+                14 => {
+                    if let Some(id) = some(&mut rng, &ids) {
+                        let _ = b.clip(s, id);
+                    }
+                }
+                15 => {
+                    if let Some(id) = some(&mut rng, &ids) {
+                        let _ = b.remove_source(s, id);
+                    }
+                }
+                16 if rng.unit() < 0.1 => {
+                    b.set_gravity(s, rng.direction() - DVec3::Y * 2.0).unwrap()
+                }
+                _ => {}
+            }
+            balanced(&b);
+            b.step(s, dt).unwrap();
+            balanced(&b);
+            for (stream, ball) in b.take_removed_balls() {
+                mirror.take(stream, &ball);
+            }
+            for (stream, balls) in b.take_all_new_balls() {
+                for ball in balls {
+                    mirror.add(stream, ball);
+                }
+            }
+            seen.extend(b.take_events().iter().map(|e| e.kind));
+        }
+        // The copy holds exactly the balls the core holds.
+        let mut now = Mirror::default();
+        for (stream, ball) in all_balls(&b) {
+            now.add(stream, &ball);
+        }
+        assert_eq!(mirror.0, now.0, "seed {seed}");
+        let held: usize = all_balls(&b).len();
+        assert_eq!(b.ball_count(), held, "seed {seed}");
+        checked += 1;
+    }
+    assert_eq!(checked, 12);
+    for kind in [
+        EventKind::Suction,
+        EventKind::Gauze,
+        EventKind::Pressure,
+        EventKind::Release,
+        EventKind::Clip,
+        EventKind::Remove,
+        EventKind::Reform,
+        EventKind::Rejoin,
+        EventKind::Drip,
+        EventKind::Pool,
+    ] {
+        assert!(seen.contains(&kind), "{kind:?} never happened: {seen:?}");
+    }
+}
