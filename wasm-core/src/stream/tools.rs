@@ -178,6 +178,7 @@ impl Bleeding {
         }
         for stream in touched {
             if let Some(w) = self.streams.get(stream as usize).map(|s| s.source) {
+                self.refill_first(stream, w);
                 self.reschedule(surface, w);
             }
         }
@@ -235,6 +236,40 @@ impl Bleeding {
             }
         }
         out
+    }
+
+    /// A pool drained below full on wound `w`'s way to where its blood goes now
+    /// (it filled and spilled on): the wound's blood fills it again first, and
+    /// the streams below run on what they carry until it spills again.
+    fn refill_first(&mut self, pool: u32, w: u32) {
+        let Some(source) = self.sources.get(w as usize) else {
+            return;
+        };
+        let (sink, mut at) = (source.sink, source.first);
+        let full = |b: &Self, id: u32| {
+            b.streams
+                .get(id as usize)
+                .and_then(|s| s.pool.as_ref())
+                .is_none_or(|p| p.is_full())
+        };
+        if sink == pool || full(self, pool) {
+            return;
+        }
+        for _ in 0..self.streams.len() {
+            if at == sink {
+                return;
+            }
+            if at == pool {
+                if let Some(source) = self.sources.get_mut(w as usize) {
+                    source.sink = pool;
+                }
+                return;
+            }
+            match self.streams.get(at as usize).and_then(|s| s.spill) {
+                Some(next) => at = next,
+                None => return,
+            }
+        }
     }
 
     /// Takes `v` m³ of a pool, drop or front.

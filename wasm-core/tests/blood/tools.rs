@@ -620,3 +620,52 @@ fn random_tool_use_keeps_the_ledger_and_a_renderers_copy_of_the_groove_exact() {
         assert!(seen.contains(&kind), "{kind:?} never happened: {seen:?}");
     }
 }
+
+#[test]
+fn a_pool_drained_after_it_spilled_fills_again_before_it_spills_on() {
+    let s = bowl(2.0, 0.05, 40);
+    let mut b = Bleeding::new(StreamOptions {
+        gravity: DVec3::new(0.06, -1.0, 0.02),
+        flow: SourceFlow {
+            rate: 600.0 * ML_PER_MIN,
+            clot_half_life: f64::INFINITY,
+            ..SourceFlow::default()
+        },
+        ..StreamOptions::default()
+    })
+    .unwrap();
+    let id = b.add_source(&s, DVec3::new(-0.03, 1.0, 0.0)).unwrap();
+    let events = run_balanced(&mut b, &s, 10.0, 1.0 / 30.0);
+    let spill = events
+        .iter()
+        .find(|e| e.kind == EventKind::Spill)
+        .expect("it spills")
+        .stream;
+    let full = b.pool(id).unwrap().unwrap();
+    assert!(full.full);
+    let at = b.droplet(id).unwrap().position;
+    let soaked = b.blot(&s, at, 0.001, full.volume / 2.0).unwrap();
+    assert!(
+        (soaked.pools - full.volume / 2.0).abs() < 1e-9,
+        "{soaked:?}"
+    );
+    b.take_events();
+    // The wound fills its pool again: nothing spills until it is full.
+    let below = b.ledger().fronts;
+    let refill = 0.8 * (full.volume / 2.0) / 10.0; // s, at 10 mL/s
+    let events = run_balanced(&mut b, &s, refill, 1.0 / 120.0);
+    assert_eq!(count(&events, EventKind::Spill), 0, "{:?}", b.pool(id));
+    assert!(b.ledger().fronts <= below + 1e-12);
+    let pool = b.pool(id).unwrap().unwrap();
+    assert!(pool.volume > 0.7 * full.volume && !pool.full, "{pool:?}");
+    let events = run_balanced(&mut b, &s, 1.0, 1.0 / 30.0);
+    let again = events
+        .iter()
+        .find(|e| e.kind == EventKind::Spill)
+        .expect("spills again");
+    assert_eq!(
+        again.stream, spill,
+        "into the stream it spilled into before"
+    );
+    balanced(&b);
+}
