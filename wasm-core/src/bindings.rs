@@ -389,7 +389,7 @@ const STOPS: [Stop; 8] = [
     Stop::Dry,
 ];
 
-fn stop_code(stop: Option<Stop>) -> f64 {
+pub(crate) fn stop_code(stop: Option<Stop>) -> f64 {
     stop.and_then(|s| STOPS.iter().position(|&t| t == s))
         .map_or(0.0, |i| (i + 1) as f64)
 }

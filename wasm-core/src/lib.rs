@@ -26,6 +26,7 @@ pub mod options;
 pub mod speed;
 pub mod stream;
 pub mod surface;
+pub mod traces;
 pub mod units;
 pub mod walk;
 

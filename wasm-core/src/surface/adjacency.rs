@@ -1,7 +1,6 @@
 //! Edge–face adjacency and vertex → face / vertex → edge lists.
 
 use super::{Edge, NO_FACE};
-use std::collections::HashMap;
 
 /// Compressed rows: the items of row i are `items[offsets[i]..offsets[i + 1]]`.
 #[derive(Debug, Clone, Default)]
@@ -57,36 +56,85 @@ pub(crate) struct Adjacency {
     pub non_manifold_edges: u32,
 }
 
+/// The edge id of each half-edge (face f, side k at `3f + k`), edges numbered in
+/// order of first appearance. Hash-free: half-edges are bucketed by their lower
+/// vertex (a counting sort) and each bucket is scanned for the upper one, so the
+/// cost is the vertex degree, not a hash lookup per half-edge.
+fn number_edges(vertex_count: usize, triangles: &[[u32; 3]]) -> (Vec<[u32; 2]>, Vec<u32>) {
+    let sides = |t: [u32; 3]| {
+        [0, 1, 2].map(|k| {
+            let (a, b) = (super::corner(t, k), super::corner(t, k + 1));
+            (a.min(b), a.max(b))
+        })
+    };
+    let mut offsets = vec![0u32; vertex_count + 1];
+    for &t in triangles {
+        for (lo, _) in sides(t) {
+            if let Some(o) = offsets.get_mut(lo as usize + 1) {
+                *o += 1;
+            }
+        }
+    }
+    let mut total = 0;
+    for o in offsets.iter_mut() {
+        total += *o;
+        *o = total;
+    }
+    // Per bucket: the upper vertex and edge id of each distinct edge found so far.
+    let mut uppers = vec![(0u32, 0u32); total as usize];
+    let mut fill: Vec<u32> = offsets.clone();
+    let mut vertices: Vec<[u32; 2]> = Vec::with_capacity(triangles.len() * 3 / 2 + 3);
+    let mut ids = Vec::with_capacity(triangles.len() * 3);
+    for &t in triangles {
+        for (lo, hi) in sides(t) {
+            let start = offsets.get(lo as usize).copied().unwrap_or(0) as usize;
+            let Some(end) = fill.get_mut(lo as usize) else {
+                ids.push(u32::MAX);
+                continue;
+            };
+            let bucket = uppers.get(start..*end as usize).unwrap_or_default();
+            let id = match bucket.iter().find(|(upper, _)| *upper == hi) {
+                Some(&(_, id)) => id,
+                None => {
+                    let id = vertices.len() as u32;
+                    vertices.push([lo, hi]);
+                    if let Some(slot) = uppers.get_mut(*end as usize) {
+                        *slot = (hi, id);
+                    }
+                    *end += 1;
+                    id
+                }
+            };
+            ids.push(id);
+        }
+    }
+    (vertices, ids)
+}
+
 /// `triangles` must hold distinct vertex ids below `vertex_count`.
 pub(crate) fn build(vertex_count: usize, triangles: &[[u32; 3]]) -> Adjacency {
-    let mut ids: HashMap<(u32, u32), u32> = HashMap::with_capacity(triangles.len() * 2);
-    let mut edges: Vec<Edge> = Vec::new();
-    let mut face_counts: Vec<u32> = Vec::new();
+    let (edge_vertices, half_edges) = number_edges(vertex_count, triangles);
+    let mut edges: Vec<Edge> = edge_vertices
+        .iter()
+        .map(|&vertices| Edge {
+            vertices,
+            faces: [NO_FACE; 2],
+            non_manifold: false,
+        })
+        .collect();
+    let mut face_counts = vec![0u32; edges.len()];
     let mut face_edges = Vec::with_capacity(triangles.len());
-    for (f, t) in triangles.iter().enumerate() {
-        let f = f as u32;
-        let mut fe = [0u32; 3];
-        for (k, slot) in fe.iter_mut().enumerate() {
-            let (a, b) = (super::corner(*t, k), super::corner(*t, k + 1));
-            let key = (a.min(b), a.max(b));
-            let id = *ids.entry(key).or_insert_with(|| {
-                edges.push(Edge {
-                    vertices: [key.0, key.1],
-                    faces: [NO_FACE; 2],
-                    non_manifold: false,
-                });
-                face_counts.push(0);
-                edges.len() as u32 - 1
-            });
+    for (f, sides) in half_edges.chunks_exact(3).enumerate() {
+        let fe = [0, 1, 2].map(|k| sides.get(k).copied().unwrap_or(u32::MAX));
+        for id in fe {
             if let (Some(edge), Some(count)) =
                 (edges.get_mut(id as usize), face_counts.get_mut(id as usize))
             {
                 if let Some(side) = edge.faces.get_mut(*count as usize) {
-                    *side = f;
+                    *side = f as u32;
                 }
                 *count += 1;
             }
-            *slot = id;
         }
         face_edges.push(fe);
     }

@@ -6,7 +6,6 @@ use super::SurfaceOptions;
 use crate::error::{Error, Result};
 use crate::load::TriangleSoup;
 use glam::DVec3;
-use std::collections::HashSet;
 
 /// Welded, compacted faces: only vertices used by kept faces, numbered in
 /// order of first use (so an indexed mesh and its split copy number alike).
@@ -40,10 +39,10 @@ pub(crate) fn weld_and_clean(soup: &TriangleSoup, options: &SurfaceOptions) -> R
             max = max.max(p);
         }
     }
+    let mut laps = super::phase::Laps::start();
     let diagonal = (max - min).length();
-    let mut welder = Welder::new(min, options.weld_tolerance * diagonal);
+    let mut welder = Welder::new(min, options.weld_tolerance * diagonal, count);
     let mut welded_id = vec![u32::MAX; count];
-    let mut seen = HashSet::new();
     let mut kept = Vec::with_capacity(soup.triangles.len());
     let mut dropped = 0;
     for t in &soup.triangles {
@@ -63,19 +62,21 @@ pub(crate) fn weld_and_clean(soup: &TriangleSoup, options: &SurfaceOptions) -> R
                 .copied()
                 .unwrap_or(DVec3::ZERO)
         });
-        let mut key = ids;
-        key.sort_unstable();
-        // A duplicate (same three vertices, either winding) adds nothing the walk
-        // can use and would make its edges look non-manifold.
-        if is_degenerate(corners) || key[0] == key[1] || key[1] == key[2] || !seen.insert(key) {
+        let [a, b, c] = ids;
+        if is_degenerate(corners) || a == b || b == c || c == a {
             dropped += 1;
             continue;
         }
         kept.push(ids);
     }
+    laps.lap("weld");
+    let before = kept.len();
+    let mut kept = without_duplicates(kept);
+    dropped += (before - kept.len()) as u32;
     if kept.is_empty() {
         return Err(Error::invalid("every triangle of the model has zero area"));
     }
+    laps.lap("duplicates");
     // Compact: keep only vertices that kept faces use.
     let mut new_id = vec![u32::MAX; welder.positions.len()];
     let mut positions = Vec::new();
@@ -102,6 +103,40 @@ pub(crate) fn weld_and_clean(soup: &TriangleSoup, options: &SurfaceOptions) -> R
         triangles: kept,
         dropped,
     })
+}
+
+/// The triangles less any repeat of an earlier one (the same three vertices, either
+/// winding): a duplicate adds nothing the walk can use and would make its edges
+/// look non-manifold. Sorting packed keys, not hashing: one pass of a sort.
+fn without_duplicates(triangles: Vec<[u32; 3]>) -> Vec<[u32; 3]> {
+    let mut keys: Vec<u128> = triangles
+        .iter()
+        .enumerate()
+        .map(|(i, t)| {
+            let mut k = *t;
+            k.sort_unstable();
+            let [a, b, c] = k.map(u128::from);
+            (a << 96) | (b << 64) | (c << 32) | i as u128
+        })
+        .collect();
+    keys.sort_unstable();
+    let mut keep = vec![false; triangles.len()];
+    let mut previous = None;
+    for key in keys {
+        let vertices = key >> 32;
+        if previous != Some(vertices) {
+            // The first of a run has the smallest index: the earliest copy stays.
+            if let Some(k) = keep.get_mut((key & 0xFFFF_FFFF) as usize) {
+                *k = true;
+            }
+            previous = Some(vertices);
+        }
+    }
+    triangles
+        .into_iter()
+        .zip(keep)
+        .filter_map(|(t, k)| k.then_some(t))
+        .collect()
 }
 
 fn is_degenerate([a, b, c]: [DVec3; 3]) -> bool {

@@ -43,76 +43,99 @@ impl Bvh {
             .unwrap_or_default()
     }
 
+    /// Median split on the widest axis of the faces' centroids, top down over
+    /// a compact working array (centroid + face, contiguous, so every level is
+    /// one sequential pass); boxes are then filled bottom up from the leaves.
     pub(crate) fn build(positions: &[DVec3], triangles: &[[u32; 3]]) -> Bvh {
         let corners = |f: u32| -> [DVec3; 3] {
             let t = triangles.get(f as usize).copied().unwrap_or([0; 3]);
             t.map(|v| positions.get(v as usize).copied().unwrap_or(DVec3::ZERO))
         };
-        let centroids: Vec<DVec3> = (0..triangles.len() as u32)
-            .map(|f| corners(f).iter().sum::<DVec3>() / 3.0)
-            .collect();
-        let mut bvh = Bvh {
-            nodes: Vec::new(),
-            order: (0..triangles.len() as u32).collect(),
-        };
         if triangles.is_empty() {
-            return bvh;
+            return Bvh::default();
         }
-        bvh.nodes.push(Node {
+        // Centroids relative to the first corner of face 0, in f32: they only
+        // steer the splits (any split is correct), and stay precise far from the origin.
+        let origin = corners(0)[0];
+        let mut items: Vec<([f32; 3], u32)> = (0..triangles.len() as u32)
+            .map(|f| {
+                let c = corners(f).iter().sum::<DVec3>() / 3.0 - origin;
+                (c.as_vec3().to_array(), f)
+            })
+            .collect();
+        let blank = Node {
             min: DVec3::ZERO,
             max: DVec3::ZERO,
             first: 0,
             count: 0,
-        });
-        // Explicit stack: (node, start, end) ranges of `order` still to split.
+        };
+        let mut nodes = vec![blank];
+        // Explicit stack: (node, start, end) ranges of `items` still to split.
         let mut stack = vec![(0usize, 0usize, triangles.len())];
         // Ranges and node ids below come from this loop itself, never from input.
         #[allow(clippy::indexing_slicing)]
         while let Some((node, start, end)) = stack.pop() {
-            let (mut min, mut max) = (DVec3::INFINITY, DVec3::NEG_INFINITY);
-            for &f in &bvh.order[start..end] {
-                for p in corners(f) {
-                    min = min.min(p);
-                    max = max.max(p);
-                }
-            }
             let count = end - start;
             if count <= LEAF_SIZE {
-                bvh.nodes[node] = Node {
-                    min,
-                    max,
+                nodes[node] = Node {
                     first: start as u32,
                     count: count as u32,
+                    ..blank
                 };
                 continue;
             }
-            // Median split along the widest axis of the box.
-            let axis = (max - min).max_position();
-            let mid = start + count / 2;
-            bvh.order[start..end].select_nth_unstable_by(mid - start, |&a, &b| {
-                let ca = centroids[a as usize][axis];
-                let cb = centroids[b as usize][axis];
-                ca.total_cmp(&cb)
-            });
-            let first = bvh.nodes.len();
-            let blank = Node {
-                min,
-                max,
-                first: 0,
-                count: 0,
+            let (mut min, mut max) = ([f32::INFINITY; 3], [f32::NEG_INFINITY; 3]);
+            for (c, _) in &items[start..end] {
+                for k in 0..3 {
+                    min[k] = min[k].min(c[k]);
+                    max[k] = max[k].max(c[k]);
+                }
+            }
+            let extent = [0, 1, 2].map(|k| max[k] - min[k]);
+            let axis = if extent[0] >= extent[1] && extent[0] >= extent[2] {
+                0
+            } else if extent[1] >= extent[2] {
+                1
+            } else {
+                2
             };
-            bvh.nodes.push(blank);
-            bvh.nodes.push(blank);
-            bvh.nodes[node] = Node {
-                min,
-                max,
+            let mid = start + count / 2;
+            items[start..end]
+                .select_nth_unstable_by(mid - start, |a, b| a.0[axis].total_cmp(&b.0[axis]));
+            let first = nodes.len();
+            nodes.push(blank);
+            nodes.push(blank);
+            nodes[node] = Node {
                 first: first as u32,
-                count: 0,
+                ..blank
             };
             stack.push((first, start, mid));
             stack.push((first + 1, mid, end));
         }
-        bvh
+        let order: Vec<u32> = items.into_iter().map(|(_, f)| f).collect();
+        // Children come after their parent: boxes fill from the last node back.
+        #[allow(clippy::indexing_slicing)]
+        for i in (0..nodes.len()).rev() {
+            let node = nodes[i];
+            let (mut min, mut max) = (DVec3::INFINITY, DVec3::NEG_INFINITY);
+            if node.count > 0 {
+                let start = node.first as usize;
+                for &f in &order[start..start + node.count as usize] {
+                    for p in corners(f) {
+                        min = min.min(p);
+                        max = max.max(p);
+                    }
+                }
+            } else {
+                for child in [nodes[node.first as usize], nodes[node.first as usize + 1]] {
+                    min = min.min(child.min);
+                    max = max.max(child.max);
+                }
+            }
+            nodes[i].min = min;
+            nodes[i].max = max;
+        }
+        Bvh { nodes, order }
     }
 
     /// Closest face to `p`; `None` only when there are no faces or `p` is not finite.

@@ -7,6 +7,8 @@
 mod adjacency;
 mod build;
 mod bvh;
+mod fasthash;
+mod phase;
 mod point;
 mod ray;
 pub mod tolerance;
@@ -157,7 +159,9 @@ pub struct Surface {
 
 impl Surface {
     pub fn new(soup: &TriangleSoup, options: &SurfaceOptions) -> Result<Surface> {
+        let mut laps = phase::Laps::start();
         let faces = build::weld_and_clean(soup, options)?;
+        laps.lap("weld + clean");
         let (mut positions, triangles) = (faces.positions, faces.triangles);
         let (unit, guessed) = options.units.resolve(diagonal(&positions));
         let meters = unit.meters();
@@ -165,6 +169,7 @@ impl Surface {
             positions.iter_mut().for_each(|p| *p *= meters);
         }
         let adjacency = adjacency::build(positions.len(), &triangles);
+        laps.lap("adjacency");
         let corners =
             |t: &[u32; 3]| t.map(|v| positions.get(v as usize).copied().unwrap_or(DVec3::ZERO));
         let mut face_normals = Vec::with_capacity(triangles.len());
@@ -213,8 +218,11 @@ impl Surface {
                 .into_iter()
                 .collect(),
         };
+        laps.lap("normals + info");
+        let bvh = Bvh::build(&positions, &triangles);
+        laps.lap("bvh");
         Ok(Surface {
-            bvh: Bvh::build(&positions, &triangles),
+            bvh,
             scale: (max - min).length(),
             positions,
             triangles,

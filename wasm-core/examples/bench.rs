@@ -1,0 +1,99 @@
+//! Native figures for `npm run bench`: load, walk, closest point and ray casts on one
+//! model, printed as one JSON line (and the tracks, flat, to a file for the WASM check).
+//!
+//!   cargo run --release --example bench -- MODEL.glb TRACES [TRACKS_OUT.f64]
+
+use bloodstream_core::load::{self, no_files, LoadLimits};
+use bloodstream_core::options::JsOptions;
+use bloodstream_core::surface::{Surface, SurfaceOptions};
+use bloodstream_core::traces::flat_traces;
+use glam::DVec3;
+use std::time::Instant;
+
+/// The bench's random points: the same generator as tests/bench (LCG, seed 7).
+pub fn random_points(count: usize, min: [f64; 3], max: [f64; 3]) -> Vec<f64> {
+    let mut s: u64 = 7;
+    let mut next = || {
+        s = (s * 1103515245 + 12345) % 2147483648;
+        s as f64 / 2147483648.0
+    };
+    (0..count * 3)
+        .map(|i| {
+            let k = i % 3;
+            min[k] + next() * (max[k] - min[k])
+        })
+        .collect()
+}
+
+fn ms(since: Instant) -> f64 {
+    since.elapsed().as_secs_f64() * 1e3
+}
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let args: Vec<String> = std::env::args().collect();
+    let path = args.get(1).ok_or("usage: bench MODEL TRACES [TRACKS_OUT]")?;
+    let traces: usize = args.get(2).map_or(Ok(2000), |s| s.parse())?;
+    let bytes = std::fs::read(path)?;
+
+    let t = Instant::now();
+    let soup = load::load(&bytes, &no_files, &LoadLimits::default())?;
+    let parse_ms = ms(t);
+    let t = Instant::now();
+    let surface = Surface::new(&soup, &SurfaceOptions::default())?;
+    let build_ms = ms(t);
+    drop(soup);
+    let info = surface.info();
+
+    let starts = random_points(traces, info.bbox.min, info.bbox.max);
+    let options = JsOptions::parse("{}")?;
+    let (walk, law, max_time) = (options.walk()?, options.speed()?, options.max_time()?);
+    let t = Instant::now();
+    let flat = flat_traces(&surface, &starts, &walk, &law, max_time)?;
+    let walk_s = ms(t) / 1e3;
+    let crossings = crossings(&flat);
+    if let Some(out) = args.get(3) {
+        let raw: Vec<u8> = flat.iter().flat_map(|v| v.to_le_bytes()).collect();
+        std::fs::write(out, raw)?;
+    }
+
+    let queries = random_points(20_000, info.bbox.min, info.bbox.max);
+    let points: Vec<DVec3> = queries
+        .chunks_exact(3)
+        .map(|c| DVec3::new(c[0], c[1], c[2]))
+        .collect();
+    let t = Instant::now();
+    let mut sink = 0.0;
+    for &p in &points {
+        sink += surface.point_position(&surface.closest_point(p)).x;
+    }
+    let closest_qps = points.len() as f64 / (ms(t) / 1e3);
+    let centre = (DVec3::from(info.bbox.min) + DVec3::from(info.bbox.max)) * 0.5;
+    let t = Instant::now();
+    for &p in &points {
+        // From each point toward the centre: every ray hits.
+        if let Some(hit) = surface.ray_cast(p, centre - p, f64::INFINITY) {
+            sink += hit.distance;
+        }
+    }
+    let ray_qps = points.len() as f64 / (ms(t) / 1e3);
+    println!(
+        "{{\"triangles\":{},\"parseMs\":{parse_ms:.1},\"buildMs\":{build_ms:.1},\"nativeMs\":{:.1},\
+         \"traces\":{traces},\"crossings\":{crossings},\"nativeCrossingsPerSec\":{:.0},\
+         \"closestQps\":{closest_qps:.0},\"raycastQps\":{ray_qps:.0},\"sink\":{sink:.3}}}",
+        info.triangles,
+        parse_ms + build_ms,
+        crossings as f64 / walk_s,
+    );
+    Ok(())
+}
+
+/// Sum of the steps (face/edge crossings) of every track in a flat trace array.
+fn crossings(flat: &[f64]) -> u64 {
+    let (mut total, mut i) = (0u64, 0usize);
+    while let Some(&points) = flat.get(i) {
+        total += flat.get(i + 2).copied().unwrap_or(0.0) as u64;
+        let points = points as usize;
+        i += bloodstream_core::traces::TRACK_HEADER + 3 * points + points.saturating_sub(1);
+    }
+    total
+}
