@@ -31,7 +31,9 @@ fn ms(since: Instant) -> f64 {
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().collect();
-    let path = args.get(1).ok_or("usage: bench MODEL TRACES [TRACKS_OUT]")?;
+    let path = args
+        .get(1)
+        .ok_or("usage: bench MODEL TRACES [TRACKS_OUT]")?;
     let traces: usize = args.get(2).map_or(Ok(2000), |s| s.parse())?;
     let bytes = std::fs::read(path)?;
 

@@ -146,6 +146,75 @@ impl RawSurface {
     }
 }
 
+/// Batched queries: points and rays cross the boundary as one typed array each way.
+#[wasm_bindgen]
+impl RawSurface {
+    /// For each xyz of `points`: `[x, y, z, nx, ny, nz]` of the closest surface point.
+    #[wasm_bindgen(js_name = closestPoints)]
+    pub fn closest_points(&self, points: &[f64]) -> JsResult<Vec<f64>> {
+        let s = &self.inner;
+        let mut out = Vec::with_capacity(points.len() * 2);
+        for xyz in triples(points, "points")? {
+            let &[x, y, z] = xyz else { continue };
+            let point = s.closest_point(finite_point(x, y, z)?);
+            out.extend(s.point_position(&point).to_array());
+            out.extend(s.point_normal(&point).to_array());
+        }
+        Ok(out)
+    }
+
+    /// For each `[ox, oy, oz, dx, dy, dz]` of `rays`: `[distance, x, y, z]` of the
+    /// first hit within `max_distance` ray lengths (NaN × 4 for a miss).
+    #[wasm_bindgen(js_name = rayCasts)]
+    pub fn ray_casts(&self, rays: &[f64], max_distance: f64) -> JsResult<Vec<f64>> {
+        if !rays.len().is_multiple_of(6) {
+            return Err(Error::argument(format!(
+                "rays length {} is not a multiple of 6",
+                rays.len()
+            ))
+            .into());
+        }
+        let mut out = Vec::with_capacity(rays.len() / 6 * 4);
+        for ray in rays.chunks_exact(6) {
+            let [o, d] = [0, 3].map(|k| DVec3::from_slice(ray.get(k..k + 3).unwrap_or(&[0.0; 3])));
+            match self.inner.ray_cast(o, d, max_distance) {
+                Some(hit) => {
+                    out.extend([hit.distance, hit.position.x, hit.position.y, hit.position.z])
+                }
+                None => out.extend([f64::NAN; 4]),
+            }
+        }
+        Ok(out)
+    }
+}
+
+/// `values` as xyz triples, or an argument error naming `what`.
+fn triples<'v>(values: &'v [f64], what: &str) -> JsResult<std::slice::ChunksExact<'v, f64>> {
+    if !values.len().is_multiple_of(3) {
+        return Err(Error::argument(format!(
+            "{what} length {} is not a multiple of 3",
+            values.len()
+        ))
+        .into());
+    }
+    Ok(values.chunks_exact(3))
+}
+
+/// Many whole descents, flat (`traceMany` in web/src/core/walk.ts): per track the
+/// point count, stop code, steps, length and time, the xyz of every point, the
+/// speed of every segment. No JSON per point.
+#[wasm_bindgen(js_name = traceMany)]
+pub fn trace_many(surface: &RawSurface, starts: &[f64], options_json: &str) -> JsResult<Vec<f64>> {
+    let options = JsOptions::parse(options_json)?;
+    Ok(crate::traces::flat_traces(
+        &surface.inner,
+        starts,
+        &options.walk()?,
+        &options.speed()?,
+        options.max_time()?,
+    )?)
+}
+
 fn finite_point(x: f64, y: f64, z: f64) -> JsResult<DVec3> {
     let p = DVec3::new(x, y, z);
     if !p.is_finite() {

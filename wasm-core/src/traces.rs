@@ -1,11 +1,11 @@
 //! Many timed traces at once, flat: what crosses the JS boundary as one Float64Array
 //! (no JSON per point), and what the native bench compares it with.
 
+use crate::bindings::stop_code;
 use crate::error::{Error, Result};
 use crate::speed::SpeedLaw;
 use crate::stream::timed_trace;
 use crate::surface::Surface;
-use crate::bindings::stop_code;
 use crate::walk::WalkOptions;
 use glam::DVec3;
 

@@ -11,7 +11,10 @@ impl Laps {
         Self(std::time::Instant::now())
     }
     pub(crate) fn lap(&mut self, phase: &str) {
-        eprintln!("phase {phase}: {:.1} ms", self.0.elapsed().as_secs_f64() * 1e3);
+        eprintln!(
+            "phase {phase}: {:.1} ms",
+            self.0.elapsed().as_secs_f64() * 1e3
+        );
         self.0 = std::time::Instant::now();
     }
 }

@@ -11,7 +11,7 @@ export type {
   BufferResolver,
   Unit,
 } from "./surface.js";
-export { trace } from "./walk.js";
+export { trace, traceMany, tracksOf, TRACK_HEADER } from "./walk.js";
 export type { TraceOptions, TraceResult } from "./walk.js";
 export { Bleeding, BALL_STRIDE, SOURCE_BALL_STRIDE, defaultBleedingOptions } from "./stream.js";
 export type {

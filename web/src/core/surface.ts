@@ -115,6 +115,19 @@ export class Surface {
     return { position: [r[0], r[1], r[2]], normal: [r[3], r[4], r[5]] };
   }
 
+  /** Closest points of many: xyz per point in, `[x, y, z, nx, ny, nz]` per point out (no JSON, one call). */
+  closestPoints(points: Float64Array | ArrayLike<number>): Float64Array {
+    return this.raw.closestPoints(Float64Array.from(points));
+  }
+
+  /**
+   * The first hit of each ray `[ox, oy, oz, dx, dy, dz]` within `maxDistance` ray lengths:
+   * `[distance, x, y, z]` per ray, NaN × 4 for a miss. Faces are hit from either side.
+   */
+  rayCasts(rays: Float64Array | ArrayLike<number>, maxDistance = Infinity): Float64Array {
+    return this.raw.rayCasts(Float64Array.from(rays), maxDistance);
+  }
+
   free(): void {
     this.raw.free();
   }
