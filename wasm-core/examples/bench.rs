@@ -1,7 +1,10 @@
 //! Native figures for `npm run bench`: load, walk, closest point and ray casts on one
 //! model, printed as one JSON line (and the tracks, flat, to a file for the WASM check).
 //!
-//!   cargo run --release --example bench -- MODEL.glb TRACES [TRACKS_OUT.f64]
+//!   cargo run --release --example bench -- MODEL.glb TRACES [OUT_DIR]
+//!
+//! With OUT_DIR, writes starts.f64 (the xyz of every start) and tracks.f64 (the flat
+//! tracks, as `traceMany` returns them), little-endian f64, for the WASM comparison.
 
 use bloodstream_core::load::{self, no_files, LoadLimits};
 use bloodstream_core::options::JsOptions;
@@ -53,9 +56,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let flat = flat_traces(&surface, &starts, &walk, &law, max_time)?;
     let walk_s = ms(t) / 1e3;
     let crossings = crossings(&flat);
-    if let Some(out) = args.get(3) {
-        let raw: Vec<u8> = flat.iter().flat_map(|v| v.to_le_bytes()).collect();
-        std::fs::write(out, raw)?;
+    if let Some(dir) = args.get(3) {
+        let bytes =
+            |values: &[f64]| -> Vec<u8> { values.iter().flat_map(|v| v.to_le_bytes()).collect() };
+        std::fs::write(format!("{dir}/starts.f64"), bytes(&starts))?;
+        std::fs::write(format!("{dir}/tracks.f64"), bytes(&flat))?;
     }
 
     let queries = random_points(20_000, info.bbox.min, info.bbox.max);

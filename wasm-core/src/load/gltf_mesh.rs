@@ -4,6 +4,7 @@ use super::accessor;
 use super::buffers::Buffers;
 use super::{check_size, LoadLimits, TriangleSoup};
 use crate::error::{Error, Result};
+use crate::surface::chunked;
 use glam::{DMat4, Vec3};
 use gltf::json::validation::Checked::Valid;
 use gltf::mesh::{Mode, Semantic};
@@ -135,14 +136,36 @@ fn append(soup: &mut TriangleSoup, positions: &[Vec3], triangles: &[[u32; 3]], w
         .fold(0.0, f64::max);
     let base = soup.positions.len() as u32;
     let used = used_vertices(positions.len(), triangles);
-    for &v in &used {
-        let local = positions.get(v as usize).copied().unwrap_or_default();
-        let spacing = super::f32_spacing(local.to_array(), scale);
-        soup.stored_precision = soup.stored_precision.max(spacing);
-        soup.positions
-            .push(world.transform_point3(local.as_dvec3()));
-    }
-    let new_id = |v: u32| base + used.binary_search(&v).unwrap_or_default() as u32;
+    soup.positions.reserve(used.len());
+    chunked(used.len(), |range| {
+        for &v in used.get(range).unwrap_or_default() {
+            let local = positions.get(v as usize).copied().unwrap_or_default();
+            let spacing = super::f32_spacing(local.to_array(), scale);
+            if spacing > soup.stored_precision {
+                soup.stored_precision = spacing;
+            }
+            soup.positions
+                .push(world.transform_point3(local.as_dvec3()));
+        }
+    });
+    // Accessor id → soup id: a table when the accessor is not much larger than the
+    // primitive (one lookup per corner), else a search in the sorted used ids.
+    let table: Option<Vec<u32>> = (positions.len() <= 8 * triangles.len() + 1024).then(|| {
+        let mut table = vec![0u32; positions.len()];
+        for (i, &v) in used.iter().enumerate() {
+            if let Some(slot) = table.get_mut(v as usize) {
+                *slot = i as u32;
+            }
+        }
+        table
+    });
+    let new_id = |v: u32| {
+        base + match &table {
+            Some(table) => table.get(v as usize).copied().unwrap_or_default(),
+            None => used.binary_search(&v).unwrap_or_default() as u32,
+        }
+    };
+    soup.triangles.reserve(triangles.len());
     soup.triangles.extend(triangles.iter().map(|t| {
         let [a, b, c] = t.map(new_id);
         if flip {

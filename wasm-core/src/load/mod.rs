@@ -33,7 +33,10 @@ pub struct TriangleSoup {
 
 /// The spacing of 32-bit floats around the largest coordinate of `v`, times `scale`.
 pub(crate) fn f32_spacing(v: [f32; 3], scale: f64) -> f64 {
-    let largest = v.into_iter().fold(0.0f32, |m, c| m.max(c.abs()));
+    // Comparisons, not f32::max: that is a libm call in WASM.
+    let largest = v
+        .into_iter()
+        .fold(0.0f32, |m, c| if c.abs() > m { c.abs() } else { m });
     let spacing = f64::from(f32::from_bits(largest.to_bits().saturating_add(1)) - largest);
     if spacing.is_finite() {
         spacing * scale

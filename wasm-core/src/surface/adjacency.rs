@@ -85,29 +85,31 @@ fn number_edges(vertex_count: usize, triangles: &[[u32; 3]]) -> (Vec<[u32; 2]>, 
     let mut fill: Vec<u32> = offsets.clone();
     let mut vertices: Vec<[u32; 2]> = Vec::with_capacity(triangles.len() * 3 / 2 + 3);
     let mut ids = Vec::with_capacity(triangles.len() * 3);
-    for &t in triangles {
-        for (lo, hi) in sides(t) {
-            let start = offsets.get(lo as usize).copied().unwrap_or(0) as usize;
-            let Some(end) = fill.get_mut(lo as usize) else {
-                ids.push(u32::MAX);
-                continue;
-            };
-            let bucket = uppers.get(start..*end as usize).unwrap_or_default();
-            let id = match bucket.iter().find(|(upper, _)| *upper == hi) {
-                Some(&(_, id)) => id,
-                None => {
-                    let id = vertices.len() as u32;
-                    vertices.push([lo, hi]);
-                    if let Some(slot) = uppers.get_mut(*end as usize) {
-                        *slot = (hi, id);
+    super::chunks::chunked(triangles.len(), |range| {
+        for &t in triangles.get(range).unwrap_or_default() {
+            for (lo, hi) in sides(t) {
+                let start = offsets.get(lo as usize).copied().unwrap_or(0) as usize;
+                let Some(end) = fill.get_mut(lo as usize) else {
+                    ids.push(u32::MAX);
+                    continue;
+                };
+                let bucket = uppers.get(start..*end as usize).unwrap_or_default();
+                let id = match bucket.iter().find(|(upper, _)| *upper == hi) {
+                    Some(&(_, id)) => id,
+                    None => {
+                        let id = vertices.len() as u32;
+                        vertices.push([lo, hi]);
+                        if let Some(slot) = uppers.get_mut(*end as usize) {
+                            *slot = (hi, id);
+                        }
+                        *end += 1;
+                        id
                     }
-                    *end += 1;
-                    id
-                }
-            };
-            ids.push(id);
+                };
+                ids.push(id);
+            }
         }
-    }
+    });
     (vertices, ids)
 }
 

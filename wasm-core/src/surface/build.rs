@@ -1,5 +1,6 @@
 //! Soup → surface: weld, drop degenerate and duplicate faces, compact vertices.
 
+use super::chunks::chunked;
 use super::tolerance::DEGENERATE_SINE;
 use super::weld::Welder;
 use super::SurfaceOptions;
@@ -35,8 +36,8 @@ pub(crate) fn weld_and_clean(soup: &TriangleSoup, options: &SurfaceOptions) -> R
                     "vertex {v} has a non-finite position"
                 )));
             }
-            min = min.min(p);
-            max = max.max(p);
+            min = super::lower(min, p);
+            max = super::upper(max, p);
         }
     }
     let mut laps = super::phase::Laps::start();
@@ -45,33 +46,35 @@ pub(crate) fn weld_and_clean(soup: &TriangleSoup, options: &SurfaceOptions) -> R
     let mut welded_id = vec![u32::MAX; count];
     let mut kept = Vec::with_capacity(soup.triangles.len());
     let mut dropped = 0;
-    for t in &soup.triangles {
-        let ids = t.map(|v| {
-            let mut spare = u32::MAX;
-            let slot = welded_id.get_mut(v as usize).unwrap_or(&mut spare);
-            if *slot == u32::MAX {
-                let p = soup.positions.get(v as usize).copied().unwrap_or_default();
-                *slot = welder.insert(p);
+    chunked(soup.triangles.len(), |range| {
+        for t in soup.triangles.get(range).unwrap_or_default() {
+            let ids = t.map(|v| {
+                let mut spare = u32::MAX;
+                let slot = welded_id.get_mut(v as usize).unwrap_or(&mut spare);
+                if *slot == u32::MAX {
+                    let p = soup.positions.get(v as usize).copied().unwrap_or_default();
+                    *slot = welder.insert(p);
+                }
+                *slot
+            });
+            let corners = ids.map(|v| {
+                welder
+                    .positions
+                    .get(v as usize)
+                    .copied()
+                    .unwrap_or(DVec3::ZERO)
+            });
+            let [a, b, c] = ids;
+            if is_degenerate(corners) || a == b || b == c || c == a {
+                dropped += 1;
+                continue;
             }
-            *slot
-        });
-        let corners = ids.map(|v| {
-            welder
-                .positions
-                .get(v as usize)
-                .copied()
-                .unwrap_or(DVec3::ZERO)
-        });
-        let [a, b, c] = ids;
-        if is_degenerate(corners) || a == b || b == c || c == a {
-            dropped += 1;
-            continue;
+            kept.push(ids);
         }
-        kept.push(ids);
-    }
+    });
     laps.lap("weld");
     let before = kept.len();
-    let mut kept = without_duplicates(kept);
+    let mut kept = without_duplicates(kept, welder.positions.len());
     dropped += (before - kept.len()) as u32;
     if kept.is_empty() {
         return Err(Error::invalid("every triangle of the model has zero area"));
@@ -107,35 +110,55 @@ pub(crate) fn weld_and_clean(soup: &TriangleSoup, options: &SurfaceOptions) -> R
 
 /// The triangles less any repeat of an earlier one (the same three vertices, either
 /// winding): a duplicate adds nothing the walk can use and would make its edges
-/// look non-manifold. Sorting packed keys, not hashing: one pass of a sort.
-fn without_duplicates(triangles: Vec<[u32; 3]>) -> Vec<[u32; 3]> {
-    let mut keys: Vec<u128> = triangles
-        .iter()
-        .enumerate()
-        .map(|(i, t)| {
-            let mut k = *t;
-            k.sort_unstable();
-            let [a, b, c] = k.map(u128::from);
-            (a << 96) | (b << 64) | (c << 32) | i as u128
+/// look non-manifold. Sorting packed keys, not hashing: a 64-bit key when the ids
+/// fit 21 bits each (2M vertices), else 128 bits.
+fn without_duplicates(triangles: Vec<[u32; 3]>, vertices: usize) -> Vec<[u32; 3]> {
+    let sorted = |t: &[u32; 3]| {
+        let mut k = *t;
+        k.sort_unstable();
+        k
+    };
+    if vertices <= 1 << 21 {
+        remove_repeats(triangles, |t| {
+            let [a, b, c] = sorted(t).map(u64::from);
+            (a << 42) | (b << 21) | c
+        })
+    } else {
+        remove_repeats(triangles, |t| {
+            let [a, b, c] = sorted(t).map(u128::from);
+            (a << 64) | (b << 32) | c
+        })
+    }
+}
+
+/// Keeps the first triangle of each key. Sorts the keys once to find those that
+/// repeat (usually none: then nothing else is done).
+fn remove_repeats<K: Ord + Copy>(
+    triangles: Vec<[u32; 3]>,
+    key: impl Fn(&[u32; 3]) -> K,
+) -> Vec<[u32; 3]> {
+    let mut keys: Vec<K> = triangles.iter().map(&key).collect();
+    keys.sort_unstable();
+    let mut repeated: Vec<K> = keys
+        .windows(2)
+        .filter_map(|w| match *w {
+            [a, b] if a == b => Some(a),
+            _ => None,
         })
         .collect();
-    keys.sort_unstable();
-    let mut keep = vec![false; triangles.len()];
-    let mut previous = None;
-    for key in keys {
-        let vertices = key >> 32;
-        if previous != Some(vertices) {
-            // The first of a run has the smallest index: the earliest copy stays.
-            if let Some(k) = keep.get_mut((key & 0xFFFF_FFFF) as usize) {
-                *k = true;
-            }
-            previous = Some(vertices);
-        }
+    if repeated.is_empty() {
+        return triangles;
     }
+    repeated.dedup();
+    let mut taken = vec![false; repeated.len()];
     triangles
         .into_iter()
-        .zip(keep)
-        .filter_map(|(t, k)| k.then_some(t))
+        .filter(|t| match repeated.binary_search(&key(t)) {
+            Ok(i) => taken
+                .get_mut(i)
+                .is_some_and(|seen| !std::mem::replace(seen, true)),
+            Err(_) => true,
+        })
         .collect()
 }
 

@@ -84,21 +84,7 @@ impl Bvh {
                 };
                 continue;
             }
-            let (mut min, mut max) = ([f32::INFINITY; 3], [f32::NEG_INFINITY; 3]);
-            for (c, _) in &items[start..end] {
-                for k in 0..3 {
-                    min[k] = min[k].min(c[k]);
-                    max[k] = max[k].max(c[k]);
-                }
-            }
-            let extent = [0, 1, 2].map(|k| max[k] - min[k]);
-            let axis = if extent[0] >= extent[1] && extent[0] >= extent[2] {
-                0
-            } else if extent[1] >= extent[2] {
-                1
-            } else {
-                2
-            };
+            let axis = widest_axis(&items[start..end]);
             let mid = start + count / 2;
             items[start..end]
                 .select_nth_unstable_by(mid - start, |a, b| a.0[axis].total_cmp(&b.0[axis]));
@@ -114,27 +100,30 @@ impl Bvh {
         }
         let order: Vec<u32> = items.into_iter().map(|(_, f)| f).collect();
         // Children come after their parent: boxes fill from the last node back.
+        let count = nodes.len();
         #[allow(clippy::indexing_slicing)]
-        for i in (0..nodes.len()).rev() {
-            let node = nodes[i];
-            let (mut min, mut max) = (DVec3::INFINITY, DVec3::NEG_INFINITY);
-            if node.count > 0 {
-                let start = node.first as usize;
-                for &f in &order[start..start + node.count as usize] {
-                    for p in corners(f) {
-                        min = min.min(p);
-                        max = max.max(p);
+        super::chunks::chunked(count, |range| {
+            for i in range.map(|k| count - 1 - k) {
+                let node = nodes[i];
+                let (mut min, mut max) = (DVec3::INFINITY, DVec3::NEG_INFINITY);
+                if node.count > 0 {
+                    let start = node.first as usize;
+                    for &f in &order[start..start + node.count as usize] {
+                        for p in corners(f) {
+                            min = super::lower(min, p);
+                            max = super::upper(max, p);
+                        }
+                    }
+                } else {
+                    for child in [nodes[node.first as usize], nodes[node.first as usize + 1]] {
+                        min = super::lower(min, child.min);
+                        max = super::upper(max, child.max);
                     }
                 }
-            } else {
-                for child in [nodes[node.first as usize], nodes[node.first as usize + 1]] {
-                    min = min.min(child.min);
-                    max = max.max(child.max);
-                }
+                nodes[i].min = min;
+                nodes[i].max = max;
             }
-            nodes[i].min = min;
-            nodes[i].max = max;
-        }
+        });
         Bvh { nodes, order }
     }
 
@@ -200,7 +189,33 @@ impl Bvh {
     }
 }
 
+/// The axis along which the centroids spread most (a function of its own: called
+/// once per node, it is optimized early on a cold WASM load, see `chunks`).
+#[inline(never)]
+fn widest_axis(items: &[([f32; 3], u32)]) -> usize {
+    let (mut min, mut max) = ([f32::INFINITY; 3], [f32::NEG_INFINITY; 3]);
+    for (c, _) in items {
+        for ((lo, hi), &x) in min.iter_mut().zip(max.iter_mut()).zip(c) {
+            // Comparisons, not f32::min/max: those are libm calls in WASM.
+            if x < *lo {
+                *lo = x;
+            }
+            if x > *hi {
+                *hi = x;
+            }
+        }
+    }
+    let [x, y, z] = [0, 1, 2].map(|k| super::corner(max, k) - super::corner(min, k));
+    if x >= y && x >= z {
+        0
+    } else if y >= z {
+        1
+    } else {
+        2
+    }
+}
+
 fn box_distance_squared(p: DVec3, min: DVec3, max: DVec3) -> f64 {
-    let d = (min - p).max(DVec3::ZERO).max(p - max);
+    let d = super::upper(super::upper(min - p, DVec3::ZERO), p - max);
     d.length_squared()
 }

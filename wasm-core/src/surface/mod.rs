@@ -7,6 +7,8 @@
 mod adjacency;
 mod build;
 mod bvh;
+mod chunks;
+pub(crate) use chunks::chunked;
 mod fasthash;
 mod phase;
 mod point;
@@ -108,12 +110,23 @@ pub fn corner<T: Copy>(values: [T; 3], i: usize) -> T {
     }
 }
 
+/// Componentwise minimum of finite vectors by comparisons (`DVec3::min` is a libm
+/// call per component in WASM, slow in the build's hot loops).
+pub(crate) fn lower(a: DVec3, b: DVec3) -> DVec3 {
+    DVec3::select(a.cmplt(b), a, b)
+}
+
+/// Componentwise maximum of finite vectors, as `lower`.
+pub(crate) fn upper(a: DVec3, b: DVec3) -> DVec3 {
+    DVec3::select(a.cmpgt(b), a, b)
+}
+
 /// The bounding-box diagonal of some points.
 fn diagonal(points: &[DVec3]) -> f64 {
     let (mut min, mut max) = (DVec3::INFINITY, DVec3::NEG_INFINITY);
     for p in points {
-        min = min.min(*p);
-        max = max.max(*p);
+        min = lower(min, *p);
+        max = upper(max, *p);
     }
     (max - min).length()
 }
@@ -174,17 +187,19 @@ impl Surface {
             |t: &[u32; 3]| t.map(|v| positions.get(v as usize).copied().unwrap_or(DVec3::ZERO));
         let mut face_normals = Vec::with_capacity(triangles.len());
         let mut vertex_sums = vec![DVec3::ZERO; positions.len()];
-        for t in &triangles {
-            let [a, b, c] = corners(t);
-            // Unnormalised cross product: its length is twice the area (the weight).
-            let n = (b - a).cross(c - a);
-            face_normals.push(n.normalize_or_zero());
-            for &v in t {
-                if let Some(sum) = vertex_sums.get_mut(v as usize) {
-                    *sum += n;
+        chunks::chunked(triangles.len(), |range| {
+            for t in triangles.get(range).unwrap_or_default() {
+                let [a, b, c] = corners(t);
+                // Unnormalised cross product: its length is twice the area (the weight).
+                let n = (b - a).cross(c - a);
+                face_normals.push(n.normalize_or_zero());
+                for &v in t {
+                    if let Some(sum) = vertex_sums.get_mut(v as usize) {
+                        *sum += n;
+                    }
                 }
             }
-        }
+        });
         // Inconsistent winding can cancel a vertex's sum; fall back to any face normal.
         let vertex_normals = vertex_sums
             .iter()
@@ -197,8 +212,8 @@ impl Surface {
             .collect();
         let (mut min, mut max) = (DVec3::INFINITY, DVec3::NEG_INFINITY);
         for p in &positions {
-            min = min.min(*p);
-            max = max.max(*p);
+            min = lower(min, *p);
+            max = upper(max, *p);
         }
         let info = SurfaceInfo {
             triangles: triangles.len() as u32,

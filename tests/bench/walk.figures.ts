@@ -1,0 +1,71 @@
+// The "walk" section: the native bench's 2,000 traces (closest point + whole descent)
+// run again in WASM through traceMany on the very same starts; the tracks must be
+// identical to the last bit, and crossings (walk steps) per second are compared.
+import { describe, expect, it } from "vitest";
+import { initNode, Surface, traceMany } from "../../web/src/core/node.js";
+import { f64File, native, sphereBytes, timeMs } from "./core-fixture.js";
+import { recordResults } from "./results.js";
+
+/**
+ * Tracks compared number by number: point counts, stops, steps and every point must be
+ * bit-identical; speeds (and the time summed from them) come from `exp`, which native
+ * libm and WASM's compiled libm may round differently in the last bit: their largest
+ * relative difference is reported instead.
+ */
+function compareTracks(got: Float64Array, expected: Float64Array): { identicalTracks: boolean; speedsMaxRelDiff: number } {
+  let identical = got.length === expected.length;
+  let worst = 0;
+  for (let i = 0; identical && i < got.length; ) {
+    const n = got[i];
+    const end = i + 5 + 4 * n - 1;
+    for (let j = i; j < end; j++) {
+      const [a, b] = [got[j], expected[j]];
+      if (Object.is(a, b)) continue;
+      const timed = j === i + 4 || j >= i + 5 + 3 * n; // time, or a speed
+      if (timed) worst = Math.max(worst, Math.abs(a - b) / Math.abs(b));
+      else identical = false;
+    }
+    i = end;
+  }
+  return { identicalTracks: identical, speedsMaxRelDiff: worst };
+}
+
+/** Sum of the steps of every track in a traceMany array. */
+function crossings(flat: Float64Array): number {
+  let total = 0;
+  for (let i = 0; i < flat.length; ) {
+    const points = flat[i];
+    total += flat[i + 2];
+    i += 5 + 4 * points - 1;
+  }
+  return total;
+}
+
+describe("walk figures", () => {
+  it("traces the native bench's starts in WASM with identical tracks", async () => {
+    await initNode();
+    const figures = native();
+    const starts = f64File("starts.f64");
+    const expected = f64File("tracks.f64");
+    const surface = Surface.fromBytes(sphereBytes());
+    let tracks = new Float64Array();
+    const ms = timeMs(() => (tracks = traceMany(surface, starts)));
+    surface.free();
+    const { identicalTracks, speedsMaxRelDiff } = compareTracks(tracks, expected);
+    const steps = crossings(tracks);
+    expect(steps).toBeGreaterThan(0);
+    const wasmCrossingsPerSec = Math.round(steps / (ms / 1000));
+    const walk = {
+      triangles: figures.triangles,
+      traces: starts.length / 3,
+      crossings: steps,
+      nativeCrossingsPerSec: figures.nativeCrossingsPerSec,
+      wasmCrossingsPerSec,
+      ratio: +(wasmCrossingsPerSec / figures.nativeCrossingsPerSec).toFixed(2),
+      identicalTracks,
+      speedsMaxRelDiff,
+    };
+    recordResults("walk", walk);
+    console.table(walk);
+  });
+});

@@ -1,0 +1,26 @@
+//! Long loops of the build, run as many short calls.
+//!
+//! V8 compiles WASM twice: a quick baseline first, optimized code in the
+//! background for the functions that run hot, used from their *next call* on
+//! (there is no on-stack replacement for WASM). A phase that is one long loop in
+//! one call therefore runs entirely in baseline code on a cold load. Cut into
+//! calls of a separate, never-inlined function, its later chunks run optimized.
+
+use std::ops::Range;
+
+const CHUNK: usize = 1 << 14;
+
+/// Calls `body` on consecutive ranges covering `0..len`, in order.
+pub(crate) fn chunked(len: usize, mut body: impl FnMut(Range<usize>)) {
+    let mut start = 0;
+    while start < len {
+        let end = (start + CHUNK).min(len);
+        run(&mut body, start..end);
+        start = end;
+    }
+}
+
+#[inline(never)]
+fn run<F: FnMut(Range<usize>)>(body: &mut F, range: Range<usize>) {
+    body(range)
+}
