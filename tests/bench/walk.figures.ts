@@ -12,10 +12,13 @@ import { recordResults } from "./results.js";
  * libm and WASM's compiled libm may round differently in the last bit: their largest
  * relative difference is reported instead.
  */
-function compareTracks(got: Float64Array, expected: Float64Array): { identicalTracks: boolean; speedsMaxRelDiff: number } {
+function compareTracks(
+  got: Float64Array,
+  expected: Float64Array,
+): { identicalTracks: boolean; speedsMaxRelDiff: number } {
   let identical = got.length === expected.length;
   let worst = 0;
-  for (let i = 0; identical && i < got.length; ) {
+  for (let i = 0; identical && i < got.length;) {
     const n = got[i];
     const end = i + 5 + 4 * n - 1;
     for (let j = i; j < end; j++) {
@@ -33,7 +36,7 @@ function compareTracks(got: Float64Array, expected: Float64Array): { identicalTr
 /** Sum of the steps of every track in a traceMany array. */
 function crossings(flat: Float64Array): number {
   let total = 0;
-  for (let i = 0; i < flat.length; ) {
+  for (let i = 0; i < flat.length;) {
     const points = flat[i];
     total += flat[i + 2];
     i += 5 + 4 * points - 1;
@@ -48,7 +51,7 @@ describe("walk figures", () => {
     const starts = f64File("starts.f64");
     const expected = f64File("tracks.f64");
     const surface = Surface.fromBytes(sphereBytes());
-    let tracks = new Float64Array();
+    let tracks: Float64Array = new Float64Array();
     const ms = timeMs(() => (tracks = traceMany(surface, starts)));
     surface.free();
     const { identicalTracks, speedsMaxRelDiff } = compareTracks(tracks, expected);

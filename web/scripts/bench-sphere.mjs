@@ -91,7 +91,9 @@ export function sphereGlb(segments = SPHERE_SEGMENTS) {
 }
 
 if (process.argv[1] === fileURLToPath(import.meta.url)) {
-  const out = process.argv[2] ?? join(dirname(fileURLToPath(import.meta.url)), "..", "..", "tests", "output", "bench", "sphere-1m.glb");
+  const out =
+    process.argv[2] ??
+    join(dirname(fileURLToPath(import.meta.url)), "..", "..", "tests", "output", "bench", "sphere-1m.glb");
   mkdirSync(dirname(out), { recursive: true });
   writeFileSync(out, sphereGlb());
   console.log(`${out}: ${SPHERE_SEGMENTS.width * (SPHERE_SEGMENTS.height - 1) * 2} triangles`);

@@ -43,7 +43,11 @@ let stopNames: (StopReason | null)[] | undefined;
  * Descents from many starts at once: xyz per start in (a Float64Array crosses
  * into WASM as is), every track flat in one Float64Array out (see `tracksOf`).
  */
-export function traceMany(surface: Surface, starts: Float64Array | ArrayLike<number>, options: TraceOptions = {}): Float64Array {
+export function traceMany(
+  surface: Surface,
+  starts: Float64Array | ArrayLike<number>,
+  options: TraceOptions = {},
+): Float64Array {
   return raw.traceMany(surface.raw, Float64Array.from(starts), encodeOptions(options, "trace"));
 }
 
@@ -51,10 +55,13 @@ export function traceMany(surface: Surface, starts: Float64Array | ArrayLike<num
 export function tracksOf(flat: Float64Array): TraceResult[] {
   stopNames ??= JSON.parse(raw.stopNamesJson()) as (StopReason | null)[];
   const tracks: TraceResult[] = [];
-  for (let i = 0; i < flat.length; ) {
+  for (let i = 0; i < flat.length;) {
     const [count, code, steps, length, time] = flat.subarray(i, i + TRACK_HEADER);
     const at = i + TRACK_HEADER;
-    const points = Array.from({ length: count }, (_, k) => [flat[at + 3 * k], flat[at + 3 * k + 1], flat[at + 3 * k + 2]] as Vec3);
+    const points = Array.from(
+      { length: count },
+      (_, k) => [flat[at + 3 * k], flat[at + 3 * k + 1], flat[at + 3 * k + 2]] as Vec3,
+    );
     const speeds = Array.from(flat.subarray(at + 3 * count, at + 4 * count - 1));
     tracks.push({ start: points[0], points, speeds, length, time, stop: stopNames[code] ?? "flat", steps });
     i = at + 4 * count - 1;
