@@ -11,6 +11,10 @@ import { recordResults } from "./results.js";
 
 const COLD = fileURLToPath(new URL("./load-cold.mjs", import.meta.url));
 const QUERIES = 2000;
+const ROUNDS = 3;
+
+/** The least disturbed of `ROUNDS` runs. */
+const bestMs = (run: () => void) => Math.min(...Array.from({ length: ROUNDS }, () => timeMs(run)));
 
 function cold(which: "ours" | "three"): { triangles: number; loadMs: number; peakBytes?: number } {
   return JSON.parse(execFileSync(process.execPath, [COLD, which, SPHERE_PATH], { encoding: "utf8" }));
@@ -27,8 +31,11 @@ beforeAll(initNode);
 
 describe("surface figures", () => {
   it("loads cold against the three.js stack, then answers queries against MeshBVH", async () => {
-    const ours = cold("ours");
-    const three = cold("three");
+    // Alternating fresh processes, best of ROUNDS each: the machine is shared, and a
+    // disturbed round should not decide the ratio.
+    const runs = Array.from({ length: ROUNDS }, () => [cold("ours"), cold("three")] as const);
+    const best = (k: 0 | 1) => runs.map((r) => r[k]).reduce((a, b) => (b.loadMs < a.loadMs ? b : a));
+    const [ours, three] = [best(0), best(1)];
     const figures = native();
     expect(ours.triangles).toBe(figures.triangles);
 
@@ -36,10 +43,10 @@ describe("surface figures", () => {
     const { bbox } = surface.info();
     const { bvh } = await threeStack(sphereBytes());
     const points = pointsIn(bbox.min, bbox.max, QUERIES);
-    const closestOursMs = timeMs(() => surface.closestPoints(points));
+    const closestOursMs = bestMs(() => surface.closestPoints(points));
     const target = { point: new THREE.Vector3(), distance: 0, faceIndex: 0 };
     const p = new THREE.Vector3();
-    const closestBvhMs = timeMs(() => {
+    const closestBvhMs = bestMs(() => {
       for (let i = 0; i < QUERIES; i++) bvh.closestPointToPoint(p.fromArray(points, 3 * i), target);
     });
     // Rays from each point through the centre: every one hits.
@@ -52,13 +59,15 @@ describe("surface figures", () => {
       }
     }
     let hitsOurs = 0;
-    const raycastOursMs = timeMs(() => {
+    const raycastOursMs = bestMs(() => {
       const hits = surface.rayCasts(rays);
+      hitsOurs = 0;
       for (let i = 0; i < QUERIES; i++) if (!Number.isNaN(hits[4 * i])) hitsOurs++;
     });
     const ray = new THREE.Ray();
     let hitsBvh = 0;
-    const raycastBvhMs = timeMs(() => {
+    const raycastBvhMs = bestMs(() => {
+      hitsBvh = 0;
       for (let i = 0; i < QUERIES; i++) {
         ray.origin.fromArray(rays, 6 * i);
         ray.direction.fromArray(rays, 6 * i + 3).normalize();

@@ -52,7 +52,8 @@ describe("walk figures", () => {
     const expected = f64File("tracks.f64");
     const surface = Surface.fromBytes(sphereBytes());
     let tracks: Float64Array = new Float64Array();
-    const ms = timeMs(() => (tracks = traceMany(surface, starts)));
+    // Best of two, as the native bench.
+    const ms = Math.min(...[0, 1].map(() => timeMs(() => (tracks = traceMany(surface, starts)))));
     surface.free();
     const { identicalTracks, speedsMaxRelDiff } = compareTracks(tracks, expected);
     const steps = crossings(tracks);

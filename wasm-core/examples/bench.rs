@@ -28,6 +28,9 @@ pub fn random_points(count: usize, min: [f64; 3], max: [f64; 3]) -> Vec<f64> {
         .collect()
 }
 
+const ROUNDS: usize = 3;
+const WALK_ROUNDS: usize = 2;
+
 fn ms(since: Instant) -> f64 {
     since.elapsed().as_secs_f64() * 1e3
 }
@@ -40,21 +43,29 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let traces: usize = args.get(2).map_or(Ok(2000), |s| s.parse())?;
     let bytes = std::fs::read(path)?;
 
-    let t = Instant::now();
-    let soup = load::load(&bytes, &no_files, &LoadLimits::default())?;
-    let parse_ms = ms(t);
-    let t = Instant::now();
-    let surface = Surface::new(&soup, &SurfaceOptions::default())?;
-    let build_ms = ms(t);
-    drop(soup);
+    // Best of ROUNDS: the machine is shared, the least disturbed round is the figure.
+    let (mut parse_ms, mut build_ms, mut surface) = (f64::INFINITY, f64::INFINITY, None);
+    for _ in 0..ROUNDS {
+        let t = Instant::now();
+        let soup = load::load(&bytes, &no_files, &LoadLimits::default())?;
+        parse_ms = parse_ms.min(ms(t));
+        let t = Instant::now();
+        let built = Surface::new(&soup, &SurfaceOptions::default())?;
+        build_ms = build_ms.min(ms(t));
+        surface = Some(built);
+    }
+    let surface = surface.ok_or("no rounds")?;
     let info = surface.info();
 
     let starts = random_points(traces, info.bbox.min, info.bbox.max);
     let options = JsOptions::parse("{}")?;
     let (walk, law, max_time) = (options.walk()?, options.speed()?, options.max_time()?);
-    let t = Instant::now();
-    let flat = flat_traces(&surface, &starts, &walk, &law, max_time)?;
-    let walk_s = ms(t) / 1e3;
+    let (mut walk_s, mut flat) = (f64::INFINITY, Vec::new());
+    for _ in 0..WALK_ROUNDS {
+        let t = Instant::now();
+        flat = flat_traces(&surface, &starts, &walk, &law, max_time)?;
+        walk_s = walk_s.min(ms(t) / 1e3);
+    }
     let crossings = crossings(&flat);
     if let Some(dir) = args.get(3) {
         let bytes =

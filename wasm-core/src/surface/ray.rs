@@ -49,17 +49,30 @@ impl Bvh {
     ) -> Option<(u32, f64, DVec3)> {
         let inverse = direction.recip();
         let mut best: Option<(u32, f64, DVec3)> = None;
-        let mut stack = vec![0usize];
-        while let Some(index) = stack.pop() {
-            let Some(node) = self.node(index) else {
+        let entry = |index: usize, limit: f64| {
+            self.node(index)
+                .and_then(|n| slab_entry(origin, inverse, n.min, n.max, limit))
+        };
+        // (node, where the ray enters its box): nearer boxes are visited first, so
+        // the first hits found cut off the boxes behind them.
+        let mut stack: Vec<(usize, f64)> = Vec::with_capacity(64);
+        if let Some(t) = entry(0, max_t) {
+            stack.push((0, t));
+        }
+        while let Some((index, enters)) = stack.pop() {
+            let limit = best.map_or(max_t, |(_, t, _)| t);
+            let Some(node) = self.node(index).filter(|_| enters <= limit) else {
                 continue;
             };
-            let limit = best.map_or(max_t, |(_, t, _)| t);
-            if !slab_hit(origin, inverse, node.min, node.max, limit) {
-                continue;
-            }
             if node.count == 0 {
-                stack.extend([node.first as usize, node.first as usize + 1]);
+                let (a, b) = (node.first as usize, node.first as usize + 1);
+                match (entry(a, limit), entry(b, limit)) {
+                    (Some(ta), Some(tb)) if ta <= tb => stack.extend([(b, tb), (a, ta)]),
+                    (Some(ta), Some(tb)) => stack.extend([(a, ta), (b, tb)]),
+                    (Some(ta), None) => stack.push((a, ta)),
+                    (None, Some(tb)) => stack.push((b, tb)),
+                    (None, None) => {}
+                }
                 continue;
             }
             for &face in self.leaf(node) {
@@ -68,6 +81,7 @@ impl Bvh {
                 };
                 let [a, b, c] = t.map(|v| positions.get(v as usize).copied().unwrap_or_default());
                 if let Some((t, bary)) = intersect(origin, direction, a, b, c) {
+                    let limit = best.map_or(max_t, |(_, t, _)| t);
                     if t <= limit && best.is_none_or(|(_, bt, _)| t < bt) {
                         best = Some((face, t, bary));
                     }
@@ -78,14 +92,26 @@ impl Bvh {
     }
 }
 
-/// Whether the ray meets the box for some t in [0, limit].
-fn slab_hit(origin: DVec3, inverse: DVec3, min: DVec3, max: DVec3, limit: f64) -> bool {
-    let a = (min - origin) * inverse;
-    let b = (max - origin) * inverse;
-    // NaN (0 · ∞ on a face of the box) counts as inside: min/max drop NaN.
-    let near = a.min(b).max_element().max(0.0);
-    let far = a.max(b).min_element().min(limit);
-    near <= far
+/// Where the ray enters the box, if it meets it for some t in [0, limit]. An axis
+/// whose slab gives NaN (0 · ∞: the ray runs in a face of the box) does not
+/// constrain. Comparisons, not f64::min/max (libm calls in WASM).
+fn slab_entry(origin: DVec3, inverse: DVec3, min: DVec3, max: DVec3, limit: f64) -> Option<f64> {
+    let a = ((min - origin) * inverse).to_array();
+    let b = ((max - origin) * inverse).to_array();
+    let (mut near, mut far) = (0.0f64, limit);
+    for (t1, t2) in a.into_iter().zip(b) {
+        if t1.is_nan() || t2.is_nan() {
+            continue;
+        }
+        let (lo, hi) = if t1 < t2 { (t1, t2) } else { (t2, t1) };
+        if lo > near {
+            near = lo;
+        }
+        if hi < far {
+            far = hi;
+        }
+    }
+    (near <= far).then_some(near)
 }
 
 /// Möller–Trumbore: t > 0 and the barycentrics of the hit, either side of the face.
