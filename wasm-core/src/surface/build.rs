@@ -1,6 +1,6 @@
 //! Soup → surface: weld, drop degenerate and duplicate faces, compact vertices.
 
-use super::chunks::chunked;
+use super::chunks::{chunked, try_chunked};
 use super::tolerance::DEGENERATE_SINE;
 use super::weld::Welder;
 use super::SurfaceOptions;
@@ -23,23 +23,34 @@ pub(crate) fn weld_and_clean(soup: &TriangleSoup, options: &SurfaceOptions) -> R
     let count = soup.positions.len();
     let mut min = DVec3::INFINITY;
     let mut max = DVec3::NEG_INFINITY;
-    for (f, t) in soup.triangles.iter().enumerate() {
-        for &v in t {
-            let Some(p) = soup.positions.get(v as usize) else {
-                return Err(Error::invalid(format!(
-                    "triangle {f} uses vertex {v}, but there are only {count} vertices"
-                )));
-            };
-            let p = *p;
-            if !p.is_finite() {
-                return Err(Error::invalid(format!(
-                    "vertex {v} has a non-finite position"
-                )));
+    try_chunked(soup.triangles.len(), |range| {
+        let first = range.start;
+        for (i, t) in soup
+            .triangles
+            .get(range)
+            .unwrap_or_default()
+            .iter()
+            .enumerate()
+        {
+            for &v in t {
+                let Some(p) = soup.positions.get(v as usize) else {
+                    return Err(Error::invalid(format!(
+                        "triangle {} uses vertex {v}, but there are only {count} vertices",
+                        first + i
+                    )));
+                };
+                let p = *p;
+                if !p.is_finite() {
+                    return Err(Error::invalid(format!(
+                        "vertex {v} has a non-finite position"
+                    )));
+                }
+                min = super::lower(min, p);
+                max = super::upper(max, p);
             }
-            min = super::lower(min, p);
-            max = super::upper(max, p);
         }
-    }
+        Ok(())
+    })?;
     let mut laps = super::phase::Laps::start();
     let diagonal = (max - min).length();
     let mut welder = Welder::new(min, options.weld_tolerance * diagonal, count);
@@ -82,25 +93,27 @@ pub(crate) fn weld_and_clean(soup: &TriangleSoup, options: &SurfaceOptions) -> R
     laps.lap("duplicates");
     // Compact: keep only vertices that kept faces use.
     let mut new_id = vec![u32::MAX; welder.positions.len()];
-    let mut positions = Vec::new();
-    for t in kept.iter_mut() {
-        for v in t.iter_mut() {
-            let Some(slot) = new_id.get_mut(*v as usize) else {
-                continue;
-            };
-            if *slot == u32::MAX {
-                *slot = positions.len() as u32;
-                positions.push(
-                    welder
-                        .positions
-                        .get(*v as usize)
-                        .copied()
-                        .unwrap_or_default(),
-                );
+    let mut positions = Vec::with_capacity(welder.positions.len());
+    chunked(kept.len(), |range| {
+        for t in kept.get_mut(range).unwrap_or_default() {
+            for v in t.iter_mut() {
+                let Some(slot) = new_id.get_mut(*v as usize) else {
+                    continue;
+                };
+                if *slot == u32::MAX {
+                    *slot = positions.len() as u32;
+                    positions.push(
+                        welder
+                            .positions
+                            .get(*v as usize)
+                            .copied()
+                            .unwrap_or_default(),
+                    );
+                }
+                *v = *slot;
             }
-            *v = *slot;
         }
-    }
+    });
     Ok(Faces {
         positions,
         triangles: kept,

@@ -20,6 +20,28 @@ pub(crate) fn chunked(len: usize, mut body: impl FnMut(Range<usize>)) {
     }
 }
 
+/// `chunked` for a body that can fail: stops at the first error and returns it.
+pub(crate) fn try_chunked<E>(
+    len: usize,
+    mut body: impl FnMut(Range<usize>) -> Result<(), E>,
+) -> Result<(), E> {
+    let mut start = 0;
+    while start < len {
+        let end = (start + CHUNK).min(len);
+        try_run(&mut body, start..end)?;
+        start = end;
+    }
+    Ok(())
+}
+
+#[inline(never)]
+fn try_run<E, F: FnMut(Range<usize>) -> Result<(), E>>(
+    body: &mut F,
+    range: Range<usize>,
+) -> Result<(), E> {
+    body(range)
+}
+
 #[inline(never)]
 fn run<F: FnMut(Range<usize>)>(body: &mut F, range: Range<usize>) {
     body(range)
