@@ -43,76 +43,88 @@ impl Bvh {
             .unwrap_or_default()
     }
 
+    /// Median split on the widest axis of the faces' centroids, top down over
+    /// a compact working array (centroid + face, contiguous, so every level is
+    /// one sequential pass); boxes are then filled bottom up from the leaves.
     pub(crate) fn build(positions: &[DVec3], triangles: &[[u32; 3]]) -> Bvh {
         let corners = |f: u32| -> [DVec3; 3] {
             let t = triangles.get(f as usize).copied().unwrap_or([0; 3]);
             t.map(|v| positions.get(v as usize).copied().unwrap_or(DVec3::ZERO))
         };
-        let centroids: Vec<DVec3> = (0..triangles.len() as u32)
-            .map(|f| corners(f).iter().sum::<DVec3>() / 3.0)
-            .collect();
-        let mut bvh = Bvh {
-            nodes: Vec::new(),
-            order: (0..triangles.len() as u32).collect(),
-        };
         if triangles.is_empty() {
-            return bvh;
+            return Bvh::default();
         }
-        bvh.nodes.push(Node {
+        // Centroids relative to the first corner of face 0, in f32: they only
+        // steer the splits (any split is correct), and stay precise far from the origin.
+        let origin = corners(0)[0];
+        let mut items: Vec<([f32; 3], u32)> = (0..triangles.len() as u32)
+            .map(|f| {
+                let c = corners(f).iter().sum::<DVec3>() / 3.0 - origin;
+                (c.as_vec3().to_array(), f)
+            })
+            .collect();
+        let blank = Node {
             min: DVec3::ZERO,
             max: DVec3::ZERO,
             first: 0,
             count: 0,
-        });
-        // Explicit stack: (node, start, end) ranges of `order` still to split.
+        };
+        let mut nodes = vec![blank];
+        // Explicit stack: (node, start, end) ranges of `items` still to split.
         let mut stack = vec![(0usize, 0usize, triangles.len())];
         // Ranges and node ids below come from this loop itself, never from input.
         #[allow(clippy::indexing_slicing)]
         while let Some((node, start, end)) = stack.pop() {
-            let (mut min, mut max) = (DVec3::INFINITY, DVec3::NEG_INFINITY);
-            for &f in &bvh.order[start..end] {
-                for p in corners(f) {
-                    min = min.min(p);
-                    max = max.max(p);
-                }
-            }
             let count = end - start;
             if count <= LEAF_SIZE {
-                bvh.nodes[node] = Node {
-                    min,
-                    max,
+                nodes[node] = Node {
                     first: start as u32,
                     count: count as u32,
+                    ..blank
                 };
                 continue;
             }
-            // Median split along the widest axis of the box.
-            let axis = (max - min).max_position();
+            let axis = widest_axis(&items[start..end]);
             let mid = start + count / 2;
-            bvh.order[start..end].select_nth_unstable_by(mid - start, |&a, &b| {
-                let ca = centroids[a as usize][axis];
-                let cb = centroids[b as usize][axis];
-                ca.total_cmp(&cb)
-            });
-            let first = bvh.nodes.len();
-            let blank = Node {
-                min,
-                max,
-                first: 0,
-                count: 0,
-            };
-            bvh.nodes.push(blank);
-            bvh.nodes.push(blank);
-            bvh.nodes[node] = Node {
-                min,
-                max,
+            items[start..end]
+                .select_nth_unstable_by(mid - start, |a, b| a.0[axis].total_cmp(&b.0[axis]));
+            let first = nodes.len();
+            nodes.push(blank);
+            nodes.push(blank);
+            nodes[node] = Node {
                 first: first as u32,
-                count: 0,
+                ..blank
             };
             stack.push((first, start, mid));
             stack.push((first + 1, mid, end));
         }
-        bvh
+        let order: Vec<u32> = items.into_iter().map(|(_, f)| f).collect();
+        // Children come after their parent: boxes fill from the last node back.
+        let count = nodes.len();
+        #[allow(clippy::indexing_slicing)]
+        super::chunks::chunked(count, |range| {
+            for i in range.map(|k| count - 1 - k) {
+                let node = nodes[i];
+                let (mut min, mut max) = (DVec3::INFINITY, DVec3::NEG_INFINITY);
+                if node.count > 0 {
+                    let start = node.first as usize;
+                    for &f in &order[start..start + node.count as usize] {
+                        for p in corners(f) {
+                            min = super::lower(min, p);
+                            max = super::upper(max, p);
+                        }
+                    }
+                } else {
+                    for child in [nodes[node.first as usize], nodes[node.first as usize + 1]] {
+                        min = super::lower(min, child.min);
+                        max = super::upper(max, child.max);
+                    }
+                }
+                nodes[i].min = min;
+                nodes[i].max = max;
+            }
+        });
+        Bvh { nodes, order }
     }
 
     /// Closest face to `p`; `None` only when there are no faces or `p` is not finite.
@@ -177,7 +189,33 @@ impl Bvh {
     }
 }
 
+/// The axis along which the centroids spread most (a function of its own: called
+/// once per node, it is optimized early on a cold WASM load, see `chunks`).
+#[inline(never)]
+fn widest_axis(items: &[([f32; 3], u32)]) -> usize {
+    let (mut min, mut max) = ([f32::INFINITY; 3], [f32::NEG_INFINITY; 3]);
+    for (c, _) in items {
+        for ((lo, hi), &x) in min.iter_mut().zip(max.iter_mut()).zip(c) {
+            // Comparisons, not f32::min/max: those are libm calls in WASM.
+            if x < *lo {
+                *lo = x;
+            }
+            if x > *hi {
+                *hi = x;
+            }
+        }
+    }
+    let [x, y, z] = [0, 1, 2].map(|k| super::corner(max, k) - super::corner(min, k));
+    if x >= y && x >= z {
+        0
+    } else if y >= z {
+        1
+    } else {
+        2
+    }
+}
+
 fn box_distance_squared(p: DVec3, min: DVec3, max: DVec3) -> f64 {
-    let d = (min - p).max(DVec3::ZERO).max(p - max);
+    let d = super::upper(super::upper(min - p, DVec3::ZERO), p - max);
     d.length_squared()
 }

@@ -11,7 +11,7 @@ export type {
   BufferResolver,
   Unit,
 } from "./surface.js";
-export { trace } from "./walk.js";
+export { trace, traceMany, tracksOf, TRACK_HEADER } from "./walk.js";
 export type { TraceOptions, TraceResult } from "./walk.js";
 export { Bleeding, BALL_STRIDE, SOURCE_BALL_STRIDE, defaultBleedingOptions } from "./stream.js";
 // Exercise (#11): tools' results, wounds' states, named bleeds and the VIBe grade.
