@@ -1,6 +1,6 @@
 // The training demo: one organ you can turn, cut and watch bleed, full window. The organ
 // stage (stage/OrganStage.ts) does the work, as it does for <bloodstream-organ>; the demo
-// adds the studio look (its own renderer, room reflections), the GUI's parameters and a
+// adds its own renderer (with the room reflections), the GUI's parameters and a
 // status line.
 //
 // Changing the bleeding parameters (c1, c2, speed model, drag, ball radius, spacing)
@@ -73,9 +73,9 @@ export class Demo {
 
   constructor(container: HTMLElement, ui: DemoUi) {
     this.ui = ui;
-    this.renderer = createRenderer("studio");
+    this.renderer = createRenderer();
     container.appendChild(this.renderer.domElement);
-    this.stage = new OrganStage("studio", (type, detail) => this.onEvent(type, detail));
+    this.stage = new OrganStage((type, detail) => this.onEvent(type, detail));
     addReflections(this.stage.scene, this.renderer);
     this.stage.attach(this.renderer.domElement);
     this.stage.controls!.enableDamping = true;

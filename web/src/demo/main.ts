@@ -20,6 +20,9 @@ type ModelSource = { url: URL; name: string } | { files: File[] };
  *   normalAt(x, y)      the world normal of the organ there ([x, y, z]), or null
  *   sourceCount()       cuts made so far (all layers)
  *   stats()             tiles, static tiles, polygonizations, fps, …
+ *   look                for the screenshots (npm run shots): turn(yaw°, pitch°), reset() the
+ *                       blood, ageScale(×) the ageing time-lapse, fastForward(n) bleeding
+ *                       updates per frame, bleedingTime() in seconds
  */
 export interface BloodstreamHook {
   ready: boolean;
@@ -30,6 +33,13 @@ export interface BloodstreamHook {
   normalAt(x: number, y: number): [number, number, number] | null;
   sourceCount(): number;
   stats(): ReturnType<Demo["stats"]>;
+  look: {
+    turn(yaw: number, pitch: number): void;
+    reset(): void;
+    ageScale(scale: number): void;
+    fastForward(updates: number): void;
+    bleedingTime(): number;
+  };
 }
 
 declare global {
@@ -73,6 +83,13 @@ async function main(): Promise<void> {
     normalAt: (x, y) => demo.stage.pick(x, y)?.normal.toArray() ?? null,
     sourceCount: () => demo.sourceCount,
     stats: () => demo.stats(),
+    look: {
+      turn: (yaw, pitch) => demo.setTurn(yaw, pitch),
+      reset: () => demo.reset(),
+      ageScale: (scale) => (demo.stage.bloodAgeScale = scale),
+      fastForward: (updates) => (demo.stage.fastForward = updates),
+      bleedingTime: () => demo.stage.bleedingTime,
+    },
   };
   window.bloodstream = hook;
   setupGui(demo);
@@ -133,6 +150,7 @@ function setupGui(demo: Demo): void {
   const blood = gui.addFolder("blood");
   blood.add(p, "bleedRate", 0.2, 60, 0.1).name("bleed rate of new cuts (mL/min)");
   blood.add(p, "paused").name("pause");
+  blood.add(demo.stage, "bloodAgeScale", 1, 120, 1).name("ageing time-lapse (×)");
   blood.add({ reset: () => demo.reset() }, "reset").name("reset (clear all blood)");
   const organ = gui.addFolder("turn organ");
   const turn = () => demo.setTurn(p.yaw, p.pitch);

@@ -174,7 +174,7 @@ export class BloodstreamOrgan extends HTMLElement {
 
   connectedCallback(): void {
     if (this.stage) return;
-    this.stage = new OrganStage("simple", (type, detail) => this.onBleedingEvent(type, detail));
+    this.stage = new OrganStage((type, detail) => this.onBleedingEvent(type, detail));
     this.stage.attach(this.canvas);
     this.applyCutOptions();
     this.observe();

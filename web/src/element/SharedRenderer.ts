@@ -6,7 +6,7 @@
 // the visible elements and draws only those whose picture changed. The context is given
 // back a little after the last element leaves the page.
 import type { Camera, Scene, WebGLRenderer } from "three";
-import { createRenderer } from "../stage/lights.js";
+import { addReflections, createRenderer, releaseEnvironment } from "../stage/lights.js";
 
 /** What the shared renderer draws for one element. */
 export interface SharedView {
@@ -104,6 +104,7 @@ export class SharedRenderer {
       // WebGL's viewport counts from the bottom: the picture is the buffer's lower left corner.
       renderer.setViewport(0, 0, width, height);
       renderer.setScissor(0, 0, width, height);
+      addReflections(view.scene, renderer);
       renderer.render(view.scene, view.camera);
       const context = canvas.getContext("2d");
       if (!context) throw new Error("the element's canvas has no 2D context");
@@ -118,7 +119,7 @@ export class SharedRenderer {
   private rendererFor(width: number, height: number): WebGLRenderer {
     let renderer = this.renderer;
     if (!renderer) {
-      renderer = createRenderer("simple", document.createElement("canvas"));
+      renderer = createRenderer(document.createElement("canvas"));
       renderer.setPixelRatio(1); // sizes here are device pixels already
       renderer.setScissorTest(true);
       const made = renderer;
@@ -145,6 +146,7 @@ export class SharedRenderer {
     const renderer = this.renderer;
     if (!renderer) return;
     this.renderer = null;
+    releaseEnvironment(renderer);
     renderer.dispose();
     renderer.forceContextLoss();
     for (const view of this.views) this.stale.add(view);

@@ -29,6 +29,7 @@ import type { BleedingEventDetails, BleedingEventType, BleedingViewEventMap } fr
 import type { FieldBall } from "./field.js";
 import { createBloodMaterial } from "./materials.js";
 import { surfaceFromMesh, worldScale } from "./meshSurface.js";
+import type { StainSink } from "./stain.js";
 import { TileGrid } from "./TileGrid.js";
 import { TileMeshes } from "./TileMeshes.js";
 import {
@@ -80,6 +81,8 @@ export class BleedingView extends Object3D<BleedingViewEventMap> {
   readonly ballSpacing: number;
   /** Bleeding or drawing threw: the view stopped (an "error" event said why). */
   failed = false;
+  /** Told of every static ball laid and every drop that lands, for stains that outlast the blood (stain.ts). */
+  stainSink: StainSink | null = null;
 
   private readonly options: ResolvedViewOptions;
   private readonly owned: boolean;
@@ -276,6 +279,7 @@ export class BleedingView extends Object3D<BleedingViewEventMap> {
   /** Wounds cut, drops letting go and pools starting, as the core tells them. */
   private forwardCoreEvents(): void {
     for (const e of this.bleeding.takeEvents()) {
+      if (e.kind === "land" || e.kind === "floor") this.stainSink?.stainSplash(e);
       // Only wounds get a mark: streams from spills and landed drops start without one.
       if (e.kind === "cut" && this.options.woundMarks) {
         this.wounds.mark(e.position, this.bleeding.droplet(e.stream).normal, this.localDown);
@@ -311,6 +315,7 @@ export class BleedingView extends Object3D<BleedingViewEventMap> {
 
   private addStatic(balls: FieldBall[]): void {
     for (const ball of balls) this.grid.addBall(ball);
+    this.stainSink?.stainBalls(balls);
     this.ballCount += balls.length;
   }
 }

@@ -9,6 +9,8 @@ import type { Surface } from "../core/surface.js";
 import type { Vec3 } from "../core/types.js";
 import { BleedingView, type BleedingViewOptions, type BleedingViewStats } from "../render/BleedingView.js";
 import { BLEEDING_EVENTS, type BleedingEventDetails, type BleedingEventType } from "../render/events.js";
+import { setBloodAgeScale, setBloodTime } from "../render/materials.js";
+import type { StainSink } from "../render/stain.js";
 
 /** What a new layer is made with. */
 export interface LayerSettings {
@@ -46,19 +48,31 @@ export class Layers {
   private readonly parent: Object3D;
   private readonly surface: Surface;
   private readonly listener: LayerListener;
+  private readonly marks: StainSink | null;
   private layers: Layer[] = [];
   private optionsChanged = true;
   private nextId = 0;
+  /** How fast blood ages on screen (1: real time; more: a time-lapse of its ageing). */
+  ageScale = 1;
 
-  /** New layers' views go into `parent` (the surface's frame); every layer's events go to `listener`. */
-  constructor(parent: Object3D, surface: Surface, listener: LayerListener) {
+  /**
+   * New layers' views go into `parent` (the surface's frame); every layer's events go to
+   * `listener`; the blood every view lays is told to `marks` (the stains it leaves).
+   */
+  constructor(parent: Object3D, surface: Surface, listener: LayerListener, marks: StainSink | null = null) {
     this.parent = parent;
     this.surface = surface;
     this.listener = listener;
+    this.marks = marks;
   }
 
   get count(): number {
     return this.layers.length;
+  }
+
+  /** Seconds the newest layer's bleeding has run. */
+  get time(): number {
+    return this.layers[this.layers.length - 1]?.bleeding.time ?? 0;
   }
 
   get sourceCount(): number {
@@ -77,7 +91,12 @@ export class Layers {
 
   /** Advances every running layer by `dt`. */
   update(dt: number): void {
-    for (const { view } of this.layers) view.update(dt);
+    for (const { view } of this.layers) {
+      view.update(dt);
+      // The blood's age is the bleeding's time less the time each part of it was born.
+      setBloodTime(view.material, view.bleeding.time);
+      setBloodAgeScale(view.material, this.ageScale);
+    }
   }
 
   /** Something still changes on screen: a front moves, a pool grows or a drop falls. */
@@ -123,6 +142,7 @@ export class Layers {
     }
     // An empty layer made with old options is replaced, not kept.
     if (current && current.view.stats().sources === 0) this.free(current);
+    view.stainSink = this.marks;
     const layer: Layer = { bleeding, view, ids: new Map() };
     for (const type of BLEEDING_EVENTS) view.addEventListener(type, (e) => this.forward(layer, type, e.detail));
     this.layers.push(layer);

@@ -7,6 +7,7 @@
 //                        └ model (Group: shifts the model's centre to the origin)
 //                           ├ tissue (Mesh of surface.mesh(): what is drawn is what is walked)
 //                           └ one BleedingView per layer (the surface's frame, meters)
+//                ─ drape (setting.ts: in the world, under the organ's lowest point)
 //
 // Gravity stays world-down: each view turns it into the model's frame, so when the organ
 // turns new blood runs toward the new "down" while blood already laid stays on the tissue.
@@ -19,11 +20,13 @@ import type { Surface, SurfaceInfo } from "../core/surface.js";
 import type { Vec3 } from "../core/types.js";
 import type { BleedingViewStats } from "../render/BleedingView.js";
 import { createTissueMaterial } from "../render/materials.js";
+import { TissueStain, type StainSink } from "../render/stain.js";
 import { geometryFromMesh } from "../render/surfaceGeometry.js";
 import { listenForClicks } from "./clicks.js";
 import { Layers, emptyStats, type LayerListener } from "./Layers.js";
-import { frameCamera, lightScene, type Look } from "./lights.js";
+import { frameCamera, lightScene } from "./lights.js";
 import { pickAt } from "./screen.js";
+import { Drape } from "./setting.js";
 
 /** Load options: the model's `units` (default "auto"), `maxBytes` (default 256 MiB), an abort signal. */
 export type StageLoadOptions = Omit<FetchOptions, "resolve">;
@@ -38,6 +41,8 @@ interface Shown {
   name: string;
   tissue: Mesh;
   layers: Layers;
+  /** Where blood has run on the tissue (outlasts a reset of the blood). */
+  stain: TissueStain;
 }
 
 export class OrganStage {
@@ -50,6 +55,12 @@ export class OrganStage {
   controls: OrbitControls | null = null;
   /** mL/min a new cut bleeds (undefined: the Bleeding's default, a 2 mL/min ooze). */
   bleedRate: number | undefined;
+  /** The cloth the organ lies on (drops that miss the organ land on it). */
+  readonly drape = new Drape(1.4, 0.36);
+  /** How fast blood ages on screen: 1 real time, more a time-lapse of its ageing. */
+  bloodAgeScale = 1;
+  /** Bleeding updates per frame: more than 1 fast-forwards the blood (each update steps at most the view's `maxStep`). */
+  fastForward = 1;
 
   private readonly tissueMaterial = createTissueMaterial();
   private readonly raycaster = new Raycaster();
@@ -63,14 +74,14 @@ export class OrganStage {
   private dirty = true;
 
   /** `listener` hears every bleeding event (start, stop, pool, drip, error) of every cut. */
-  constructor(look: Look, listener: LayerListener) {
+  constructor(listener: LayerListener) {
     this.listener = listener;
-    lightScene(this.scene, look);
+    lightScene(this.scene);
     this.organ.name = "organ";
     this.model.name = "model";
     this.organ.rotation.order = "YXZ";
     this.organ.add(this.model);
-    this.scene.add(this.organ);
+    this.scene.add(this.organ, this.drape);
   }
 
   /** The organ's surface facts (triangles, size, units chosen), or null before one is shown. */
@@ -84,6 +95,11 @@ export class OrganStage {
 
   get tissue(): Mesh | null {
     return this.shown?.tissue ?? null;
+  }
+
+  /** Seconds the newest layer's bleeding has run (0 before a cut). */
+  get bleedingTime(): number {
+    return this.shown?.layers.time ?? 0;
   }
 
   get sourceCount(): number {
@@ -131,8 +147,9 @@ export class OrganStage {
       const info = surface.info();
       tissue = new Mesh(geometryFromMesh(surface.mesh()), this.tissueMaterial);
       tissue.name = "tissue";
-      const layers = new Layers(this.model, surface, this.listener);
-      this.shown = { surface, info, name, tissue, layers };
+      const stain = new TissueStain(tissue.geometry);
+      const layers = new Layers(this.model, surface, this.listener, this.stainSink(stain));
+      this.shown = { surface, info, name, tissue, layers, stain };
     } catch (e) {
       tissue?.geometry.dispose();
       surface.free();
@@ -153,6 +170,7 @@ export class OrganStage {
     shown.tissue.removeFromParent();
     shown.tissue.geometry.dispose();
     shown.surface.free();
+    this.drape.clean();
     this.dirty = true;
   }
 
@@ -185,7 +203,7 @@ export class OrganStage {
     const shown = this.shown;
     if (!shown) throw new Error("no organ is shown");
     const flow = this.bleedRate === undefined ? {} : { rate: this.bleedRate };
-    shown.layers.cut(at, () => ({ bleeding: this.cutOptions, view: {} }), flow);
+    shown.layers.cut(at, () => ({ bleeding: { ...this.cutOptions, floor: this.floor() }, view: {} }), flow);
     this.dirty = true;
   }
 
@@ -199,6 +217,7 @@ export class OrganStage {
   turn(yaw: number, pitch: number): void {
     this.organ.rotation.set((pitch * Math.PI) / 180, (yaw * Math.PI) / 180, 0);
     this.organ.updateMatrixWorld(true);
+    this.restOnDrape();
     this.dirty = true;
   }
 
@@ -206,7 +225,9 @@ export class OrganStage {
   update(dt: number): boolean {
     if (this.controls?.update(dt)) this.dirty = true;
     const layers = this.shown?.layers;
-    layers?.update(dt);
+    if (layers) layers.ageScale = this.bloodAgeScale;
+    const updates = Math.max(1, Math.round(this.fastForward));
+    for (let i = 0; i < updates; i++) layers?.update(dt);
     const changed = this.dirty || (layers?.busy ?? false);
     this.dirty = false;
     return changed;
@@ -235,6 +256,7 @@ export class OrganStage {
     this.clear();
     this.detach();
     this.tissueMaterial.dispose();
+    this.drape.dispose();
   }
 
   /** Centres the model and frames the camera on it. */
@@ -244,5 +266,31 @@ export class OrganStage {
     if (!box) return;
     this.model.position.copy(box.getCenter(new Vector3())).negate();
     frameCamera(this.camera, this.controls, box.getSize(new Vector3()).length() / 2);
+    this.restOnDrape();
+  }
+
+  /** Lays the drape under the organ as it lies now. */
+  private restOnDrape(): void {
+    const box = this.tissue?.geometry.boundingBox;
+    if (box) this.drape.rest(this.organ, box.getSize(new Vector3()).length() / 2);
+  }
+
+  /** The drape's plane in the model's frame, where the core lands drops that miss the organ. */
+  private floor(): { point: Vec3; normal: Vec3 } {
+    this.scene.updateMatrixWorld(true);
+    const point = this.model.worldToLocal(this.drape.getWorldPosition(new Vector3()));
+    const up = new Vector3(0, 1, 0).transformDirection(this.model.matrixWorld.clone().invert());
+    return { point: [point.x, point.y, point.z], normal: [up.x, up.y, up.z] };
+  }
+
+  /** Where the blood's marks go: the tissue's stain, and the drape for drops that land on it. */
+  private stainSink(stain: TissueStain): StainSink {
+    return {
+      stainBalls: (balls) => stain.paintBalls(balls),
+      stainSplash: (e) => {
+        if (e.kind === "land") stain.paintSplash(e.position, e.volume);
+        else this.drape.splash(this.model.localToWorld(new Vector3(...e.position)), e.volume);
+      },
+    };
   }
 }

@@ -1,7 +1,7 @@
-// The organ stage's looks: a renderer, lights for wet tissue and a camera framed on the
-// model. Two looks: "studio" (the demo: tone mapping, room reflections, key, fill and rim
-// lights) and "simple" (the element: a hemisphere and a key light, cheap enough for many
-// on one page).
+// The organ stage's look, one for the demo and the element alike: an operating light (a
+// strong, slightly warm key from above the surgeon's shoulder), a soft fill from the other
+// side, a dim bounce from the drape, and the room's reflections on the wet surfaces (three's
+// RoomEnvironment through a PMREMGenerator, made at run time for each renderer: no files).
 import {
   Color,
   DirectionalLight,
@@ -9,64 +9,88 @@ import {
   NeutralToneMapping,
   PMREMGenerator,
   SRGBColorSpace,
+  Vector3,
   WebGLRenderer,
   type PerspectiveCamera,
   type Scene,
+  type Texture,
 } from "three";
 import type { OrbitControls } from "three/examples/jsm/controls/OrbitControls.js";
 import { RoomEnvironment } from "three/examples/jsm/environments/RoomEnvironment.js";
 
-export type Look = "studio" | "simple";
+/** The page background behind the organ: the dim theatre beyond the light. */
+export const BACKGROUND = 0x101315;
+/** How strongly the room shows in wet surfaces. */
+const ENVIRONMENT_INTENSITY = 0.35;
 
-/** The page background behind the organ. */
-export const BACKGROUND = 0x16191d;
-
-/** An antialiased sRGB renderer (on `canvas` when given); throws when WebGL is not available. */
-export function createRenderer(look: Look, canvas?: HTMLCanvasElement | OffscreenCanvas): WebGLRenderer {
+/** An antialiased, tone-mapped sRGB renderer (on `canvas` when given); throws when WebGL is not available. */
+export function createRenderer(canvas?: HTMLCanvasElement | OffscreenCanvas): WebGLRenderer {
   const renderer = new WebGLRenderer({ antialias: true, canvas });
   renderer.setPixelRatio(Math.min(window.devicePixelRatio, 2));
   renderer.outputColorSpace = SRGBColorSpace;
-  if (look === "studio") {
-    renderer.toneMapping = NeutralToneMapping;
-    renderer.toneMappingExposure = 1.0;
-  }
+  renderer.toneMapping = NeutralToneMapping;
+  renderer.toneMappingExposure = 1.0;
   return renderer;
 }
 
-/** Sets the background and the lights of `scene` for the look. */
-export function lightScene(scene: Scene, look: Look): void {
+/** Sets the background and the operating light of `scene`. */
+export function lightScene(scene: Scene): void {
   scene.background = new Color(BACKGROUND);
-  const key = new DirectionalLight(0xffffff, 2.0);
-  key.position.set(-0.5, 1, 0.8);
-  if (look === "simple") {
-    scene.add(new HemisphereLight(0xfff4ee, 0x3a1c18, 0.8), key);
-    return;
+  const key = new DirectionalLight(0xfff3e6, 2.4);
+  key.name = "operating light";
+  key.position.set(-0.35, 1, 0.55);
+  const fill = new DirectionalLight(0xe8eeff, 0.55);
+  fill.name = "fill";
+  fill.position.set(0.9, 0.35, 0.6);
+  const bounce = new HemisphereLight(0xfff6ee, 0x24463f, 0.35);
+  bounce.name = "bounce";
+  scene.add(key, fill, bounce);
+  scene.environmentIntensity = ENVIRONMENT_INTENSITY;
+}
+
+const environments = new WeakMap<WebGLRenderer, Texture>();
+
+/** The room's reflections, made once per renderer (PMREM textures belong to one WebGL context). */
+export function environmentFor(renderer: WebGLRenderer): Texture {
+  let texture = environments.get(renderer);
+  if (!texture) {
+    const pmrem = new PMREMGenerator(renderer);
+    const room = new RoomEnvironment();
+    texture = pmrem.fromScene(room, 0.04).texture;
+    room.dispose();
+    pmrem.dispose();
+    environments.set(renderer, texture);
   }
-  const fill = new DirectionalLight(0xffe2d6, 0.7);
-  fill.position.set(0.9, 0.2, 0.5);
-  const rim = new DirectionalLight(0xffd0c0, 1.0);
-  rim.position.set(0.2, 0.6, -1);
-  scene.add(new HemisphereLight(0xfff4ee, 0x3a1c18, 0.6), key, fill, rim);
+  return texture;
 }
 
-/** The studio look's soft room reflections on the wet surfaces. */
+/** Frees the reflections made for `renderer` (before it is disposed). */
+export function releaseEnvironment(renderer: WebGLRenderer): void {
+  environments.get(renderer)?.dispose();
+  environments.delete(renderer);
+}
+
+/** Gives `scene` the room reflections of `renderer`: call before drawing it there. */
 export function addReflections(scene: Scene, renderer: WebGLRenderer): void {
-  const pmrem = new PMREMGenerator(renderer);
-  scene.environment = pmrem.fromScene(new RoomEnvironment(), 0.04).texture;
-  scene.environmentIntensity = 0.45;
-  pmrem.dispose();
+  scene.environment = environmentFor(renderer);
 }
 
-/** Looks at the origin from above and in front, far enough to see a model of this bounding radius whole. */
+/**
+ * Looks where the blood goes: from in front and above (where a surgeon stands), at a
+ * point a little in front of and below the organ's middle, so that the slopes a bleed
+ * runs down, its pool and its drips onto the drape are all in view.
+ */
 export function frameCamera(camera: PerspectiveCamera, controls: OrbitControls | null, radius: number): void {
   const fov = (camera.fov * Math.PI) / 180;
-  const distance = (radius / Math.sin(fov / 2)) * 0.9;
+  const distance = (radius / Math.sin(fov / 2)) * 1.25;
+  const target = new Vector3(0, -0.12 * radius, 0.12 * radius);
   camera.near = distance / 100;
   camera.far = distance * 10;
-  camera.position.set(0, distance * 0.42, distance * 0.91);
+  camera.position.set(0.18 * distance, 0.62 * distance, 0.78 * distance).add(target);
+  camera.lookAt(target);
   camera.updateProjectionMatrix();
   if (!controls) return;
-  controls.target.set(0, 0, 0);
+  controls.target.copy(target);
   controls.minDistance = radius * 0.3;
   controls.maxDistance = distance * 4;
   controls.update();

@@ -1,0 +1,187 @@
+// The look, end to end: the demo in headless Chromium renders the screenshots of
+// `npm run shots` (tests/output/shots/: the organ before a cut, a fresh cut at 5 s, the
+// rivulet at 30 s, a pool, a drip, old blood after several minutes of ageing, the turned
+// organ, the stain after the blood is cleared) and checks on them what a picture can show:
+// blood is a dark saturated red distinct from the tissue, the rivulet is a streak wider
+// than it is thick where it runs across the view, the stain stays after a reset, and old
+// blood is darker and browner than fresh. Every wait is on the page's state, not on time.
+import { afterAll, beforeAll, describe, expect, inject, it } from "vitest";
+import { mkdirSync, writeFileSync } from "node:fs";
+import { join } from "node:path";
+import type { Page } from "playwright-core";
+import { launch, OUTPUT, type Browser } from "./browser.js";
+import { regionColors, streak, type Mask } from "./lookPixels.js";
+import type { BloodstreamHook } from "../../web/src/demo/main.js";
+
+declare global {
+  interface Window {
+    bloodstream?: BloodstreamHook;
+  }
+}
+
+const SHOTS = join(OUTPUT, "shots");
+/** Ageing time-lapse for the "old blood" shot: every bleeding second ages the blood by this many. */
+const AGE_SCALE = 12;
+/** Bleeding updates per drawn frame: software WebGL draws a frame or two a second, the bleeding runs on. */
+const FAST_FORWARD = 20;
+
+let browser: Browser;
+let page: Page;
+const shots = new Map<string, Buffer>();
+
+async function shot(name: string): Promise<Buffer> {
+  const png = await page.screenshot();
+  writeFileSync(join(SHOTS, `${name}.png`), png);
+  shots.set(name, png);
+  return png;
+}
+
+const time = () => page.evaluate(() => window.bloodstream!.look.bleedingTime());
+/** Waits until the bleeding has run `seconds` (simulation time), and one more frame is drawn. */
+async function bleedUntil(seconds: number, timeout = 300_000): Promise<void> {
+  await page.waitForFunction((s) => window.bloodstream!.look.bleedingTime() >= s, seconds, { timeout, polling: 200 });
+  await frames(2);
+}
+/** Lets the page draw `n` more frames. */
+async function frames(n: number): Promise<void> {
+  await page.evaluate(
+    (n) =>
+      new Promise<void>((resolve) => {
+        let left = n;
+        const tick = () => (--left <= 0 ? resolve() : requestAnimationFrame(tick));
+        requestAnimationFrame(tick);
+      }),
+    n,
+  );
+}
+
+beforeAll(async () => {
+  mkdirSync(SHOTS, { recursive: true });
+  browser = await launch({ width: 960, height: 640 });
+  page = browser.page;
+  await page.goto(inject("baseUrl"));
+  await page.waitForFunction(() => window.bloodstream?.ready === true, null, { timeout: 180_000 });
+  await page.evaluate((n) => window.bloodstream!.look.fastForward(n), FAST_FORWARD);
+});
+
+afterAll(async () => {
+  await browser?.close();
+});
+
+describe("the look of blood on the liver", () => {
+  let cut: { x: number; y: number };
+  let fresh: Mask;
+
+  it("shows the organ on its drape before a cut", async () => {
+    await frames(3);
+    const png = await shot("1-organ-before-cut");
+    const box = (await page.evaluate(() => window.bloodstream!.organScreenBox()))!;
+    // The liver fills a good part of the view (the camera frames where blood goes).
+    expect(box.right - box.left).toBeGreaterThan(300);
+    // Its tissue is a red-brown, not blood: green and blue stay well up with red.
+    const organ = await regionColors(page, png, null, { box, onlyOrgan: true });
+    console.log("tissue", organ);
+    expect(organ.count).toBeGreaterThan(20_000);
+    expect(organ.mean.r).toBeGreaterThan(organ.mean.g * 1.4);
+    expect(organ.mean.g / organ.mean.r).toBeGreaterThan(0.35);
+  });
+
+  it("bleeds a dark, saturated red film distinct from the tissue (5 s, 30 s)", async () => {
+    const centre = (await page.evaluate(() => window.bloodstream!.organScreenCenter()))!;
+    const box = (await page.evaluate(() => window.bloodstream!.organScreenBox()))!;
+    // A cut high on the front of the organ, where the tissue faces up: the blood runs down toward the viewer.
+    const found = await page.evaluate(
+      ({ x, top, bottom }) => {
+        for (let y = top + 0.2 * (bottom - top); y < bottom; y += 6) {
+          const p = { x: Math.round(x), y: Math.round(y) };
+          if ((window.bloodstream!.normalAt(p.x, p.y)?.[1] ?? -1) > 0.75) return p;
+        }
+        return null;
+      },
+      { x: centre.x, top: box.top, bottom: box.bottom },
+    );
+    expect(found).not.toBeNull();
+    cut = found!;
+    await page.mouse.click(cut.x, cut.y);
+    await page.waitForFunction(() => window.bloodstream!.sourceCount() === 1, null, { timeout: 30_000 });
+    await bleedUntil(5);
+    await shot("2-fresh-cut-5s");
+    await bleedUntil(30);
+    const png = await shot("3-rivulet-30s");
+    const before = shots.get("1-organ-before-cut")!;
+    const blood = await regionColors(page, png, before, { changedFrom: before, near: cut });
+    console.log("fresh blood", blood.mean, blood.count, "tissue around", blood.around);
+    fresh = blood.mask;
+    expect(blood.count).toBeGreaterThan(150);
+    // Blood: a dark saturated red (green and blue far below red)…
+    expect(blood.mean.r).toBeGreaterThan(60);
+    expect(blood.mean.g).toBeLessThan(blood.mean.r * 0.3);
+    expect(blood.mean.b).toBeLessThan(blood.mean.r * 0.3);
+    // …distinct from the tissue around it, which keeps its green and blue.
+    expect(blood.around.g / blood.around.r).toBeGreaterThan(2 * (blood.mean.g / blood.mean.r));
+    // No glassy grey or white: almost no changed pixel is light and unsaturated.
+    expect(blood.greyish).toBeLessThan(0.02 * blood.count);
+  });
+
+  it("shows a pool or a drip where the blood goes", async () => {
+    // The stream runs on until it pools or drips (or the minute is up).
+    await page.waitForFunction(
+      () => {
+        const s = window.bloodstream!.stats();
+        return s.pools > 0 || s.drops > 0 || window.bloodstream!.look.bleedingTime() > 90;
+      },
+      null,
+      { timeout: 400_000, polling: 100 },
+    );
+    const s = await page.evaluate(() => window.bloodstream!.stats());
+    console.log("pool or drip", s);
+    await shot(s.drops > 0 ? "5-drip" : "4-pool");
+    expect(s.pools + s.drops).toBeGreaterThan(0);
+  });
+
+  it("ages: old blood is darker and browner than fresh", async () => {
+    const freshColors = await regionColors(page, shots.get("3-rivulet-30s")!, null, { mask: fresh });
+    await page.evaluate((k) => window.bloodstream!.look.ageScale(k), AGE_SCALE);
+    const t = await time();
+    await bleedUntil(t + 0.5);
+    const png = await shot("6-old-blood");
+    const old = await regionColors(page, png, null, { mask: fresh });
+    console.log("age", { t, ageMinutes: ((t + 0.5) * AGE_SCALE) / 60, fresh: freshColors.mean, old: old.mean });
+    const luma = (c: { r: number; g: number; b: number }) => 0.3 * c.r + 0.59 * c.g + 0.11 * c.b;
+    expect(luma(old.mean)).toBeLessThan(luma(freshColors.mean) * 0.85);
+    // Browner: green gains on red.
+    expect(old.mean.g / old.mean.r).toBeGreaterThan((freshColors.mean.g / freshColors.mean.r) * 1.3);
+    await page.evaluate(() => window.bloodstream!.look.ageScale(1));
+  });
+
+  it("shows the turned organ, its rivulet a flat streak across the view, and the stain after a reset", async () => {
+    await page.evaluate(() => window.bloodstream!.look.turn(75, 0));
+    await frames(3);
+    const turned = await shot("7-turned-organ");
+    await page.evaluate(() => window.bloodstream!.look.turn(0, 0));
+    await page.evaluate(() => window.bloodstream!.look.reset());
+    await frames(3);
+    const cleared = await shot("8-stain-after-reset");
+    // The stain: where the blood ran, the tissue is darker than it was before the cut, and not blood.
+    const before = await regionColors(page, shots.get("1-organ-before-cut")!, null, { mask: fresh });
+    const after = await regionColors(page, cleared, null, { mask: fresh });
+    console.log("stain", { before: before.mean, after: after.mean });
+    expect(after.mean.r + after.mean.g + after.mean.b).toBeLessThan(
+      0.85 * (before.mean.r + before.mean.g + before.mean.b),
+    );
+    expect(after.mean.g / after.mean.r).toBeGreaterThan(0.25);
+    // In the turned view the rivulet runs across the screen: far wider than it is thick.
+    await page.evaluate(() => window.bloodstream!.look.turn(75, 0));
+    await frames(3);
+    const turnedClean = await page.screenshot();
+    const band = await streak(page, turned, turnedClean);
+    console.log("turned rivulet", band);
+    expect(band.count).toBeGreaterThan(100);
+    expect(band.width).toBeGreaterThan(4 * band.thickness);
+    await page.evaluate(() => window.bloodstream!.look.turn(0, 0));
+  });
+
+  it("logged no console errors", () => {
+    expect(browser.problems).toEqual([]);
+  });
+});

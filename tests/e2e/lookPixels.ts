@@ -1,0 +1,201 @@
+// Colours in screenshots for the look test, measured inside the browser (no PNG decoder
+// in node). A mask is a list of pixel indices (y · width + x) of one screenshot size.
+import type { Page } from "playwright-core";
+
+export type Mask = number[];
+export interface Rgb {
+  r: number;
+  g: number;
+  b: number;
+}
+
+export interface RegionColors {
+  /** Pixels measured. */
+  count: number;
+  mean: Rgb;
+  /** The same pixels in the baseline (when given): what was there before. */
+  around: Rgb;
+  /** Light, unsaturated pixels among them (a grey or white glassy sheen). */
+  greyish: number;
+  mask: Mask;
+}
+
+export interface RegionOptions {
+  /** Only pixels inside this client box (CSS px = screenshot px at device scale 1). */
+  box?: { left: number; top: number; right: number; bottom: number };
+  /** Only pixels where a click would land on the organ (sampled every 4 px). */
+  onlyOrgan?: boolean;
+  /** Only pixels that changed from this screenshot (by more than a little). */
+  changedFrom?: Buffer;
+  /** With `changedFrom`: only the changed region connected to this point (within 40 px of it, growing). */
+  near?: { x: number; y: number };
+  /** Exactly these pixels. */
+  mask?: Mask;
+}
+
+/** Mean colour of the pixels of `png` that `options` pick. */
+export async function regionColors(
+  page: Page,
+  png: Buffer,
+  baseline: Buffer | null,
+  options: RegionOptions,
+): Promise<RegionColors> {
+  let organ: number[] | null = null;
+  if (options.onlyOrgan) {
+    organ = await page.evaluate((box) => {
+      const out: number[] = [];
+      const w = window.innerWidth;
+      for (let y = Math.ceil(box.top); y < box.bottom; y += 4) {
+        for (let x = Math.ceil(box.left); x < box.right; x += 4)
+          if (window.bloodstream!.hits(x, y)) out.push(y * w + x);
+      }
+      return out;
+    }, options.box!);
+  }
+  return page.evaluate(
+    async ({ b64, base64, changed64, box, organ, mask, near }) => {
+      const decode = async (png: string) => {
+        const bytes = Uint8Array.from(atob(png), (c) => c.charCodeAt(0));
+        const bitmap = await createImageBitmap(new Blob([bytes], { type: "image/png" }));
+        const canvas = new OffscreenCanvas(bitmap.width, bitmap.height);
+        const ctx = canvas.getContext("2d")!;
+        ctx.drawImage(bitmap, 0, 0);
+        return ctx.getImageData(0, 0, bitmap.width, bitmap.height);
+      };
+      const img = await decode(b64);
+      const { data, width, height } = img;
+      const base = base64 ? (await decode(base64)).data : null;
+      const changed = changed64 ? (await decode(changed64)).data : null;
+      let pick: number[] = [];
+      if (mask) pick = mask;
+      else if (organ) pick = organ;
+      else {
+        const x0 = box ? Math.max(0, Math.ceil(box.left)) : 0;
+        const x1 = box ? Math.min(width, Math.floor(box.right)) : width;
+        const y0 = box ? Math.max(0, Math.ceil(box.top)) : 0;
+        const y1 = box ? Math.min(height, Math.floor(box.bottom)) : height;
+        const differs = (i: number) =>
+          !changed ||
+          Math.abs(data[4 * i] - changed[4 * i]) +
+            Math.abs(data[4 * i + 1] - changed[4 * i + 1]) +
+            Math.abs(data[4 * i + 2] - changed[4 * i + 2]) >
+            45;
+        if (near && changed) {
+          // Grow from the pixels changed near the point, through changed pixels (the connected stain of blood).
+          const seen = new Uint8Array(width * height);
+          const stack: number[] = [];
+          for (let y = Math.max(0, near.y - 40); y < Math.min(height, near.y + 40); y++) {
+            for (let x = Math.max(0, near.x - 40); x < Math.min(width, near.x + 40); x++) {
+              const i = y * width + x;
+              if (differs(i)) {
+                seen[i] = 1;
+                stack.push(i);
+              }
+            }
+          }
+          while (stack.length) {
+            const i = stack.pop()!;
+            pick.push(i);
+            const x = i % width;
+            const y = (i - x) / width;
+            for (const [dx, dy] of [
+              [1, 0],
+              [-1, 0],
+              [0, 1],
+              [0, -1],
+            ]) {
+              const nx = x + dx;
+              const ny = y + dy;
+              if (nx < x0 || ny < y0 || nx >= x1 || ny >= y1) continue;
+              const j = ny * width + nx;
+              if (!seen[j] && differs(j)) {
+                seen[j] = 1;
+                stack.push(j);
+              }
+            }
+          }
+        } else {
+          for (let y = y0; y < y1; y++)
+            for (let x = x0; x < x1; x++) if (differs(y * width + x)) pick.push(y * width + x);
+        }
+      }
+      const sum = { r: 0, g: 0, b: 0 };
+      const was = { r: 0, g: 0, b: 0 };
+      let greyish = 0;
+      for (const i of pick) {
+        const r = data[4 * i];
+        const g = data[4 * i + 1];
+        const b = data[4 * i + 2];
+        sum.r += r;
+        sum.g += g;
+        sum.b += b;
+        if (Math.max(r, g, b) > 110 && Math.max(r, g, b) - Math.min(r, g, b) < 30) greyish++;
+        if (base) {
+          was.r += base[4 * i];
+          was.g += base[4 * i + 1];
+          was.b += base[4 * i + 2];
+        }
+      }
+      const n = Math.max(1, pick.length);
+      return {
+        count: pick.length,
+        mean: { r: sum.r / n, g: sum.g / n, b: sum.b / n },
+        around: { r: was.r / n, g: was.g / n, b: was.b / n },
+        greyish,
+        mask: pick,
+      };
+    },
+    {
+      b64: png.toString("base64"),
+      base64: baseline?.toString("base64") ?? null,
+      changed64: options.changedFrom?.toString("base64") ?? null,
+      box: options.box ?? null,
+      organ,
+      mask: options.mask ?? null,
+      near: options.near ?? null,
+    },
+  );
+}
+
+/** The blood that `withBlood` shows over `clean` (same view): its horizontal run and its typical vertical thickness, px. */
+export async function streak(
+  page: Page,
+  withBlood: Buffer,
+  clean: Buffer,
+): Promise<{ count: number; width: number; thickness: number }> {
+  return page.evaluate(
+    async ({ a64, b64 }) => {
+      const decode = async (png: string) => {
+        const bytes = Uint8Array.from(atob(png), (c) => c.charCodeAt(0));
+        const bitmap = await createImageBitmap(new Blob([bytes], { type: "image/png" }));
+        const canvas = new OffscreenCanvas(bitmap.width, bitmap.height);
+        const ctx = canvas.getContext("2d")!;
+        ctx.drawImage(bitmap, 0, 0);
+        return ctx.getImageData(0, 0, bitmap.width, bitmap.height);
+      };
+      const a = await decode(a64);
+      const b = (await decode(b64)).data;
+      const { data, width, height } = a;
+      const columns = new Uint32Array(width);
+      let count = 0;
+      // The bottom rows hold the status line, which changes every frame.
+      for (let y = 0; y < height - 40; y++) {
+        for (let x = 0; x < width; x++) {
+          const i = 4 * (y * width + x);
+          const d = Math.abs(data[i] - b[i]) + Math.abs(data[i + 1] - b[i + 1]) + Math.abs(data[i + 2] - b[i + 2]);
+          // Blood over the clean view: changed, and red well above green.
+          if (d > 45 && data[i] > 2.2 * data[i + 1]) {
+            columns[x]++;
+            count++;
+          }
+        }
+      }
+      const used = [...columns.keys()].filter((x) => columns[x] > 0);
+      const lo = used[Math.floor(used.length * 0.02)] ?? 0;
+      const hi = used[Math.floor(used.length * 0.98)] ?? 0;
+      const thick = used.map((x) => columns[x]).sort((p, q) => p - q);
+      return { count, width: hi - lo, thickness: thick[Math.floor(thick.length / 2)] ?? 0 };
+    },
+    { a64: withBlood.toString("base64"), b64: clean.toString("base64") },
+  );
+}

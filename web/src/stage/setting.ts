@@ -1,0 +1,208 @@
+// The setting the organ lies in: a surgical drape under it (not a void). The drape is a
+// softly folded sheet of green cotton, flat where the organ rests, with a contact shadow
+// under the organ baked into its vertex colours, and it soaks up the drops that fall on
+// it (a dark splash where each lands). It lies in the world: turning the organ does not
+// turn it, and `rest()` lowers or raises it to the organ's lowest point.
+import {
+  BufferAttribute,
+  Color,
+  DataTexture,
+  LinearFilter,
+  LinearMipmapLinearFilter,
+  Mesh,
+  MeshStandardMaterial,
+  PlaneGeometry,
+  RepeatWrapping,
+  SRGBColorSpace,
+  Vector3,
+  type Object3D,
+} from "three";
+
+/** The drape's cotton (sRGB): the green of surgical drapes. */
+const DRAPE_COLOR = 0x2f6a5e;
+/** Dried blood in cotton (linear multiplier of the drape's colour). */
+const SOAKED = new Color(0.32, 0.05, 0.04);
+const SEGMENTS = 200;
+/** The organ size (bounding radius, m) the drape's cloth and folds are made for: a liver's. */
+const REFERENCE_RADIUS = 0.15;
+/** A drop of `v` mL spreads in cotton to this radius per cube root of mL, meters. */
+const SPLASH_PER_CBRT_ML = 0.022;
+
+export class Drape extends Mesh<PlaneGeometry, MeshStandardMaterial> {
+  /** Half the drape's side, meters. */
+  readonly halfSize: number;
+  private readonly colors: BufferAttribute;
+  private readonly shade: Float32Array;
+  private readonly soak: Float32Array;
+
+  /** A drape `size` m across, flat in the middle `flat` m across. */
+  constructor(size: number, flat: number) {
+    const geometry = new PlaneGeometry(size, size, SEGMENTS, SEGMENTS);
+    geometry.rotateX(-Math.PI / 2);
+    foldOutside(geometry, flat / 2, size);
+    geometry.computeVertexNormals();
+    const count = geometry.getAttribute("position").count;
+    const colors = new BufferAttribute(new Float32Array(count * 3).fill(1), 3);
+    geometry.setAttribute("color", colors);
+    super(
+      geometry,
+      new MeshStandardMaterial({
+        color: new Color(DRAPE_COLOR),
+        map: weaveTexture(),
+        roughness: 0.95,
+        metalness: 0,
+        vertexColors: true,
+      }),
+    );
+    this.name = "drape";
+    this.halfSize = size / 2;
+    this.colors = colors;
+    this.shade = new Float32Array(count).fill(1);
+    this.soak = new Float32Array(count);
+  }
+
+  /**
+   * Moves the drape to just under `organ`'s lowest point (world), sized for an organ of
+   * bounding radius `radius` m (the cloth is made for one of REFERENCE_RADIUS), and bakes
+   * its contact shadow.
+   */
+  rest(organ: Object3D, radius: number): void {
+    organ.updateWorldMatrix(true, true);
+    const points: Vector3[] = [];
+    organ.traverse((o) => {
+      const mesh = o as Mesh;
+      if (!mesh.isMesh || o.name !== "tissue") return;
+      const position = mesh.geometry.getAttribute("position");
+      for (let i = 0; i < position.count; i += 5) {
+        points.push(new Vector3().fromBufferAttribute(position, i).applyMatrix4(mesh.matrixWorld));
+      }
+    });
+    if (points.length === 0) return;
+    const minY = points.reduce((m, q) => Math.min(m, q.y), Infinity);
+    this.scale.setScalar(Math.max(radius, 1e-4) / REFERENCE_RADIUS);
+    this.position.set(0, minY - 0.002 * this.scale.y, 0);
+    this.updateMatrixWorld(true);
+    this.bakeShadow(points.map((q) => this.worldToLocal(q)));
+  }
+
+  /** A drop of `volume` mL landed at world point `at`: the cotton soaks it up. */
+  splash(at: Vector3, volume: number): void {
+    const local = this.worldToLocal(at.clone());
+    const radius = SPLASH_PER_CBRT_ML * Math.cbrt(Math.max(0.005, volume));
+    const position = this.geometry.getAttribute("position");
+    const seed = at.x * 7919 + at.z * 104729;
+    for (let i = 0; i < position.count; i++) {
+      const dx = position.getX(i) - local.x;
+      const dz = position.getZ(i) - local.z;
+      if (Math.abs(dx) > radius || Math.abs(dz) > radius) continue;
+      // Cotton wicks unevenly: a ragged edge.
+      const reach = radius * (0.7 + 0.3 * Math.sin(6 * Math.atan2(dz, dx) + seed) ** 2);
+      const d = Math.hypot(dx, dz) / reach;
+      if (d < 1) this.soak[i] = Math.min(1, this.soak[i] + (1 - d * d) * 0.9);
+    }
+    this.updateColors();
+  }
+
+  /** Clears the soaked blood (a new organ). */
+  clean(): void {
+    this.soak.fill(0);
+    this.updateColors();
+  }
+
+  dispose(): void {
+    this.geometry.dispose();
+    this.material.map?.dispose();
+    this.material.dispose();
+  }
+
+  /** Darkens the cotton under and around the organ (what the room's light cannot reach). */
+  private bakeShadow(points: Vector3[]): void {
+    const minY = points.reduce((m, q) => Math.min(m, q.y), Infinity);
+    const position = this.geometry.getAttribute("position");
+    const cell = 0.01;
+    const half = this.halfSize;
+    const n = Math.ceil((2 * half) / cell);
+    const cover = new Float32Array(n * n);
+    for (const q of points) {
+      const i = Math.floor((q.x + half) / cell);
+      const j = Math.floor((q.z + half) / cell);
+      if (i < 0 || j < 0 || i >= n || j >= n) continue;
+      // Lower parts of the organ shade more: they are closer to the cloth.
+      cover[j * n + i] = Math.max(cover[j * n + i], Math.exp(-(q.y - minY) / 0.03));
+    }
+    for (let v = 0; v < position.count; v++) {
+      const x = position.getX(v);
+      const z = position.getZ(v);
+      let sum = 0;
+      let weight = 0;
+      const ci = Math.floor((x + half) / cell);
+      const cj = Math.floor((z + half) / cell);
+      for (let dj = -4; dj <= 4; dj++) {
+        for (let di = -4; di <= 4; di++) {
+          const i = ci + di;
+          const j = cj + dj;
+          if (i < 0 || j < 0 || i >= n || j >= n) continue;
+          const w = Math.exp(-(di * di + dj * dj) / 8);
+          sum += w * cover[j * n + i];
+          weight += w;
+        }
+      }
+      this.shade[v] = 1 - 0.75 * Math.min(1, (2.2 * sum) / Math.max(weight, 1e-9));
+    }
+    this.updateColors();
+  }
+
+  private updateColors(): void {
+    const c = this.colors.array as Float32Array;
+    for (let v = 0; v < this.shade.length; v++) {
+      const s = this.soak[v];
+      c[3 * v] = this.shade[v] * (1 + (SOAKED.r - 1) * s);
+      c[3 * v + 1] = this.shade[v] * (1 + (SOAKED.g - 1) * s);
+      c[3 * v + 2] = this.shade[v] * (1 + (SOAKED.b - 1) * s);
+    }
+    this.colors.needsUpdate = true;
+  }
+}
+
+/** Soft folds in the cloth beyond `flatRadius` of the centre (where the organ lies flat). */
+function foldOutside(geometry: PlaneGeometry, flatRadius: number, size: number): void {
+  const position = geometry.getAttribute("position");
+  for (let i = 0; i < position.count; i++) {
+    const x = position.getX(i);
+    const z = position.getZ(i);
+    const r = Math.hypot(x, z);
+    const t = Math.min(1, Math.max(0, (r - flatRadius) / (0.5 * size - flatRadius)));
+    const fold =
+      0.006 * Math.sin(x * 31 + 1.3 * Math.sin(z * 11)) +
+      0.004 * Math.sin(z * 23 + 0.7 * x * 9) +
+      0.003 * Math.sin((x + z) * 47);
+    // The sheet also rises a little away from the organ (draped over the patient).
+    position.setY(i, t * t * (fold + 0.05 * t));
+  }
+}
+
+/** Woven cotton, made here: a plain weave of slightly uneven threads, repeated over the drape. */
+function weaveTexture(): DataTexture {
+  const size = 64;
+  const data = new Uint8Array(size * size * 4);
+  for (let y = 0; y < size; y++) {
+    for (let x = 0; x < size; x++) {
+      const threadX = Math.sin((x / size) * Math.PI * 16) ** 2;
+      const threadY = Math.sin((y / size) * Math.PI * 16) ** 2;
+      const over = (Math.floor((x / size) * 16) + Math.floor((y / size) * 16)) % 2 === 0;
+      const v = 0.78 + 0.22 * (over ? threadX : threadY) - 0.06 * Math.sin(x * 1.7 + y * 0.3) ** 2;
+      const i = (y * size + x) * 4;
+      data[i] = data[i + 1] = data[i + 2] = Math.round(255 * Math.min(1, v));
+      data[i + 3] = 255;
+    }
+  }
+  const texture = new DataTexture(data, size, size);
+  texture.wrapS = texture.wrapT = RepeatWrapping;
+  texture.repeat.set(90, 90);
+  texture.colorSpace = SRGBColorSpace;
+  texture.generateMipmaps = true;
+  texture.magFilter = LinearFilter;
+  texture.minFilter = LinearMipmapLinearFilter;
+  texture.needsUpdate = true;
+  return texture;
+}
