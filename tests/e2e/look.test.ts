@@ -2,8 +2,8 @@
 // `npm run shots` (tests/output/shots/: the organ before a cut, a fresh cut at 5 s, the
 // rivulet at 30 s, a pool, a drip, old blood after several minutes of ageing, the turned
 // organ, the stain after the blood is cleared) and checks on them what a picture can show:
-// blood is a dark saturated red distinct from the tissue, the rivulet is a streak wider
-// than it is thick where it runs across the view, the stain stays after a reset, and old
+// blood is a dark saturated red distinct from the tissue, the rivulet is a streak far
+// longer than it is thick where it runs across the view, the stain stays after a reset, and old
 // blood is darker and browner than fresh. Every wait is on the page's state, not on time.
 import { afterAll, beforeAll, describe, expect, inject, it } from "vitest";
 import { mkdirSync, writeFileSync } from "node:fs";
@@ -24,6 +24,9 @@ const SHOTS = join(OUTPUT, "shots");
 const AGE_SCALE = 12;
 /** Bleeding updates per drawn frame: software WebGL draws a frame or two a second, the bleeding runs on. */
 const FAST_FORWARD = 20;
+
+/** The turned view of the shots (yaw, degrees): the first rivulet runs across it. */
+const TURNED_YAW = 75;
 
 let browser: Browser;
 let page: Page;
@@ -81,7 +84,7 @@ describe("the look of blood on the liver", () => {
     // Its tissue is a red-brown, not blood: green and blue stay well up with red.
     const organ = await regionColors(page, png, null, { box, onlyOrgan: true });
     console.log("tissue", organ);
-    expect(organ.count).toBeGreaterThan(20_000);
+    expect(organ.count).toBeGreaterThan(2_000); // samples every 4 px
     expect(organ.mean.r).toBeGreaterThan(organ.mean.g * 1.4);
     expect(organ.mean.g / organ.mean.r).toBeGreaterThan(0.35);
   });
@@ -112,6 +115,10 @@ describe("the look of blood on the liver", () => {
     const blood = await regionColors(page, png, before, { changedFrom: before, near: cut });
     console.log("fresh blood", blood.mean, blood.count, "tissue around", blood.around);
     fresh = blood.mask;
+    // A film running across the view: a streak far longer than it is thick, not a blob.
+    const band = streak(blood.mask, 960);
+    console.log("rivulet on screen", band);
+    expect(band.length).toBeGreaterThan(6 * band.thickness);
     expect(blood.count).toBeGreaterThan(150);
     // Blood: a dark saturated red (green and blue far below red)…
     expect(blood.mean.r).toBeGreaterThan(60);
@@ -123,20 +130,40 @@ describe("the look of blood on the liver", () => {
     expect(blood.greyish).toBeLessThan(0.02 * blood.count);
   });
 
-  it("shows a pool or a drip where the blood goes", async () => {
-    // The stream runs on until it pools or drips (or the minute is up).
+  it("drips: a falling drop is drawn as a drop", async () => {
+    // Drops are in the air for a few frames' worth of bleeding: no fast-forward, and the
+    // bleeding pauses (the picture still draws) as soon as one falls.
+    await page.evaluate(() => window.bloodstream!.look.fastForward(2));
     await page.waitForFunction(
       () => {
-        const s = window.bloodstream!.stats();
-        return s.pools > 0 || s.drops > 0 || window.bloodstream!.look.bleedingTime() > 90;
+        if (window.bloodstream!.stats().drops === 0) return false;
+        window.bloodstream!.look.pause(true);
+        return true;
       },
       null,
-      { timeout: 400_000, polling: 100 },
+      { timeout: 400_000, polling: 50 },
     );
+    await frames(2);
+    await shot("5-drip");
     const s = await page.evaluate(() => window.bloodstream!.stats());
-    console.log("pool or drip", s);
-    await shot(s.drops > 0 ? "5-drip" : "4-pool");
-    expect(s.pools + s.drops).toBeGreaterThan(0);
+    console.log("drip", s);
+    expect(s.drops).toBeGreaterThan(0);
+    await page.evaluate((n) => {
+      window.bloodstream!.look.pause(false);
+      window.bloodstream!.look.fastForward(n);
+    }, FAST_FORWARD);
+  });
+
+  it("pools: the blood that drips off gathers in a pool on the drape", async () => {
+    // On this liver every stream ends hanging from an edge and dripping (no basin on top):
+    // the pool is where the drops land.
+    await page.waitForFunction(() => window.bloodstream!.look.floorBlood() >= 0.5, null, {
+      timeout: 400_000,
+      polling: 200,
+    });
+    await frames(2);
+    await shot("4-pool");
+    expect(await page.evaluate(() => window.bloodstream!.look.floorBlood())).toBeGreaterThanOrEqual(0.5);
   });
 
   it("ages: old blood is darker and browner than fresh", async () => {
@@ -154,10 +181,10 @@ describe("the look of blood on the liver", () => {
     await page.evaluate(() => window.bloodstream!.look.ageScale(1));
   });
 
-  it("shows the turned organ, its rivulet a flat streak across the view, and the stain after a reset", async () => {
-    await page.evaluate(() => window.bloodstream!.look.turn(75, 0));
+  it("shows the turned organ, and the stain after a reset", async () => {
+    await page.evaluate((yaw) => window.bloodstream!.look.turn(yaw, 0), TURNED_YAW);
     await frames(3);
-    const turned = await shot("7-turned-organ");
+    await shot("7-turned-organ");
     await page.evaluate(() => window.bloodstream!.look.turn(0, 0));
     await page.evaluate(() => window.bloodstream!.look.reset());
     await frames(3);
@@ -170,15 +197,6 @@ describe("the look of blood on the liver", () => {
       0.85 * (before.mean.r + before.mean.g + before.mean.b),
     );
     expect(after.mean.g / after.mean.r).toBeGreaterThan(0.25);
-    // In the turned view the rivulet runs across the screen: far wider than it is thick.
-    await page.evaluate(() => window.bloodstream!.look.turn(75, 0));
-    await frames(3);
-    const turnedClean = await page.screenshot();
-    const band = await streak(page, turned, turnedClean);
-    console.log("turned rivulet", band);
-    expect(band.count).toBeGreaterThan(100);
-    expect(band.width).toBeGreaterThan(4 * band.thickness);
-    await page.evaluate(() => window.bloodstream!.look.turn(0, 0));
   });
 
   it("logged no console errors", () => {

@@ -157,45 +157,35 @@ export async function regionColors(
   );
 }
 
-/** The blood that `withBlood` shows over `clean` (same view): its horizontal run and its typical vertical thickness, px. */
-export async function streak(
-  page: Page,
-  withBlood: Buffer,
-  clean: Buffer,
-): Promise<{ count: number; width: number; thickness: number }> {
-  return page.evaluate(
-    async ({ a64, b64 }) => {
-      const decode = async (png: string) => {
-        const bytes = Uint8Array.from(atob(png), (c) => c.charCodeAt(0));
-        const bitmap = await createImageBitmap(new Blob([bytes], { type: "image/png" }));
-        const canvas = new OffscreenCanvas(bitmap.width, bitmap.height);
-        const ctx = canvas.getContext("2d")!;
-        ctx.drawImage(bitmap, 0, 0);
-        return ctx.getImageData(0, 0, bitmap.width, bitmap.height);
-      };
-      const a = await decode(a64);
-      const b = (await decode(b64)).data;
-      const { data, width, height } = a;
-      const columns = new Uint32Array(width);
-      let count = 0;
-      // The bottom rows hold the status line, which changes every frame.
-      for (let y = 0; y < height - 40; y++) {
-        for (let x = 0; x < width; x++) {
-          const i = 4 * (y * width + x);
-          const d = Math.abs(data[i] - b[i]) + Math.abs(data[i + 1] - b[i + 1]) + Math.abs(data[i + 2] - b[i + 2]);
-          // Blood over the clean view: changed, and red well above green.
-          if (d > 45 && data[i] > 2.2 * data[i + 1]) {
-            columns[x]++;
-            count++;
-          }
-        }
-      }
-      const used = [...columns.keys()].filter((x) => columns[x] > 0);
-      const lo = used[Math.floor(used.length * 0.02)] ?? 0;
-      const hi = used[Math.floor(used.length * 0.98)] ?? 0;
-      const thick = used.map((x) => columns[x]).sort((p, q) => p - q);
-      return { count, width: hi - lo, thickness: thick[Math.floor(thick.length / 2)] ?? 0 };
-    },
-    { a64: withBlood.toString("base64"), b64: clean.toString("base64") },
-  );
+/**
+ * The shape of a patch of pixels (a mask of a `width`-px-wide screenshot): its length along
+ * its main axis (2nd to 98th percentile), its mean thickness across it (pixels / length),
+ * and the main axis' angle from the horizontal, degrees.
+ */
+export function streak(mask: Mask, width: number): { count: number; length: number; thickness: number; angle: number } {
+  const n = mask.length;
+  if (n === 0) return { count: 0, length: 0, thickness: 0, angle: 0 };
+  let mx = 0;
+  let my = 0;
+  for (const i of mask) {
+    mx += i % width;
+    my += Math.floor(i / width);
+  }
+  mx /= n;
+  my /= n;
+  let xx = 0;
+  let xy = 0;
+  let yy = 0;
+  for (const i of mask) {
+    const dx = (i % width) - mx;
+    const dy = Math.floor(i / width) - my;
+    xx += dx * dx;
+    xy += dx * dy;
+    yy += dy * dy;
+  }
+  const theta = 0.5 * Math.atan2(2 * xy, xx - yy);
+  const along = mask.map((i) => ((i % width) - mx) * Math.cos(theta) + (Math.floor(i / width) - my) * Math.sin(theta));
+  along.sort((a, b) => a - b);
+  const length = along[Math.floor(n * 0.98)] - along[Math.floor(n * 0.02)];
+  return { count: n, length, thickness: n / Math.max(1, length), angle: (theta * 180) / Math.PI };
 }

@@ -20,9 +20,9 @@ type ModelSource = { url: URL; name: string } | { files: File[] };
  *   normalAt(x, y)      the world normal of the organ there ([x, y, z]), or null
  *   sourceCount()       cuts made so far (all layers)
  *   stats()             tiles, static tiles, polygonizations, fps, …
- *   look                for the screenshots (npm run shots): turn(yaw°, pitch°), reset() the
- *                       blood, ageScale(×) the ageing time-lapse, fastForward(n) bleeding
- *                       updates per frame, bleedingTime() in seconds
+ *   look                for the screenshots (npm run shots): turn(yaw°, pitch°), pause(on), reset() the blood,
+ *                       ageScale(×) the ageing time-lapse, fastForward(n) bleeding updates
+ *                       per frame, bleedingTime() in seconds, floorBlood() mL on the drape
  */
 export interface BloodstreamHook {
   ready: boolean;
@@ -35,10 +35,12 @@ export interface BloodstreamHook {
   stats(): ReturnType<Demo["stats"]>;
   look: {
     turn(yaw: number, pitch: number): void;
+    pause(paused: boolean): void;
     reset(): void;
     ageScale(scale: number): void;
     fastForward(updates: number): void;
     bleedingTime(): number;
+    floorBlood(): number;
   };
 }
 
@@ -85,10 +87,12 @@ async function main(): Promise<void> {
     stats: () => demo.stats(),
     look: {
       turn: (yaw, pitch) => demo.setTurn(yaw, pitch),
+      pause: (paused) => (demo.params.paused = paused),
       reset: () => demo.reset(),
       ageScale: (scale) => (demo.stage.bloodAgeScale = scale),
       fastForward: (updates) => (demo.stage.fastForward = updates),
       bleedingTime: () => demo.stage.bleedingTime,
+      floorBlood: () => demo.stage.floorPools.volume,
     },
   };
   window.bloodstream = hook;

@@ -119,8 +119,8 @@ const BLOOD_COLOR = /* glsl */ `
   // Linear colours: fresh thick = the material colour, fresh thin lighter and warmer;
   // old blood dark reddish brown.
   vec3 freshThin = vec3(0.30, 0.012, 0.009);
-  vec3 oldThick = vec3(0.055, 0.018, 0.010);
-  vec3 oldThin = vec3(0.15, 0.052, 0.028);
+  vec3 oldThick = vec3(0.024, 0.0095, 0.005);
+  vec3 oldThin = vec3(0.058, 0.024, 0.012);
   vec3 fresh = mix(freshThin, bloodFresh, bloodThick);
   vec3 old = mix(oldThin, oldThick, bloodThick);
   vec3 c = mix(fresh, old, bloodAged);
@@ -145,7 +145,7 @@ const BLOOD_HUE = /* glsl */ `
   // Keep blood's hue at every angle: green and blue stay well below red, except in the
   // brightest part of the key light's highlight.
   float peak = max(max(outgoingLight.r, outgoingLight.g), 1e-5);
-  float allow = mix(mix(0.34, 0.6, bloodAged), 0.92, smoothstep(0.9, 2.2, peak));
+  float allow = mix(mix(0.12, 0.5, bloodAged), 0.9, smoothstep(1.0, 2.4, peak));
   outgoingLight.g = min(outgoingLight.g, outgoingLight.r * allow);
   outgoingLight.b = min(outgoingLight.b, outgoingLight.r * allow);
 }

@@ -8,6 +8,7 @@
 //                           ├ tissue (Mesh of surface.mesh(): what is drawn is what is walked)
 //                           └ one BleedingView per layer (the surface's frame, meters)
 //                ─ drape (setting.ts: in the world, under the organ's lowest point)
+//                ─ floorPools (the blood gathered on the drape)
 //
 // Gravity stays world-down: each view turns it into the model's frame, so when the organ
 // turns new blood runs toward the new "down" while blood already laid stays on the tissue.
@@ -19,7 +20,8 @@ import type { BleedingOptions } from "../core/stream.js";
 import type { Surface, SurfaceInfo } from "../core/surface.js";
 import type { Vec3 } from "../core/types.js";
 import type { BleedingViewStats } from "../render/BleedingView.js";
-import { createTissueMaterial } from "../render/materials.js";
+import { FloorPools } from "../render/FloorPools.js";
+import { createBloodMaterial, createTissueMaterial, setBloodAgeScale, setBloodTime } from "../render/materials.js";
 import { TissueStain, type StainSink } from "../render/stain.js";
 import { geometryFromMesh } from "../render/surfaceGeometry.js";
 import { listenForClicks } from "./clicks.js";
@@ -57,12 +59,15 @@ export class OrganStage {
   bleedRate: number | undefined;
   /** The cloth the organ lies on (drops that miss the organ land on it). */
   readonly drape = new Drape(1.4, 0.36);
+  /** Blood that dripped onto the drape, in puddles. */
+  readonly floorPools: FloorPools;
   /** How fast blood ages on screen: 1 real time, more a time-lapse of its ageing. */
   bloodAgeScale = 1;
   /** Bleeding updates per frame: more than 1 fast-forwards the blood (each update steps at most the view's `maxStep`). */
   fastForward = 1;
 
   private readonly tissueMaterial = createTissueMaterial();
+  private readonly floorBlood = createBloodMaterial();
   private readonly raycaster = new Raycaster();
   private readonly listener: LayerListener;
   private cutOptions: CutOptions = {};
@@ -81,7 +86,8 @@ export class OrganStage {
     this.model.name = "model";
     this.organ.rotation.order = "YXZ";
     this.organ.add(this.model);
-    this.scene.add(this.organ, this.drape);
+    this.floorPools = new FloorPools(this.floorBlood);
+    this.scene.add(this.organ, this.drape, this.floorPools);
   }
 
   /** The organ's surface facts (triangles, size, units chosen), or null before one is shown. */
@@ -171,6 +177,7 @@ export class OrganStage {
     shown.tissue.geometry.dispose();
     shown.surface.free();
     this.drape.clean();
+    this.floorPools.clearAll();
     this.dirty = true;
   }
 
@@ -228,6 +235,8 @@ export class OrganStage {
     if (layers) layers.ageScale = this.bloodAgeScale;
     const updates = Math.max(1, Math.round(this.fastForward));
     for (let i = 0; i < updates; i++) layers?.update(dt);
+    setBloodTime(this.floorBlood, layers?.time ?? 0);
+    setBloodAgeScale(this.floorBlood, this.bloodAgeScale);
     const changed = this.dirty || (layers?.busy ?? false);
     this.dirty = false;
     return changed;
@@ -236,6 +245,7 @@ export class OrganStage {
   /** Clears all blood; stopped layers run again. */
   reset(): void {
     this.shown?.layers.reset();
+    this.floorPools.clearAll();
     this.dirty = true;
   }
 
@@ -257,6 +267,8 @@ export class OrganStage {
     this.detach();
     this.tissueMaterial.dispose();
     this.drape.dispose();
+    this.floorPools.dispose();
+    this.floorBlood.dispose();
   }
 
   /** Centres the model and frames the camera on it. */
@@ -272,7 +284,10 @@ export class OrganStage {
   /** Lays the drape under the organ as it lies now. */
   private restOnDrape(): void {
     const box = this.tissue?.geometry.boundingBox;
-    if (box) this.drape.rest(this.organ, box.getSize(new Vector3()).length() / 2);
+    if (!box) return;
+    this.drape.rest(this.organ, box.getSize(new Vector3()).length() / 2);
+    // Just above the cloth, so the puddles do not flicker into it.
+    this.floorPools.position.set(0, this.drape.position.y + 0.0003, 0);
   }
 
   /** The drape's plane in the model's frame, where the core lands drops that miss the organ. */
@@ -289,7 +304,11 @@ export class OrganStage {
       stainBalls: (balls) => stain.paintBalls(balls),
       stainSplash: (e) => {
         if (e.kind === "land") stain.paintSplash(e.position, e.volume);
-        else this.drape.splash(this.model.localToWorld(new Vector3(...e.position)), e.volume);
+        else {
+          const at = this.model.localToWorld(new Vector3(...e.position));
+          this.drape.splash(at, e.volume);
+          this.floorPools.land(at.sub(this.floorPools.position), e.volume, e.time);
+        }
       },
     };
   }

@@ -82,8 +82,8 @@ export function addReflections(scene: Scene, renderer: WebGLRenderer): void {
  */
 export function frameCamera(camera: PerspectiveCamera, controls: OrbitControls | null, radius: number): void {
   const fov = (camera.fov * Math.PI) / 180;
-  const distance = (radius / Math.sin(fov / 2)) * 1.25;
-  const target = new Vector3(0, -0.12 * radius, 0.12 * radius);
+  const distance = (radius / Math.sin(fov / 2)) * 0.85;
+  const target = new Vector3(0, 0, 0.1 * radius);
   camera.near = distance / 100;
   camera.far = distance * 10;
   camera.position.set(0.18 * distance, 0.62 * distance, 0.78 * distance).add(target);

@@ -21,7 +21,7 @@ import {
 /** The drape's cotton (sRGB): the green of surgical drapes. */
 const DRAPE_COLOR = 0x2f6a5e;
 /** Dried blood in cotton (linear multiplier of the drape's colour). */
-const SOAKED = new Color(0.32, 0.05, 0.04);
+const SOAKED = new Color(0.5, 0.06, 0.05);
 const SEGMENTS = 200;
 /** The organ size (bounding radius, m) the drape's cloth and folds are made for: a liver's. */
 const REFERENCE_RADIUS = 0.15;
