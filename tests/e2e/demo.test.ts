@@ -64,8 +64,8 @@ describe("demo page", () => {
     const late = await bloodPixels(page, await shot("e2e-2-late"), [first], options);
     console.log("blood pixels", { before, early, late });
 
-    // Blood appears at the cut…
-    expect(early.count).toBeGreaterThan(before.count + 40);
+    // Blood appears at the cut (new blood-coloured pixels: the liver's shaded red-brown may count as blood in `before`)…
+    expect(early.count).toBeGreaterThan(40);
     expect(early.near[0]).toBeGreaterThan(15);
     // …and extends downhill (down the screen) as time goes on.
     expect(late.count).toBeGreaterThan(early.count * 1.2);

@@ -131,9 +131,9 @@ describe("the look of blood on the liver", () => {
   });
 
   it("drips: a falling drop is drawn as a drop", async () => {
-    // Drops are in the air for a few frames' worth of bleeding: no fast-forward, and the
+    // A drop falls from the edge to the drape in about one update (1/20 s): no fast-forward, and the
     // bleeding pauses (the picture still draws) as soon as one falls.
-    await page.evaluate(() => window.bloodstream!.look.fastForward(2));
+    await page.evaluate(() => window.bloodstream!.look.fastForward(1));
     await page.waitForFunction(
       () => {
         if (window.bloodstream!.stats().drops === 0) return false;

@@ -16,4 +16,7 @@ export type {
 export { surfaceFromMesh, worldScale } from "./meshSurface.js";
 export { geometryFromMesh } from "./surfaceGeometry.js";
 export { createTissueMaterial, createBloodMaterial, createWoundMaterial } from "./materials.js";
+export { setBloodTime, setBloodAgeScale, BLOOD_AGEING } from "./materials.js";
+export { TissueStain } from "./stain.js";
+export type { StainSink } from "./stain.js";
 export type { TissueMaterialOptions, BloodMaterialOptions } from "./materials.js";

@@ -64,8 +64,23 @@ function valueNoise(u: number, v: number, n: number, seed: number): number {
   return a + (b - a) * s(fy);
 }
 
+/** The texels, made once per page (every organ on it shares them; each gets its own texture). */
+let texels: Uint8Array | null = null;
+
 /** The detail texture: R height, G roughness (0–255), tiling seamlessly. */
 export function createTissueDetailTexture(): DataTexture {
+  texels ??= makeTexels();
+  const texture = new DataTexture(texels, SIZE, SIZE, RGBAFormat, UnsignedByteType);
+  texture.wrapS = texture.wrapT = RepeatWrapping;
+  texture.magFilter = LinearFilter;
+  texture.minFilter = LinearMipmapLinearFilter;
+  texture.generateMipmaps = true;
+  texture.name = "tissue detail";
+  texture.needsUpdate = true;
+  return texture;
+}
+
+function makeTexels(): Uint8Array {
   const data = new Uint8Array(SIZE * SIZE * 4);
   for (let y = 0; y < SIZE; y++) {
     for (let x = 0; x < SIZE; x++) {
@@ -84,12 +99,5 @@ export function createTissueDetailTexture(): DataTexture {
       data[i + 3] = 255;
     }
   }
-  const texture = new DataTexture(data, SIZE, SIZE, RGBAFormat, UnsignedByteType);
-  texture.wrapS = texture.wrapT = RepeatWrapping;
-  texture.magFilter = LinearFilter;
-  texture.minFilter = LinearMipmapLinearFilter;
-  texture.generateMipmaps = true;
-  texture.name = "tissue detail";
-  texture.needsUpdate = true;
-  return texture;
+  return data;
 }

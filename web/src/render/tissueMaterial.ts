@@ -19,7 +19,7 @@ export interface TissueMaterialOptions {
  * Liver colour: green and blue stay above 0.45 of red (sRGB) under any light, so lit or
  * shaded tissue never passes for blood (a dark *saturated* red).
  */
-export const LIVER_COLOR = 0x70382a;
+export const LIVER_COLOR = 0x7a4232;
 /** Blood soaked into the capsule: darker, redder, but still duller than blood itself. */
 export const STAIN_COLOR = 0x36100b;
 
@@ -34,9 +34,9 @@ export function createTissueMaterial(options: TissueMaterialOptions = {}): MeshP
     metalness: 0,
     clearcoat: 0.6,
     clearcoatRoughness: 0.12,
-    sheen: 0.35,
+    sheen: 0.3,
     sheenRoughness: 0.5,
-    sheenColor: new Color(options.sheenColor ?? 0x8a4a3a),
+    sheenColor: new Color(options.sheenColor ?? 0x6a463a),
     specularIntensity: 0.5,
     side: DoubleSide,
   });
