@@ -67,14 +67,14 @@ describe("element page", () => {
   });
 
   it("bleeds from a click on the organ's middle, inside the element's box, downhill over time", async () => {
-    // A cut just below the organ's top edge in the box's middle column, on the slope facing the
-    // camera: its blood runs a long way down (near the middle it soon hangs from a lip).
+    // A cut just below the organ's top edge, a little left of the box's middle (the right lobe's
+    // slope facing the camera): its blood runs a long way down (in the middle it hangs from a lip).
     const middle = (await page.evaluate(
       ({ x, top, bottom }) => {
-        for (let y = top; y < bottom; y += 3) if (window.organ("organ").pick(x, y)) return { x, y: y + 20 };
+        for (let y = top; y < bottom; y += 3) if (window.organ("organ").pick(x, y)) return { x, y: y + 15 };
         return null;
       },
-      { x: Math.round(box.x + box.width / 2), top: Math.round(box.y), bottom: box.y + box.height },
+      { x: Math.round(box.x + 0.44 * box.width), top: Math.round(box.y), bottom: box.y + box.height },
     ))!;
     expect(middle).not.toBeNull();
     expect(await page.evaluate(({ x, y }) => window.organ("organ").pick(x, y) !== null, middle)).toBe(true);
