@@ -114,7 +114,7 @@ const BLOOD_COLOR = /* glsl */ `
   float age = max(0.0, bloodTime - vBloodData.r) * bloodAgeScale;
   bloodAged = 1.0 - exp(-age / ${BLOOD_AGEING.timeConstant.toFixed(1)});
   float depthMm = vBloodData.g > 0.0 ? vBloodData.g : ${BLOOD_AGEING.nominalDepthMm.toFixed(2)};
-  bloodThick = smoothstep(0.15, 2.5, depthMm);
+  bloodThick = smoothstep(0.15, 1.5, depthMm);
   bloodRim = 1.0 - abs(dot(normalize(vNormal), normalize(vViewPosition)));
   // Linear colours: fresh thick = the material colour, fresh thin lighter and warmer;
   // old blood dark reddish brown.

@@ -26,7 +26,7 @@ const SEGMENTS = 200;
 /** The organ size (bounding radius, m) the drape's cloth and folds are made for: a liver's. */
 const REFERENCE_RADIUS = 0.15;
 /** A drop of `v` mL spreads in cotton to this radius per cube root of mL, meters. */
-const SPLASH_PER_CBRT_ML = 0.022;
+const SPLASH_PER_CBRT_ML = 0.035;
 
 export class Drape extends Mesh<PlaneGeometry, MeshStandardMaterial> {
   /** Half the drape's side, meters. */
