@@ -1,8 +1,8 @@
 // The training demo: one organ you can turn, cut and watch bleed, full window, and the
 // exercise around it (Training: tools, HUD, scenarios, the event log). The organ stage
 // (stage/OrganStage.ts) does the work, as it does for <bloodstream-organ>; the demo adds
-// the studio look (its own renderer, room reflections), the GUI's parameters and a status
-// line. The blood steps by the frame's time (at most MAX_STEP), each step logged.
+// its own renderer (with the room reflections), the GUI's parameters and a status line.
+// The blood steps by the frame's time (at most MAX_STEP), each step logged.
 //
 // Changing the bleeding parameters (c1, c2, speed model, drag, ball radius, spacing)
 // applies to new cuts: the next cut starts a new layer. "reset" clears every layer.
@@ -91,9 +91,9 @@ export class Demo {
 
   constructor(container: HTMLElement, ui: DemoUi) {
     this.ui = ui;
-    this.renderer = createRenderer("studio");
+    this.renderer = createRenderer();
     container.appendChild(this.renderer.domElement);
-    this.stage = new OrganStage("studio", (type, detail) => this.onEvent(type, detail));
+    this.stage = new OrganStage((type, detail) => this.onEvent(type, detail));
     addReflections(this.stage.scene, this.renderer);
     this.stage.attach(this.renderer.domElement);
     this.stage.controls!.enableDamping = true;

@@ -25,6 +25,9 @@ type ModelSource = { url: URL; name: string } | { files: File[] };
  *   normalAt(x, y)      the world normal of the organ there ([x, y, z]), or null
  *   sourceCount()       cuts made so far (all layers)
  *   stats()             tiles, static tiles, polygonizations, fps, …
+ *   look                for the screenshots (npm run shots): turn(yaw°, pitch°), pause(on), reset() the blood,
+ *                       ageScale(×) the ageing time-lapse, fastForward(n) bleeding updates
+ *                       per frame, bleedingTime() in seconds, floorBlood() mL on the drape
  */
 export interface BloodstreamHook {
   ready: boolean;
@@ -35,6 +38,15 @@ export interface BloodstreamHook {
   normalAt(x: number, y: number): [number, number, number] | null;
   sourceCount(): number;
   stats(): ReturnType<Demo["stats"]>;
+  look: {
+    turn(yaw: number, pitch: number): void;
+    pause(paused: boolean): void;
+    reset(): void;
+    ageScale(scale: number): void;
+    fastForward(updates: number): void;
+    bleedingTime(): number;
+    floorBlood(): number;
+  };
 }
 
 declare global {
@@ -86,6 +98,15 @@ async function main(): Promise<void> {
     normalAt: (x, y) => demo.stage.pick(x, y)?.normal.toArray() ?? null,
     sourceCount: () => demo.sourceCount,
     stats: () => demo.stats(),
+    look: {
+      turn: (yaw, pitch) => demo.stage.turn(yaw, pitch, demo.params.roll),
+      pause: (paused) => (demo.params.paused = paused),
+      reset: () => demo.reset(),
+      ageScale: (scale) => (demo.stage.bloodAgeScale = scale),
+      fastForward: (updates) => (demo.stage.fastForward = updates),
+      bleedingTime: () => demo.stage.bleedingTime,
+      floorBlood: () => demo.stage.floorPools.volume,
+    },
   };
   window.bloodstream = hook;
   window.bloodstreamDemo = exerciseHook(demo, (name) => startScenario(demo, name));
@@ -247,6 +268,7 @@ function setupGui(demo: Demo): void {
 
   const blood = gui.addFolder("for all blood, now");
   blood.add(p, "paused").name("pause");
+  blood.add(demo.stage, "bloodAgeScale", 1, 120, 1).name("ageing time-lapse (×)");
   blood.add({ reset: () => demo.reset() }, "reset").name("reset (clear all blood, new exercise)");
 
   const organ = gui.addFolder("organ and view");

@@ -7,6 +7,8 @@
 //                        └ model (Group: shifts the model's centre to the origin)
 //                           ├ tissue (Mesh of surface.mesh(): what is drawn is what is walked)
 //                           └ one BleedingView per layer (the surface's frame, meters)
+//                ─ drape (setting.ts: in the world, under the organ's lowest point)
+//                ─ floorPools (the blood gathered on the drape)
 //
 // Gravity stays world-down: each view turns it into the model's frame, so when the organ
 // turns new blood runs toward the new "down" while blood already laid stays on the tissue.
@@ -18,12 +20,15 @@ import type { BleedingOptions, FlowOptions } from "../core/stream.js";
 import type { Surface, SurfaceInfo } from "../core/surface.js";
 import type { Vec3 } from "../core/types.js";
 import type { BleedingViewStats } from "../render/BleedingView.js";
-import { createTissueMaterial } from "../render/materials.js";
+import { FloorPools } from "../render/FloorPools.js";
+import { createBloodMaterial, createTissueMaterial, setBloodAgeScale, setBloodTime } from "../render/materials.js";
+import { TissueStain, type StainSink } from "../render/stain.js";
 import { geometryFromMesh } from "../render/surfaceGeometry.js";
 import { listenForClicks } from "./clicks.js";
 import { Layers, emptyStats, type LayerListener } from "./Layers.js";
-import { frameCamera, lightScene, type Look } from "./lights.js";
+import { frameCamera, lightScene } from "./lights.js";
 import { pickAt } from "./screen.js";
+import { Drape } from "./setting.js";
 
 /** Load options: the model's `units` (default "auto"), `maxBytes` (default 256 MiB), an abort signal. */
 export type StageLoadOptions = Omit<FetchOptions, "resolve">;
@@ -38,6 +43,8 @@ interface Shown {
   name: string;
   tissue: Mesh;
   layers: Layers;
+  /** Where blood has run on the tissue (outlasts a reset of the blood). */
+  stain: TissueStain;
 }
 
 export class OrganStage {
@@ -52,8 +59,17 @@ export class OrganStage {
   bleedRate: number | undefined;
   /** A click on the organ cuts (false: the host handles clicks itself, e.g. the exercise's tools). */
   cutOnClick = true;
+  /** The cloth the organ lies on (drops that miss the organ land on it). */
+  readonly drape = new Drape(1.4, 0.36);
+  /** Blood that dripped onto the drape, in puddles. */
+  readonly floorPools: FloorPools;
+  /** How fast blood ages on screen: 1 real time, more a time-lapse of its ageing. */
+  bloodAgeScale = 1;
+  /** Bleeding updates per frame: more than 1 fast-forwards the blood (each update steps at most the view's `maxStep`). */
+  fastForward = 1;
 
   private readonly tissueMaterial = createTissueMaterial();
+  private readonly floorBlood = createBloodMaterial();
   private readonly raycaster = new Raycaster();
   private readonly listener: LayerListener;
   private cutOptions: CutOptions = {};
@@ -65,14 +81,15 @@ export class OrganStage {
   private dirty = true;
 
   /** `listener` hears every bleeding event (start, stop, pool, drip, error) of every cut. */
-  constructor(look: Look, listener: LayerListener) {
+  constructor(listener: LayerListener) {
     this.listener = listener;
-    lightScene(this.scene, look);
+    lightScene(this.scene);
     this.organ.name = "organ";
     this.model.name = "model";
     this.organ.rotation.order = "YXZ";
     this.organ.add(this.model);
-    this.scene.add(this.organ);
+    this.floorPools = new FloorPools(this.floorBlood);
+    this.scene.add(this.organ, this.drape, this.floorPools);
   }
 
   /** The organ's surface facts (triangles, size, units chosen), or null before one is shown. */
@@ -86,6 +103,11 @@ export class OrganStage {
 
   get tissue(): Mesh | null {
     return this.shown?.tissue ?? null;
+  }
+
+  /** Seconds the newest layer's bleeding has run (0 before a cut). */
+  get bleedingTime(): number {
+    return this.shown?.layers.time ?? 0;
   }
 
   get sourceCount(): number {
@@ -135,8 +157,9 @@ export class OrganStage {
       const info = surface.info();
       tissue = new Mesh(geometryFromMesh(surface.mesh()), this.tissueMaterial);
       tissue.name = "tissue";
-      const layers = new Layers(this.model, surface, this.listener);
-      this.shown = { surface, info, name, tissue, layers };
+      const stain = new TissueStain(tissue.geometry);
+      const layers = new Layers(this.model, surface, this.listener, this.stainSink(stain));
+      this.shown = { surface, info, name, tissue, layers, stain };
     } catch (e) {
       tissue?.geometry.dispose();
       surface.free();
@@ -157,6 +180,8 @@ export class OrganStage {
     shown.tissue.removeFromParent();
     shown.tissue.geometry.dispose();
     shown.surface.free();
+    this.drape.clean();
+    this.floorPools.clearAll();
     this.dirty = true;
   }
 
@@ -188,7 +213,7 @@ export class OrganStage {
   cut(at: Vec3, flow: FlowOptions = this.bleedRate === undefined ? {} : { rate: this.bleedRate }): void {
     const shown = this.shown;
     if (!shown) throw new Error("no organ is shown");
-    shown.layers.cut(at, () => ({ bleeding: this.cutOptions, view: {} }), flow);
+    shown.layers.cut(at, () => ({ bleeding: { ...this.cutOptions, floor: this.floor() }, view: {} }), flow);
     this.dirty = true;
   }
 
@@ -203,6 +228,7 @@ export class OrganStage {
     const rad = Math.PI / 180;
     this.organ.rotation.set(pitch * rad, yaw * rad, roll * rad);
     this.organ.updateMatrixWorld(true);
+    this.restOnDrape();
     this.dirty = true;
   }
 
@@ -210,7 +236,11 @@ export class OrganStage {
   update(dt: number): boolean {
     if (this.controls?.update(dt)) this.dirty = true;
     const layers = this.shown?.layers;
-    layers?.update(dt);
+    if (layers) layers.ageScale = this.bloodAgeScale;
+    const updates = Math.max(1, Math.round(this.fastForward));
+    for (let i = 0; i < updates; i++) layers?.update(dt);
+    setBloodTime(this.floorBlood, layers?.time ?? 0);
+    setBloodAgeScale(this.floorBlood, this.bloodAgeScale);
     const changed = this.dirty || (layers?.busy ?? false);
     this.dirty = false;
     return changed;
@@ -219,6 +249,7 @@ export class OrganStage {
   /** Clears all blood; stopped layers run again. */
   reset(): void {
     this.shown?.layers.reset();
+    this.floorPools.clearAll();
     this.dirty = true;
   }
 
@@ -239,6 +270,9 @@ export class OrganStage {
     this.clear();
     this.detach();
     this.tissueMaterial.dispose();
+    this.drape.dispose();
+    this.floorPools.dispose();
+    this.floorBlood.dispose();
   }
 
   /** Puts the camera back where it was when the organ was shown. */
@@ -253,5 +287,38 @@ export class OrganStage {
     if (!box) return;
     this.model.position.copy(box.getCenter(new Vector3())).negate();
     frameCamera(this.camera, this.controls, box.getSize(new Vector3()).length() / 2);
+    this.restOnDrape();
+  }
+
+  /** Lays the drape under the organ as it lies now. */
+  private restOnDrape(): void {
+    const box = this.tissue?.geometry.boundingBox;
+    if (!box) return;
+    this.drape.rest(this.organ, box.getSize(new Vector3()).length() / 2);
+    // Just above the cloth, so the puddles do not flicker into it.
+    this.floorPools.position.set(0, this.drape.position.y + 0.0003, 0);
+  }
+
+  /** The drape's plane in the model's frame, where the core lands drops that miss the organ. */
+  private floor(): { point: Vec3; normal: Vec3 } {
+    this.scene.updateMatrixWorld(true);
+    const point = this.model.worldToLocal(this.drape.getWorldPosition(new Vector3()));
+    const up = new Vector3(0, 1, 0).transformDirection(this.model.matrixWorld.clone().invert());
+    return { point: [point.x, point.y, point.z], normal: [up.x, up.y, up.z] };
+  }
+
+  /** Where the blood's marks go: the tissue's stain, and the drape for drops that land on it. */
+  private stainSink(stain: TissueStain): StainSink {
+    return {
+      stainBalls: (balls) => stain.paintBalls(balls),
+      stainSplash: (e) => {
+        if (e.kind === "land") stain.paintSplash(e.position, e.volume);
+        else {
+          const at = this.model.localToWorld(new Vector3(...e.position));
+          this.drape.splash(at, e.volume);
+          this.floorPools.land(at.sub(this.floorPools.position), e.volume, e.time);
+        }
+      },
+    };
   }
 }
