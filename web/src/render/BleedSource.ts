@@ -5,7 +5,7 @@ import { BALL_STRIDE, type DropletState } from "../core/stream.js";
 import type { Surface } from "../core/surface.js";
 import type { PoolShape } from "../core/stream.js";
 import type { StopReason, Vec3 } from "../core/types.js";
-import { grooveBall, normalized, poolBall, poolBallWeight, restingDropletBall, type GrooveShape } from "./balls.js";
+import { grooveBall, grooveSection, normalized, poolBall, poolBallWeight, restingDropletBall, type GrooveShape } from "./balls.js";
 import type { FieldBall } from "./field.js";
 import { PoolPattern, tangentFrame } from "./pool.js";
 
@@ -55,22 +55,31 @@ export class BleedSource {
       const i = at + stride - BALL_STRIDE;
       const p: Vec3 = [balls[i], balls[i + 1], balls[i + 2]];
       const n: Vec3 = [balls[i + 3], balls[i + 4], balls[i + 5]];
+      const [width, depth, , born] = [balls[i + 6], balls[i + 7], balls[i + 8], balls[i + 9]];
       const last = this.last;
       const spacing = last
         ? Math.min(Math.hypot(p[0] - last[0], p[1] - last[1], p[2] - last[2]), 2 * nominal)
         : nominal;
       this.last = p;
-      if (spacing > 0) out.push(grooveBall(p, n, spacing, this.options));
+      if (!(spacing > 0)) continue;
+      const ball = grooveBall(p, n, spacing, grooveSection(width, depth, this.options));
+      ball.born = born;
+      ball.depth = (Number.isFinite(depth) && depth > 0 ? depth : 0) * 1e3;
+      ball.origin = p;
+      out.push(ball);
     }
     return out;
   }
 
   /** The front stopped: its droplet (radius `radius`) comes to rest as a static ball, returned so its tiles can freeze. */
-  rest(d: DropletState, radius: number): FieldBall {
+  rest(d: DropletState, radius: number, time: number): FieldBall {
     this.stop = d.stop;
     this.poolAt = d.position;
     this.poolNormal = d.normal;
-    return restingDropletBall(d, radius, this.options.normalOffset);
+    const ball = restingDropletBall(d, radius, this.options.normalOffset);
+    ball.born = time;
+    ball.depth = radius * (1 + this.options.normalOffset) * 1e3;
+    return ball;
   }
 
   /** Its front stopped where blood pools (a minimum or a flat) and the pool is not fully drawn. */
@@ -79,7 +88,7 @@ export class BleedSource {
   }
 
   /** The new balls of the pool the core reports here, put on `surface` when given. */
-  poolBalls(shape: PoolShape, surface: Surface | null): FieldBall[] {
+  poolBalls(shape: PoolShape, surface: Surface | null, time: number): FieldBall[] {
     const r = this.options.ballRadius;
     this.pool ??= new PoolPattern({ spacing: 0.6 * r, maxBalls: MAX_POOL_BALLS });
     const offsets = this.pool.growTo(shape.area);
@@ -96,7 +105,10 @@ export class BleedSource {
         p = hit.position;
         n = hit.normal;
       }
-      return poolBall(p, n, r, weight);
+      const ball = poolBall(p, n, r, weight);
+      ball.born = time;
+      ball.depth = shape.depth * 1e3;
+      return ball;
     });
   }
 }

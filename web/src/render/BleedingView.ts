@@ -11,13 +11,16 @@
 //
 // Gravity is a world direction (default down): every update turns it into the view's own
 // frame, so blood laid stays on the tissue while new blood runs toward the new "down".
-// Per frame the view steps the bleeding, takes every source's new groove balls into a
-// TileGrid, adds the front droplets as moving balls, and has TileMeshes polygonize only the
-// tiles the grid names (near the fronts and growing pools); tiles left behind freeze into
-// static meshes. Wound marks and falling drops are drawn beside. It tells what happens as
-// events (start, stop, pool, drip, error: see events.ts).
+// Per frame the view steps the bleeding and queues every source's new static balls (groove,
+// resting droplet, pool); within a time budget it takes them into a TileGrid and has
+// TileMeshes polygonize the tiles they changed, once per stretch of groove: while a front
+// moves, its newest balls stay "undrawn" and its FrontBlock (a small box around the
+// droplet) draws them with the droplet every frame, so the tiles behind are redone only
+// when the block hands a stretch over, and then freeze. Wound marks and falling drops are
+// drawn beside. It tells what happens as events (start, stop, pool, drip, error: see
+// events.ts). `removeBalls` takes blood out (suction) and redoes only the tiles it was in.
 
-import { Matrix4, Object3D, Vector3, type Material, type Mesh } from "three";
+import { Group, Matrix4, Object3D, Vector3, type Material, type Mesh } from "three";
 import { bloodstreamError, errorMessage, isBloodstreamError } from "../core/errors.js";
 import { Bleeding, SOURCE_BALL_STRIDE, type FlowOptions } from "../core/stream.js";
 import type { Surface } from "../core/surface.js";
@@ -26,11 +29,12 @@ import { dropletRadius, movingDropletBall } from "./balls.js";
 import { BleedSource } from "./BleedSource.js";
 import { Drops } from "./Drops.js";
 import type { BleedingEventDetails, BleedingEventType, BleedingViewEventMap } from "./events.js";
-import type { FieldBall } from "./field.js";
+import { reach, type FieldBall } from "./field.js";
+import { FrontBlock } from "./FrontBlock.js";
 import { createBloodMaterial } from "./materials.js";
 import { surfaceFromMesh, worldScale } from "./meshSurface.js";
-import { TileGrid } from "./TileGrid.js";
-import { TileMeshes } from "./TileMeshes.js";
+import { TileGrid, type Tile } from "./TileGrid.js";
+import { BYTES_PER_VERTEX, TileMeshes } from "./TileMeshes.js";
 import {
   resolveViewOptions,
   type BleedingViewOptions,
@@ -47,7 +51,12 @@ export interface BleedingViewStats {
   pools: number;
   tiles: number;
   frozenTiles: number;
+  /** Front blocks drawn in the last update (one per moving front, and per front whose last stretch the tiles have not drawn yet). */
   activeTiles: number;
+  /** Tiles waiting to be polygonized. */
+  pendingTiles?: number;
+  /** Static balls waiting to be taken into the tiles (the frame budget ran out). */
+  queued?: number;
   /** Tiles polygonized in the last update. */
   polygonized: number;
   /** Polygonizations since the start (or the last clear). */
@@ -59,6 +68,15 @@ export interface BleedingViewStats {
 const DOWN: Vec3 = [0, -1, 0];
 /** Seconds between looks at a pool the core fills (it grows slowly). */
 const POOL_POLL = 0.2;
+
+/** A static ball waiting to go into the tiles, and the source that laid it (null: none to draw it meanwhile). */
+interface Incoming {
+  ball: FieldBall;
+  source: number;
+}
+
+/** Estimated bytes of one FieldBall object (the floats, the axis, the origin) plus its place in a tile's list. */
+const BYTES_PER_BALL_OBJECT = 160;
 
 /** What the view bleeds on, and what of it the view made (and so frees). */
 interface Target {
@@ -85,6 +103,17 @@ export class BleedingView extends Object3D<BleedingViewEventMap> {
   private readonly owned: boolean;
   private readonly ownsMaterial: boolean;
   private readonly tiles: TileMeshes;
+  private readonly fronts = new Group();
+  /** Front blocks by source id. */
+  private readonly blocks = new Map<number, FrontBlock>();
+  private incoming: Incoming[] = [];
+  private incomingHead = 0;
+  /** Tiles blood was taken out of: redone first, whatever a front holds. */
+  private readonly urgent = new Set<Tile>();
+  /** A front hands its undrawn balls to the tiles once it holds this many. */
+  private readonly handOver: number;
+  /** The farthest any static ball reaches (where to look for a ball to remove). */
+  private maxReach = 0;
   private readonly wounds: WoundMarks;
   private readonly drops: Drops;
   private readonly sources: BleedSource[] = [];
@@ -113,13 +142,15 @@ export class BleedingView extends Object3D<BleedingViewEventMap> {
     this.ballSpacing = o.ballSpacing;
     this.gravity = new Vector3(...(options.gravity ?? DOWN));
     this.localDown = new Vector3(...core.gravity).normalize();
-    this.grid = new TileGrid({ cellSize: o.ballRadius / o.cellsPerRadius, tileCells: o.tileCells });
+    this.grid = new TileGrid({ cellSize: o.cellSize, tileCells: o.tileCells });
+    this.handOver = Math.max(4, Math.ceil((0.5 * this.grid.tileSize) / o.ballSpacing));
     this.ownsMaterial = !options.material;
     this.material = options.material ?? createBloodMaterial();
     this.tiles = new TileMeshes(this.grid, this.material);
     this.wounds = new WoundMarks(o.ballRadius);
     this.drops = new Drops(this.material);
-    this.add(this.tiles, this.wounds, this.drops);
+    this.fronts.name = "fronts";
+    this.add(this.tiles, this.fronts, this.wounds, this.drops);
     if (isMesh(on)) {
       this.scale.setScalar(target.scale);
       on.add(this);
@@ -173,7 +204,8 @@ export class BleedingView extends Object3D<BleedingViewEventMap> {
   /** Something still changes on screen: a front moves, a pool grows, a drop falls or tiles were redrawn. */
   get busy(): boolean {
     if (this.failed) return false;
-    if (this.polygonizedLast > 0 || this.drops.count > 0) return true;
+    if (this.polygonizedLast > 0 || this.drops.count > 0 || this.blocks.size > 0) return true;
+    if (this.incomingHead < this.incoming.length || this.grid.pending.size > 0) return true;
     return this.sources.some((s) => s.stop === null || (s.pools && s.poolGrew));
   }
 
@@ -185,11 +217,59 @@ export class BleedingView extends Object3D<BleedingViewEventMap> {
       pools: this.sources.filter((s) => s.pool).length,
       tiles: grid.tiles,
       frozenTiles: grid.frozen,
-      activeTiles: grid.active,
+      activeTiles: this.blocks.size,
+      pendingTiles: grid.pending,
+      queued: this.incoming.length - this.incomingHead,
       polygonized: this.polygonizedLast,
       polygonizations: grid.total,
       balls: this.ballCount,
       drops: this.drops.count,
+    };
+  }
+
+  /**
+   * Takes blood out of the drawing: `flat` holds balls in SOURCE_BALL_STRIDE layout (as
+   * `takeAllNewBalls` gave them, e.g. the core's `takeRemovedBalls`), matched by their
+   * exact x, y, z. Only the tiles that held one are polygonized again. Returns how many
+   * balls were taken out.
+   */
+  removeBalls(flat: Float32Array): number {
+    const keys = new Set<string>();
+    for (let i = 0; i + SOURCE_BALL_STRIDE <= flat.length; i += SOURCE_BALL_STRIDE) {
+      keys.add(originKey(flat[i + 1], flat[i + 2], flat[i + 3]));
+    }
+    if (keys.size === 0) return 0;
+    const removed = new Set<FieldBall>();
+    const named = (b: FieldBall) => {
+      const hit = b.origin !== undefined && keys.has(originKey(b.origin[0], b.origin[1], b.origin[2]));
+      if (hit) removed.add(b);
+      return hit;
+    };
+    const left = this.incoming.slice(this.incomingHead).filter((item) => !named(item.ball));
+    this.incoming = left;
+    this.incomingHead = 0;
+    const queuedOut = removed.size;
+    const candidates = new Set<Tile>();
+    for (let i = 0; i + SOURCE_BALL_STRIDE <= flat.length; i += SOURCE_BALL_STRIDE) {
+      this.tilesNear(flat[i + 1], flat[i + 2], flat[i + 3], candidates);
+    }
+    for (const tile of this.grid.removeBalls(candidates, named)) this.urgent.add(tile);
+    for (const block of this.blocks.values()) block.undrawn = block.undrawn.filter((u) => !removed.has(u.ball));
+    this.ballCount -= removed.size - queuedOut;
+    return removed.size;
+  }
+
+  /** Bytes the drawing holds: vertex data of tiles and fronts, warm fields, and the balls. */
+  memory(): { vertexBytes: number; fieldBytes: number; ballBytes: number } {
+    let frontVertices = 0;
+    for (const block of this.blocks.values()) frontVertices += block.mesh.geometry.drawRange.count;
+    const n = this.grid.size ** 3;
+    let refs = 0;
+    for (const tile of this.grid.tiles.values()) refs += tile.balls.length;
+    return {
+      vertexBytes: this.tiles.bytes + frontVertices * BYTES_PER_VERTEX,
+      fieldBytes: this.grid.warm.size * n * 12,
+      ballBytes: this.ballCount * BYTES_PER_BALL_OBJECT + refs * 8,
     };
   }
 
@@ -213,16 +293,86 @@ export class BleedingView extends Object3D<BleedingViewEventMap> {
     this.time += step;
     this.syncSources();
     this.layGrooves();
-    const dynamic: FieldBall[] = [];
+    const droplets: FieldBall[] = [];
     for (const source of this.sources) {
       const moving = this.updateSource(source);
-      if (moving) dynamic.push(moving);
+      if (moving) droplets.push(moving);
     }
     this.forwardCoreEvents();
     this.drops.show(this.bleeding.fallingDrops());
-    const todo = this.grid.plan(dynamic);
-    for (const tile of todo) this.tiles.draw(tile);
-    this.polygonizedLast = todo.length;
+    this.grid.startFrame();
+    const start = performance.now();
+    this.takeIncoming(start + this.options.frameBudget / 2);
+    this.drawTiles(start + this.options.frameBudget);
+    for (const [id, block] of this.blocks) {
+      block.draw(this.grid, droplets);
+      if (block.idle) {
+        block.dispose();
+        this.blocks.delete(id);
+      }
+    }
+    this.grid.coolIdle();
+  }
+
+  /** Takes queued static balls into the tiles, oldest first, until `deadline` (ms); a front's own go to its block as undrawn. */
+  private takeIncoming(deadline: number): void {
+    const queue = this.incoming;
+    let i = this.incomingHead;
+    while (i < queue.length) {
+      if ((i - this.incomingHead) % 16 === 15 && performance.now() > deadline) break;
+      const { ball, source } = queue[i++];
+      const tiles = this.grid.addBall(ball);
+      this.maxReach = Math.max(this.maxReach, reach(ball));
+      this.blocks.get(source)?.undrawn.push({ ball, tiles });
+      this.ballCount++;
+    }
+    if (i === queue.length) {
+      this.incoming = [];
+      this.incomingHead = 0;
+    } else this.incomingHead = i;
+  }
+
+  /**
+   * Polygonizes pending tiles until `deadline` (ms), tiles blood left first: all but those
+   * holding a moving front's undrawn balls, until that front hands them over. At least one
+   * tile per update, so a starved budget still makes progress.
+   */
+  private drawTiles(deadline: number): void {
+    const held = new Set<Tile>();
+    for (const block of this.blocks.values()) {
+      if (block.droplet && block.undrawn.length < this.handOver) block.heldTiles(held);
+    }
+    let drawn = 0;
+    const draw = (tile: Tile) => {
+      if (drawn > 0 && performance.now() > deadline) return false;
+      this.tiles.draw(tile);
+      drawn++;
+      return true;
+    };
+    for (const tile of this.urgent) {
+      if (tile.dirty && !draw(tile)) break;
+      this.urgent.delete(tile);
+    }
+    for (const tile of this.grid.pending) if (!held.has(tile) && !draw(tile)) break;
+    for (const block of this.blocks.values()) block.settle();
+    this.polygonizedLast = drawn;
+  }
+
+  /** The tiles whose samples lie within the farthest ball reach of a point. */
+  private tilesNear(x: number, y: number, z: number, into: Set<Tile>): void {
+    const g = this.grid;
+    const c = g.cellSize;
+    const r = this.maxReach;
+    const lo = (p: number) => g.tileIndexOf(Math.floor((p - r) / c) - 1) - 1;
+    const hi = (p: number) => g.tileIndexOf(Math.ceil((p + r) / c) + 1) + 1;
+    for (let tz = lo(z); tz <= hi(z); tz++) {
+      for (let ty = lo(y); ty <= hi(y); ty++) {
+        for (let tx = lo(x); tx <= hi(x); tx++) {
+          const tile = g.tileAt(tx, ty, tz);
+          if (tile) into.add(tile);
+        }
+      }
+    }
   }
 
   /** World gravity seen from the view (its world matrix may have changed since the last frame). */
@@ -240,6 +390,11 @@ export class BleedingView extends Object3D<BleedingViewEventMap> {
 
   private clearDrawing(): void {
     this.tiles.removeAll();
+    for (const block of this.blocks.values()) block.dispose();
+    this.blocks.clear();
+    this.incoming = [];
+    this.incomingHead = 0;
+    this.urgent.clear();
     this.grid.clear();
     this.wounds.clear();
     this.drops.removeAll();
@@ -268,7 +423,7 @@ export class BleedingView extends Object3D<BleedingViewEventMap> {
       let end = i;
       while (end < all.length && all[end] === id) end += SOURCE_BALL_STRIDE;
       const source = this.sources[id];
-      if (source) this.addStatic(source.grooveBalls(all.subarray(i, end), SOURCE_BALL_STRIDE));
+      if (source) this.addStatic(source.id, source.grooveBalls(all.subarray(i, end), SOURCE_BALL_STRIDE));
       i = end;
     }
   }
@@ -291,7 +446,7 @@ export class BleedingView extends Object3D<BleedingViewEventMap> {
     const radius = dropletRadius(d, this.options.dropletRadius);
     // A droplet come to rest becomes a static ball, so its tiles can freeze.
     if (d.stop !== null && source.stop === null) {
-      this.addStatic([source.rest(d, radius)]);
+      this.addStatic(source.id, [source.rest(d, radius, this.bloodTime)]);
       const { id } = source;
       this.emit("stop", {
         source: id,
@@ -304,14 +459,38 @@ export class BleedingView extends Object3D<BleedingViewEventMap> {
     if (source.pools && this.time - source.polled >= POOL_POLL) {
       source.polled = this.time;
       const pool = this.bleeding.pool(source.id);
-      if (pool) this.addStatic(source.poolBalls(pool, this.surface));
+      if (pool) this.addStatic(source.id, source.poolBalls(pool, this.surface, this.bloodTime));
     }
-    return d.stop === null ? movingDropletBall(d, radius, this.time, source.phase, this.options) : null;
+    const block = this.blocks.get(source.id);
+    if (d.stop !== null) {
+      if (block) block.droplet = null;
+      return null;
+    }
+    const ball = movingDropletBall(d, radius, this.time, source.phase, this.options);
+    ball.born = this.bloodTime;
+    ball.depth = radius * (1 + this.options.normalOffset) * 1e3;
+    this.frontBlock(source.id).droplet = ball;
+    return ball;
   }
 
-  private addStatic(balls: FieldBall[]): void {
-    for (const ball of balls) this.grid.addBall(ball);
-    this.ballCount += balls.length;
+  /** The bleeding's clock (what the core's ball birth times count in). */
+  private get bloodTime(): number {
+    const t = this.bleeding.time;
+    return Number.isFinite(t) ? t : this.time;
+  }
+
+  private frontBlock(id: number): FrontBlock {
+    let block = this.blocks.get(id);
+    if (!block) {
+      block = new FrontBlock(this.material);
+      this.blocks.set(id, block);
+      this.fronts.add(block.mesh);
+    }
+    return block;
+  }
+
+  private addStatic(source: number, balls: FieldBall[]): void {
+    for (const ball of balls) this.incoming.push({ ball, source });
   }
 }
 
@@ -341,4 +520,9 @@ function meshTarget(mesh: Mesh, options: MeshBleedingOptions): Target {
     surface.free();
     throw e;
   }
+}
+
+/** How removal names a ball: its core record's x, y, z, exactly. */
+function originKey(x: number, y: number, z: number): string {
+  return `${x},${y},${z}`;
 }

@@ -1,66 +1,68 @@
 // The paper's key to speed, kept: the groove is static. Space (organ space) is cut into a
-// cubic grid of tiles; each tile is one marching-cubes block. A tile holds every ball that
-// reaches any of its field samples, from any source, so two neighbouring tiles compute the
-// same field where they meet and their surfaces join without a seam. A tile is
-// polygonized while a front droplet (a "dynamic" ball) touches it or new balls land in
-// it; once both have left it is polygonized one last time and then never again: frozen.
-// Pure logic, no WebGL: the renderer (BleedingView) asks `plan()` which tiles to redo.
+// cubic grid of tiles; each tile is one marching-cubes block. A tile holds every static
+// ball (groove, pool, resting droplet) that reaches any of its field samples, from any
+// source, so two neighbouring tiles compute the same field where they meet and their
+// surfaces join without a seam. A tile is polygonized when balls were added to it or taken
+// out of it (`pending`), and never again once done: frozen. Moving front droplets are not
+// in the tiles: each front has its own small block (FrontBlock) drawn over them.
+// A tile keeps its field (`block`) only while it is needed ("warm"): polygonizing, or read
+// by a front's block; a frozen tile keeps only its ball list and its mesh.
+// Pure logic, no WebGL: the renderer (BleedingView) decides when each pending tile is drawn.
 //
 // Cell layout of one tile (per axis, `size` samples, local index 0 … size−1):
 //   sample i sits at global cell index  first + i  =  t·stride − 1 + i,
-//   MarchingCubes polygonizes the cubes between samples 1 and size−2 (samples 0 and
-//   size−1 only feed its normals), so tile t covers global cells [t·stride, (t+1)·stride]
+//   cubes between samples 1 and size−2 are polygonized (samples 0 and size−1 only feed
+//   the normals), so tile t covers global cells [t·stride, (t+1)·stride]
 //   with stride = size − 3, and neighbouring tiles share exactly one plane of samples.
 
-import { accumulateBall, reach, type FieldBall } from "./field.js";
+import { accumulateBall, fieldBlock, reach, type FieldBall, type FieldBlock } from "./field.js";
 
 export interface TileGridOptions {
   /** Edge of one field cell in meters (set it from the ball radius: radius / cells-per-radius). */
   cellSize: number;
-  /** Field samples along a tile edge, the MarchingCubes resolution (default 24). */
+  /** Field samples along a tile edge (default 24). */
   tileCells?: number;
 }
+
+type Vec3i = readonly [number, number, number];
 
 export class Tile {
   readonly key: string;
   /** Tile index (tx, ty, tz). */
-  readonly index: readonly [number, number, number];
+  readonly index: Vec3i;
   /** Global cell index of local sample (0, 0, 0). */
-  readonly first: readonly [number, number, number];
+  readonly first: [number, number, number];
   /** Every static ball (any source) that reaches a sample of this tile, in the order added. */
-  readonly balls: FieldBall[] = [];
-  /** Dynamic balls (front droplets) touching the tile this frame. */
-  dynamic: FieldBall[] = [];
-  /** Static balls were added since the last polygonization. */
+  balls: FieldBall[] = [];
+  /** Balls were added or removed since the last polygonization. */
   dirty = false;
-  /** Dynamic balls were in the field at the last polygonization. */
-  drewDynamic = false;
   /** How many times this tile was polygonized. */
   polygonizations = 0;
-  /** The static part of the field, kept only while the tile is not frozen. */
-  staticField: Float32Array | null = null;
+  /** Its field while warm (null: rebuilt from `balls` when next needed). */
+  block: FieldBlock | null = null;
+  /** The grid's frame when the tile was last polygonized or read by a front's block. */
+  used = -1;
 
-  constructor(index: readonly [number, number, number], stride: number) {
+  constructor(index: Vec3i, stride: number) {
     this.index = index;
     this.key = index.join(",");
     this.first = [index[0] * stride - 1, index[1] * stride - 1, index[2] * stride - 1];
   }
 
-  get active(): boolean {
-    return this.dynamic.length > 0;
-  }
-
-  /** Polygonized with exactly its static balls and nothing moving in it: it will not be redone. */
+  /** Polygonized with exactly its balls: it will not be redone unless balls come or go. */
   get frozen(): boolean {
-    return this.polygonizations > 0 && !this.dirty && !this.active && !this.drewDynamic;
+    return this.polygonizations > 0 && !this.dirty;
   }
 }
 
 export interface TileGridStats {
   tiles: number;
   frozen: number;
-  active: number;
-  /** Polygonizations in the last `plan()`'s batch (as reported by `markPolygonized`). */
+  /** Tiles holding their field. */
+  warm: number;
+  /** Tiles waiting to be polygonized. */
+  pending: number;
+  /** Polygonizations since the last `startFrame()`. */
   lastFrame: number;
   total: number;
 }
@@ -72,8 +74,12 @@ export class TileGrid {
   /** Cells between the first polygonized sample of neighbouring tiles. */
   readonly stride: number;
   readonly tiles = new Map<string, Tile>();
-  private readonly pending = new Set<Tile>();
-  private active = new Set<Tile>();
+  /** Tiles with balls added or removed since they were polygonized. */
+  readonly pending = new Set<Tile>();
+  /** Tiles holding their field. */
+  readonly warm = new Set<Tile>();
+  /** Counts `startFrame()` calls (what `Tile.used` refers to). */
+  frame = 0;
   private lastFrame = 0;
   private total = 0;
 
@@ -105,6 +111,15 @@ export class TileGrid {
     const min = tile.first.map((f) => (f + 1) * c) as [number, number, number];
     const max = tile.first.map((f) => (f + this.size - 2) * c) as [number, number, number];
     return { min, max };
+  }
+
+  /** The tile whose samples 0 … stride−1 hold global sample `g` along each axis (every sample has exactly one). */
+  tileIndexOf(g: number): number {
+    return Math.floor((g + 1) / this.stride);
+  }
+
+  tileAt(tx: number, ty: number, tz: number): Tile | undefined {
+    return this.tiles.get(`${tx},${ty},${tz}`);
   }
 
   /** The tiles whose field samples a ball reaches (created when `create`). */
@@ -153,12 +168,12 @@ export class TileGrid {
     return d2 < rb * rb;
   }
 
-  /** Adds a static (groove or pool) ball to every tile it reaches; those tiles must be redrawn. */
+  /** Adds a static (groove, pool or resting) ball to every tile it reaches; those tiles are pending. */
   addBall(ball: FieldBall): Tile[] {
     const tiles = this.tilesFor(ball, true);
     for (const tile of tiles) {
       tile.balls.push(ball);
-      if (tile.staticField) accumulateBall(tile.staticField, this.size, tile.first, this.cellSize, ball);
+      if (tile.block) accumulateBall(tile.block, this.cellSize, ball);
       tile.dirty = true;
       this.pending.add(tile);
     }
@@ -166,59 +181,82 @@ export class TileGrid {
   }
 
   /**
-   * Starts a frame: `dynamic` are this frame's moving balls (front droplets). Returns the
-   * tiles to polygonize now: those touched by a dynamic ball, those with new static balls,
-   * and those a dynamic ball has just left (one last, clean pass before they freeze).
-   * Every other tile is left alone, so the cost of a frame does not grow with the groove.
+   * Takes the balls `remove` names out of `candidates`; returns the tiles that held one
+   * (now pending, their field rebuilt from the balls left: subtracting would drift).
    */
-  plan(dynamic: readonly FieldBall[]): Tile[] {
-    for (const tile of this.active) tile.dynamic = [];
-    const active = new Set<Tile>();
-    for (const ball of dynamic) {
-      for (const tile of this.tilesFor(ball, true)) {
-        tile.dynamic.push(ball);
-        active.add(tile);
-      }
+  removeBalls(candidates: Iterable<Tile>, remove: (ball: FieldBall) => boolean): Tile[] {
+    const changed: Tile[] = [];
+    for (const tile of candidates) {
+      const kept = tile.balls.filter((b) => !remove(b));
+      if (kept.length === tile.balls.length) continue;
+      tile.balls = kept;
+      this.cool(tile);
+      tile.dirty = true;
+      this.pending.add(tile);
+      changed.push(tile);
     }
-    const todo = new Set<Tile>([...active, ...this.pending]);
-    for (const tile of this.active) if (tile.drewDynamic) todo.add(tile);
-    this.active = active;
+    return changed;
+  }
+
+  /** The tile's field now (made warm from its balls if it was not). */
+  fieldOf(tile: Tile): FieldBlock {
+    if (!tile.block) {
+      const n = this.size;
+      tile.block = fieldBlock([n, n, n], [...tile.first]);
+      for (const ball of tile.balls) accumulateBall(tile.block, this.cellSize, ball);
+      this.warm.add(tile);
+    }
+    return tile.block;
+  }
+
+  /** Drops the tile's field (rebuilt from its balls when next needed). */
+  cool(tile: Tile): void {
+    tile.block = null;
+    this.warm.delete(tile);
+  }
+
+  /** Starts counting a frame's polygonizations. */
+  startFrame(): void {
+    this.frame++;
     this.lastFrame = 0;
-    return [...todo];
   }
 
-  /** The tile's full field now (static balls, then this frame's dynamic balls) into `out` (size³). */
-  fillField(tile: Tile, out: Float32Array): void {
-    if (!tile.staticField) {
-      tile.staticField = new Float32Array(this.size ** 3);
-      for (const ball of tile.balls) accumulateBall(tile.staticField, this.size, tile.first, this.cellSize, ball);
-    }
-    out.set(tile.staticField);
-    for (const ball of tile.dynamic) accumulateBall(out, this.size, tile.first, this.cellSize, ball);
-  }
-
-  /** Records that `tile` was polygonized with the field `fillField` gave. Returns whether it is now frozen. */
-  markPolygonized(tile: Tile): boolean {
+  /** Records that `tile` was polygonized with the field `fieldOf` gave. */
+  markPolygonized(tile: Tile): void {
+    tile.used = this.frame;
     tile.polygonizations++;
     this.total++;
     this.lastFrame++;
     tile.dirty = false;
-    tile.drewDynamic = tile.active;
     this.pending.delete(tile);
-    if (tile.frozen) tile.staticField = null; // rebuilt from `balls` if a later source reaches it
-    return tile.frozen;
+  }
+
+  /**
+   * Drops the fields of tiles not pending and not used (polygonized, or read by a front's
+   * block) in the last `frames` frames: a growing pool's or a passing front's tiles keep
+   * theirs, instead of rebuilding it from every ball each time.
+   */
+  coolIdle(frames = 30): void {
+    for (const tile of this.warm) if (!tile.dirty && tile.used < this.frame - frames) this.cool(tile);
   }
 
   stats(): TileGridStats {
     let frozen = 0;
     for (const tile of this.tiles.values()) if (tile.frozen) frozen++;
-    return { tiles: this.tiles.size, frozen, active: this.active.size, lastFrame: this.lastFrame, total: this.total };
+    return {
+      tiles: this.tiles.size,
+      frozen,
+      warm: this.warm.size,
+      pending: this.pending.size,
+      lastFrame: this.lastFrame,
+      total: this.total,
+    };
   }
 
   clear(): void {
     this.tiles.clear();
     this.pending.clear();
-    this.active.clear();
+    this.warm.clear();
     this.lastFrame = 0;
     this.total = 0;
   }

@@ -5,11 +5,45 @@ import type { DropletState } from "../core/stream.js";
 import type { Vec3 } from "../core/types.js";
 import { GROOVE_SUPPORT, blobWeight, grooveWeight, offsetAlongNormal, sheetWeight, type FieldBall } from "./field.js";
 
-/** How the groove sits on the tissue (BleedingView's options of these names). */
+/** How the groove sits on the tissue (BleedingView's options of these names, and its grid's cell). */
 export interface GrooveShape {
   ballRadius: number;
   normalOffset: number;
   flatten: number;
+  /** "thin-film": each ball's own width and depth (the core's); "fixed": the paper's tube of ballRadius. */
+  widthModel: "thin-film" | "fixed";
+  /** The marching-cubes cell: a film thinner or narrower than the grid resolves is drawn at the least it can show. */
+  cellSize: number;
+}
+
+/** A groove ball's film section: half-width `across` and half-height `along` the normal, its centre `lift` above the tissue. */
+export interface GrooveSection {
+  across: number;
+  along: number;
+  lift: number;
+}
+
+/**
+ * The section of a groove ball. Fixed: a tube of radius r squashed to flatten·r, lifted
+ * by normalOffset of that. Thin film: the flattened kernel is an ellipse whose top is the
+ * film's depth above the tissue and whose width at the tissue is the film's width (the
+ * part below the tissue is hidden in it), so the rivulet is a low cap, flatter than wide,
+ * as wide as the flow makes it; its half-height is at least one cell, so the grid cannot
+ * miss it (the centre then sits below the tissue).
+ */
+export function grooveSection(width: number, depth: number, shape: GrooveShape): GrooveSection {
+  const r = shape.ballRadius;
+  if (shape.widthModel === "fixed" || !(width > 0) || !(depth > 0)) {
+    const along = shape.flatten * r;
+    return { across: r, along, lift: shape.normalOffset * along };
+  }
+  const c = shape.cellSize;
+  const half = Math.max(width / 2, 1.5 * c);
+  const top = Math.min(Math.max(depth, 0.5 * c), half);
+  const along = Math.max(top, c);
+  const lift = top - along;
+  const across = half / Math.sqrt(1 - (lift / along) ** 2);
+  return { across, along: Math.min(along, across), lift };
 }
 
 /** How the moving droplet deforms (BleedingView's options of these names). */
@@ -20,19 +54,21 @@ export interface DropletShape {
   referenceSpeed: number;
 }
 
-/** A groove ball on surface point `p` (normal `n`), `spacing` after the previous one. */
-export function grooveBall(p: Vec3, n: Vec3, spacing: number, shape: GrooveShape): FieldBall {
-  const r = shape.ballRadius;
-  // Squashed along the normal (stretch < 1): the groove is r wide either side, flatten·r high.
-  const c = offsetAlongNormal(p, n, shape.normalOffset * shape.flatten * r);
+/** A droplet ball reaches this many of its iso radii. */
+export const DROPLET_SUPPORT = 1.4;
+
+/** A groove ball of section `s` on surface point `p` (normal `n`), `spacing` after the previous one. */
+export function grooveBall(p: Vec3, n: Vec3, spacing: number, s: GrooveSection): FieldBall {
+  // Squashed along the normal (stretch < 1): `across` wide either side, `along` high.
+  const c = offsetAlongNormal(p, n, s.lift);
   return {
     x: c[0],
     y: c[1],
     z: c[2],
-    radius: GROOVE_SUPPORT * r,
-    weight: grooveWeight(spacing, r),
+    radius: GROOVE_SUPPORT * s.across,
+    weight: grooveWeight(spacing, s.across),
     axis: normalized(n),
-    stretch: shape.flatten,
+    stretch: s.along / s.across,
   };
 }
 
@@ -60,7 +96,8 @@ export function movingDropletBall(
   const size = 1 + wobble * Math.sin(2 * Math.PI * 4.3 * time + phase);
   // Keep the volume: the longer it gets, the thinner.
   const iso = (radius * size) / Math.sqrt(stretch);
-  const support = 1.6 * iso;
+  // Support 1.4× its iso radius: room to blend into the groove, and a small block to redo each frame.
+  const support = DROPLET_SUPPORT * iso;
   const axis = unitOr(d.velocity, [1, 0, 0]);
   // The centre trails the front a little, so the bulge leads with a rounded nose.
   const c = offsetAlongNormal(d.position, d.normal, o.normalOffset * iso);

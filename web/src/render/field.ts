@@ -27,6 +27,12 @@ export interface FieldBall {
   axis?: Vec3;
   /** Scale along `axis`: > 1 elongates (support `stretch · radius` there), < 1 flattens. */
   stretch?: number;
+  /** Bleeding seconds when its blood was laid (the material ages it). */
+  born?: number;
+  /** Film depth there, millimetres. */
+  depth?: number;
+  /** The core's ball record's x, y, z (float32 values) it was made from: what removal matches. */
+  origin?: readonly [number, number, number];
 }
 
 /** Groove balls reach this many groove radii. */
@@ -113,43 +119,85 @@ export function offsetAlongNormal(point: ArrayLike<number>, normal: ArrayLike<nu
 }
 
 /**
- * Adds one ball to a cubic block of field samples. Sample (i, j, k) of the block lies at
- * world position (first + (i, j, k)) · cellSize, where `first` is the block's first global
- * cell index: computing positions from global integers makes two blocks that share cells
- * compute bit-identical values there. Layout is x fastest, as in MarchingCubes.
+ * A box of field samples on the global grid: sample (i, j, k) of the block lies at world
+ * position (first + (i, j, k)) · cellSize, x fastest. Beside the field itself it carries
+ * the field-weighted sums of the balls' birth times and depths, so a vertex can take the
+ * weighted mean (sum / field) for the `color` attribute the blood material reads.
  */
-export function accumulateBall(
-  field: Float32Array,
-  size: number,
-  first: readonly [number, number, number],
-  cellSize: number,
-  ball: FieldBall,
-): void {
+export interface FieldBlock {
+  dims: [number, number, number];
+  first: [number, number, number];
+  field: Float32Array;
+  born: Float32Array;
+  depth: Float32Array;
+}
+
+/** An empty block of `dims` samples whose sample (0, 0, 0) is global cell `first`. */
+export function fieldBlock(dims: [number, number, number], first: [number, number, number]): FieldBlock {
+  const n = dims[0] * dims[1] * dims[2];
+  return { dims, first, field: new Float32Array(n), born: new Float32Array(n), depth: new Float32Array(n) };
+}
+
+/**
+ * Adds one ball to a block. Positions come from global integers, so two blocks that share
+ * samples compute bit-identical values there (balls added in the same order). Samples the
+ * ball reaches are set to 1 in `mask` when one is given. Returns how many samples it reached.
+ */
+export function accumulateBall(block: FieldBlock, cellSize: number, ball: FieldBall, mask?: Uint8Array): number {
+  const { dims, first, field, born, depth } = block;
+  const [nx, ny, nz] = dims;
   const r2 = ball.radius * ball.radius;
   const rb = reach(ball);
   const lo = (c: number, f: number) => Math.max(0, Math.ceil((c - rb) / cellSize) - f);
-  const hi = (c: number, f: number) => Math.min(size - 1, Math.floor((c + rb) / cellSize) - f);
+  const hi = (c: number, f: number, n: number) => Math.min(n - 1, Math.floor((c + rb) / cellSize) - f);
   const i0 = lo(ball.x, first[0]);
-  const i1 = hi(ball.x, first[0]);
+  const i1 = hi(ball.x, first[0], nx);
   const j0 = lo(ball.y, first[1]);
-  const j1 = hi(ball.y, first[1]);
+  const j1 = hi(ball.y, first[1], ny);
   const k0 = lo(ball.z, first[2]);
-  const k1 = hi(ball.z, first[2]);
-  if (i0 > i1 || j0 > j1 || k0 > k1) return;
+  const k1 = hi(ball.z, first[2], nz);
+  if (i0 > i1 || j0 > j1 || k0 > k1) return 0;
   const w = ball.weight;
+  const b = ball.born ?? 0;
+  const dp = ball.depth ?? 0;
+  const s = ball.stretch ?? 1;
+  const axis = ball.axis;
+  const beta = axis && s !== 1 ? 1 - 1 / (s * s) : 0;
+  const ax = axis ? axis[0] : 0;
+  const ay = axis ? axis[1] : 0;
+  const az = axis ? axis[2] : 0;
+  let reached = 0;
   for (let k = k0; k <= k1; k++) {
-    const z = (first[2] + k) * cellSize;
+    const dz = (first[2] + k) * cellSize - ball.z;
     for (let j = j0; j <= j1; j++) {
-      const y = (first[1] + j) * cellSize;
-      const row = (k * size + j) * size;
-      for (let i = i0; i <= i1; i++) {
-        const x = (first[0] + i) * cellSize;
-        const d2 = ballDistance2(ball, x, y, z);
+      const dy = (first[1] + j) * cellSize - ball.y;
+      const row = (k * ny + j) * nx;
+      const yz2 = dy * dy + dz * dz;
+      const yzAlong = dy * ay + dz * az;
+      // The row's samples inside the support: A·dx² + B·dx + C < R² (an ellipsoid's chord).
+      const qa = 1 - beta * ax * ax;
+      const qb = -2 * beta * ax * yzAlong;
+      const disc = qb * qb - 4 * qa * (yz2 - beta * yzAlong * yzAlong - r2);
+      if (disc <= 0) continue;
+      const root = Math.sqrt(disc);
+      const from = Math.max(i0, Math.ceil((ball.x + (-qb - root) / (2 * qa)) / cellSize) - first[0]);
+      const to = Math.min(i1, Math.floor((ball.x + (-qb + root) / (2 * qa)) / cellSize) - first[0]);
+      for (let i = from; i <= to; i++) {
+        const dx = (first[0] + i) * cellSize - ball.x;
+        const along = dx * ax + yzAlong;
+        const d2 = dx * dx + yz2 - beta * along * along;
         if (d2 < r2) {
           const q = 1 - d2 / r2;
-          field[row + i] += w * q * q * q;
+          const v = w * q * q * q;
+          const at = row + i;
+          field[at] += v;
+          born[at] += v * b;
+          depth[at] += v * dp;
+          if (mask) mask[at] = 1;
+          reached++;
         }
       }
     }
   }
+  return reached;
 }

@@ -33,6 +33,12 @@ export interface BleedingViewOptions {
   stepBleeding?: boolean;
   /** Longest step per update, seconds (default 1/20): slow frames slow the blood, never jump it. */
   maxStep?: number;
+  /**
+   * Milliseconds an update may spend taking in new static blood and polygonizing tiles
+   * (default 8); what is left waits for the next updates, oldest first, while what was
+   * drawn stays on screen. Moving fronts are drawn every update whatever the budget.
+   */
+  frameBudget?: number;
 }
 
 /**
@@ -51,16 +57,28 @@ export interface BleedingSizes {
   ballSpacing: number;
   dropletRadius: number;
   c1: number;
+  /** The core's groove section model (a Bleeding without one draws "fixed"). */
+  widthModel?: "thin-film" | "fixed";
 }
 
 /** Every option but the surface, gravity and the material, defaults filled in, with the Bleeding's sizes. */
 export type ResolvedViewOptions = Required<Omit<BleedingViewOptions, "surface" | "material" | "gravity">> &
-  BleedingSizes;
+  Required<BleedingSizes> & {
+    /** Edge of a marching-cubes cell, meters. */
+    cellSize: number;
+  };
 
 export function resolveViewOptions(options: BleedingViewOptions, sizes: BleedingSizes): ResolvedViewOptions {
+  const widthModel = sizes.widthModel ?? "fixed";
+  const cellsPerRadius = options.cellsPerRadius ?? 3.5;
   return {
-    ...sizes,
-    cellsPerRadius: options.cellsPerRadius ?? 3.5,
+    ballRadius: sizes.ballRadius,
+    ballSpacing: sizes.ballSpacing,
+    dropletRadius: sizes.dropletRadius,
+    c1: sizes.c1,
+    widthModel,
+    cellsPerRadius,
+    cellSize: sizes.ballRadius / cellsPerRadius,
     tileCells: options.tileCells ?? 24,
     normalOffset: options.normalOffset ?? 0.35,
     flatten: Math.min(1, Math.max(0.2, options.flatten ?? 0.7)),
@@ -70,5 +88,6 @@ export function resolveViewOptions(options: BleedingViewOptions, sizes: Bleeding
     woundMarks: options.woundMarks ?? true,
     stepBleeding: options.stepBleeding ?? true,
     maxStep: options.maxStep ?? 1 / 20,
+    frameBudget: options.frameBudget ?? 8,
   };
 }

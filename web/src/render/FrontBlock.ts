@@ -1,0 +1,272 @@
+// What moves is drawn apart from the tiles: each stream's front droplet, and the groove
+// balls it laid that the tiles have not drawn yet ("undrawn": their tiles wait, so a
+// tile is polygonized once per stretch of groove instead of every frame). The block is
+// a small box of the global grid around them; its field is the tiles' static field
+// (read from their warm fields) plus the droplets, and it emits only the cells with a
+// corner where that moving or undrawn blood reaches. Everywhere else its field equals
+// what the tiles drew, so its surface meets theirs edge for edge; inside, the tiles' older
+// surface lies within its own (the field only grew), hidden.
+import { BufferAttribute, BufferGeometry, Mesh, Sphere, Vector3, type Material } from "three";
+import { ISOLATION, accumulateBall, type FieldBall, type FieldBlock } from "./field.js";
+import { MeshBuffers, polygonize } from "./polygonize.js";
+import type { Tile, TileGrid } from "./TileGrid.js";
+
+/** A static ball the tiles have not all drawn yet, with the tiles it is in. */
+export interface Undrawn {
+  ball: FieldBall;
+  tiles: Tile[];
+}
+
+type Box = [number, number, number, number, number, number];
+
+export class FrontBlock {
+  readonly mesh: Mesh;
+  /** The moving front droplet this frame, or null once it stopped. */
+  droplet: FieldBall | null = null;
+  undrawn: Undrawn[] = [];
+  /** Triangles drawn in the last `draw`. */
+  triangles = 0;
+  private readonly buffers = new MeshBuffers();
+  private block: FieldBlock = { dims: [0, 0, 0], first: [0, 0, 0], field: new Float32Array(0), born: new Float32Array(0), depth: new Float32Array(0) };
+  private groove = new Float32Array(0);
+  private mask = new Uint8Array(0);
+  private attributeArrays: Float32Array | null = null;
+
+  constructor(material: Material) {
+    const geometry = new BufferGeometry();
+    geometry.boundingSphere = new Sphere(new Vector3(), 0);
+    this.mesh = new Mesh(geometry, material);
+    this.mesh.name = "front";
+    this.mesh.matrixAutoUpdate = false;
+    this.mesh.frustumCulled = true;
+  }
+
+  /** Nothing left to draw: no moving droplet, every ball drawn by the tiles. */
+  get idle(): boolean {
+    return this.droplet === null && this.undrawn.length === 0;
+  }
+
+  /** Forgets the balls whose tiles have all been polygonized since they came. */
+  settle(): void {
+    this.undrawn = this.undrawn.filter((u) => u.tiles.some((t) => t.dirty));
+  }
+
+  /** Every tile an undrawn ball is in. */
+  heldTiles(into: Set<Tile>): void {
+    for (const u of this.undrawn) for (const t of u.tiles) into.add(t);
+  }
+
+  /** Polygonizes the block around the droplet and the undrawn balls; `droplets` are all moving droplets (neighbours merge). */
+  draw(grid: TileGrid, droplets: readonly FieldBall[]): void {
+    const c = grid.cellSize;
+    const own: FieldBall[] = this.undrawn.map((u) => u.ball);
+    if (this.droplet) own.push(this.droplet);
+    this.buffers.reset();
+    this.triangles = 0;
+    if (own.length > 0) {
+      const box = boxOf(own, c);
+      const others = droplets.filter((d) => d !== this.droplet && overlaps(boxOf([d], c), box));
+      const dims: [number, number, number] = [box[3] - box[0] + 1, box[4] - box[1] + 1, box[5] - box[2] + 1];
+      const block = this.prepare(dims, [box[0], box[1], box[2]]);
+      const mask = this.mask;
+      for (const u of this.undrawn) markBox(block, mask, boxOf([u.ball], c, 0));
+      for (const d of this.droplet ? [this.droplet, ...others] : others) accumulateBall(block, c, d, mask);
+      addStatic(grid, block, this.groove, neededRows(block, mask));
+      const cells = [1, dims[0] - 3, 1, dims[1] - 3, 1, dims[2] - 3] as const;
+      this.triangles = polygonize(block, { iso: ISOLATION, cellSize: c, cells, mask, groove: this.groove }, this.buffers);
+      this.bound(box, c);
+    }
+    this.upload();
+  }
+
+  dispose(): void {
+    this.mesh.geometry.dispose();
+    this.mesh.removeFromParent();
+  }
+
+  /** The block's arrays for `dims` samples at `first`, zeroed (kept between frames, grown as needed). */
+  private prepare(dims: [number, number, number], first: [number, number, number]): FieldBlock {
+    const n = dims[0] * dims[1] * dims[2];
+    if (this.block.field.length < n) {
+      const size = Math.ceil(n * 1.5);
+      this.block.field = new Float32Array(size);
+      this.block.born = new Float32Array(size);
+      this.block.depth = new Float32Array(size);
+      this.groove = new Float32Array(size);
+      this.mask = new Uint8Array(size);
+    }
+    const b = this.block;
+    b.dims = dims;
+    b.first = first;
+    b.field.fill(0, 0, n);
+    b.born.fill(0, 0, n);
+    b.depth.fill(0, 0, n);
+    this.groove.fill(0, 0, n);
+    this.mask.fill(0, 0, n);
+    return { dims, first, field: b.field, born: b.born, depth: b.depth };
+  }
+
+  private bound(box: Box, c: number): void {
+    const sphere = this.mesh.geometry.boundingSphere!;
+    sphere.center.set(((box[0] + box[3]) / 2) * c, ((box[1] + box[4]) / 2) * c, ((box[2] + box[5]) / 2) * c);
+    sphere.radius = (Math.hypot(box[3] - box[0], box[4] - box[1], box[5] - box[2]) / 2) * c;
+  }
+
+  /** Hands this frame's vertices to the geometry (the arrays are shared; re-set when they grew). */
+  private upload(): void {
+    const g = this.mesh.geometry;
+    const b = this.buffers;
+    if (this.attributeArrays !== b.positions) {
+      this.attributeArrays = b.positions;
+      g.setAttribute("position", new BufferAttribute(b.positions, 3));
+      g.setAttribute("normal", new BufferAttribute(b.normals, 3));
+      g.setAttribute("color", new BufferAttribute(b.colors, 3));
+    }
+    for (const name of ["position", "normal", "color"]) {
+      const a = g.getAttribute(name) as BufferAttribute;
+      a.clearUpdateRanges();
+      a.addUpdateRange(0, b.count * 3);
+      a.needsUpdate = true;
+    }
+    g.setDrawRange(0, b.count);
+    this.mesh.visible = b.count > 0;
+  }
+}
+
+/** Global sample box of the balls' reach, widened by `margin` (2: room for the cells and their normals). */
+function boxOf(balls: readonly FieldBall[], c: number, margin = 2): Box {
+  const box: Box = [Infinity, Infinity, Infinity, -Infinity, -Infinity, -Infinity];
+  for (const b of balls) {
+    const p = [b.x, b.y, b.z];
+    for (let k = 0; k < 3; k++) {
+      const r = halfExtent(b, k);
+      box[k] = Math.min(box[k], Math.ceil((p[k] - r) / c) - margin);
+      box[k + 3] = Math.max(box[k + 3], Math.floor((p[k] + r) / c) + margin);
+    }
+  }
+  return box;
+}
+
+/** Half the extent of a ball's support along world axis `k` (an ellipsoid: R·s along its axis, R across). */
+function halfExtent(b: FieldBall, k: number): number {
+  const s = b.stretch ?? 1;
+  if (!b.axis || s === 1) return b.radius;
+  const a = b.axis[k];
+  return b.radius * Math.sqrt(s * s * a * a + (1 - a * a));
+}
+
+function overlaps(a: Box, b: Box): boolean {
+  return a[0] <= b[3] && b[0] <= a[3] && a[1] <= b[4] && b[1] <= a[4] && a[2] <= b[5] && b[2] <= a[5];
+}
+
+/** Sets `mask` over a global sample box (clipped to the block). */
+function markBox(block: FieldBlock, mask: Uint8Array, box: Box): void {
+  const [nx, ny, nz] = block.dims;
+  const f = block.first;
+  const i0 = Math.max(0, box[0] - f[0]);
+  const i1 = Math.min(nx - 1, box[3] - f[0]);
+  const j0 = Math.max(0, box[1] - f[1]);
+  const j1 = Math.min(ny - 1, box[4] - f[1]);
+  const k0 = Math.max(0, box[2] - f[2]);
+  const k1 = Math.min(nz - 1, box[5] - f[2]);
+  if (i0 > i1) return;
+  for (let k = k0; k <= k1; k++) for (let j = j0; j <= j1; j++) mask.fill(1, (k * ny + j) * nx + i0, (k * ny + j) * nx + i1 + 1);
+}
+
+const rowScratch = [new Uint8Array(256), new Uint8Array(256)];
+/** Zeroed scratch row flags number `which`, `n` long (kept between frames). */
+function scratchRows(which: number, n: number): Uint8Array {
+  if (rowScratch[which].length < n) rowScratch[which] = new Uint8Array(2 * n);
+  rowScratch[which].fill(0, 0, n);
+  return rowScratch[which];
+}
+
+/**
+ * The sample rows (j, k) whose static field the block needs: within two rows of a masked
+ * sample (a masked cell's corners and the neighbours their normals read).
+ */
+function neededRows(block: FieldBlock, mask: Uint8Array): Uint8Array {
+  const [nx, ny, nz] = block.dims;
+  const marked = scratchRows(0, ny * nz);
+  for (let r = 0; r < ny * nz; r++) {
+    const row = r * nx;
+    for (let i = 0; i < nx; i++) {
+      if (mask[row + i]) {
+        marked[r] = 1;
+        break;
+      }
+    }
+  }
+  const near = scratchRows(1, ny * nz);
+  for (let k = 0; k < nz; k++) {
+    for (let j = 0; j < ny; j++) {
+      if (!marked[k * ny + j]) continue;
+      for (let kk = Math.max(0, k - 2); kk <= Math.min(nz - 1, k + 2); kk++) {
+        near.fill(1, kk * ny + Math.max(0, j - 2), kk * ny + Math.min(ny - 1, j + 2) + 1);
+      }
+    }
+  }
+  return near;
+}
+
+/**
+ * Adds the tiles' static field (and its born and depth sums) to the block on the rows
+ * `rows` names, row segment by row segment, and keeps it apart in `groove`. Where no
+ * droplet reaches, the block's field is then exactly the tiles' (0 + x is x).
+ */
+function addStatic(grid: TileGrid, block: FieldBlock, groove: Float32Array, rows: Uint8Array): void {
+  const [nx, ny, nz] = block.dims;
+  const [gx0, gy0, gz0] = block.first;
+  const s = grid.stride;
+  const n = grid.size;
+  const t0 = [grid.tileIndexOf(gx0), grid.tileIndexOf(gy0), grid.tileIndexOf(gz0)];
+  const t1 = [grid.tileIndexOf(gx0 + nx - 1), grid.tileIndexOf(gy0 + ny - 1), grid.tileIndexOf(gz0 + nz - 1)];
+  const span = [t1[0] - t0[0] + 1, t1[1] - t0[1] + 1, t1[2] - t0[2] + 1];
+  // The tiles of the box once (map lookups by string per row would cost more than the copies).
+  const fields: (FieldBlock | null)[] = [];
+  for (let tz = t0[2]; tz <= t1[2]; tz++) {
+    for (let ty = t0[1]; ty <= t1[1]; ty++) {
+      for (let tx = t0[0]; tx <= t1[0]; tx++) {
+        const tile = grid.tileAt(tx, ty, tz);
+        if (tile) tile.used = grid.frame;
+        fields.push(tile && tile.balls.length > 0 ? grid.fieldOf(tile) : null);
+      }
+    }
+  }
+  const { field, born, depth } = block;
+  for (let k = 0; k < nz; k++) {
+    const gz = gz0 + k;
+    const tz = grid.tileIndexOf(gz);
+    const lz = gz - (tz * s - 1);
+    for (let j = 0; j < ny; j++) {
+      if (!rows[k * ny + j]) continue;
+      const gy = gy0 + j;
+      const ty = grid.tileIndexOf(gy);
+      const ly = gy - (ty * s - 1);
+      const row = (k * ny + j) * nx;
+      let i = 0;
+      while (i < nx) {
+        const gx = gx0 + i;
+        const tx = grid.tileIndexOf(gx);
+        const lx = gx - (tx * s - 1);
+        const len = Math.min(nx - i, s - lx);
+        const f = fields[((tz - t0[2]) * span[1] + (ty - t0[1])) * span[0] + (tx - t0[0])];
+        if (f) {
+          const from = (lz * n + ly) * n + lx - (row + i);
+          const tf = f.field;
+          const tb = f.born;
+          const td = f.depth;
+          for (let q = row + i, end = row + i + len; q < end; q++) {
+            const v = tf[q + from];
+            if (v === 0) continue;
+            field[q] += v;
+            groove[q] = v;
+            born[q] += tb[q + from];
+            depth[q] += td[q + from];
+          }
+        }
+        i += len;
+      }
+    }
+  }
+}

@@ -1,0 +1,228 @@
+// Sparse marching cubes over a FieldBlock, with three.js MarchingCubes' own tables
+// (edgeTable, triTable: same corner and edge numbering, same winding). Three's
+// MarchingCubes.update() walks every cube of its block and fills fixed-size buffers every
+// frame; a groove fills a few percent of a tile, so this walks only the sample rows that
+// hold some blood, emits only the cells crossing the iso surface (or, for a front's block,
+// only the cells where the moving blood is), and writes exactly as many vertices as it made.
+// Pure math, no WebGL: positions come out in the grid's (the view's) frame.
+import { edgeTable, triTable } from "three/examples/jsm/objects/MarchingCubes.js";
+import type { FieldBlock } from "./field.js";
+
+/** Growable vertex arrays: position, normal and the `color` data (born s, depth mm, groove 1/droplet 0). */
+export class MeshBuffers {
+  positions = new Float32Array(3 * 1024);
+  normals = new Float32Array(3 * 1024);
+  colors = new Float32Array(3 * 1024);
+  /** Vertices written (three per triangle, not indexed, as MarchingCubes draws). */
+  count = 0;
+
+  reset(): void {
+    this.count = 0;
+  }
+
+  /** Room for `more` vertices. */
+  reserve(more: number): void {
+    const need = (this.count + more) * 3;
+    if (need <= this.positions.length) return;
+    const size = Math.max(need, 2 * this.positions.length);
+    const grow = (a: Float32Array) => {
+      const b = new Float32Array(size);
+      b.set(a.subarray(0, this.count * 3));
+      return b;
+    };
+    this.positions = grow(this.positions);
+    this.normals = grow(this.normals);
+    this.colors = grow(this.colors);
+  }
+}
+
+export interface PolygonizeOptions {
+  iso: number;
+  cellSize: number;
+  /** Cells to walk, inclusive: cell (i, j, k) spans samples i … i+1. Keep one sample clear of the block's faces (normals). */
+  cells: readonly [number, number, number, number, number, number];
+  /** Emit only cells with a corner set here (the samples a front's block draws). */
+  mask?: Uint8Array;
+  /** The static (groove) part of the field: the `color` b is its share. Without, b = 1. */
+  groove?: Float32Array;
+}
+
+/** Corners as three numbers them (bit c of the cube index: corner c is outside). */
+const CORNERS = [
+  [0, 0, 0],
+  [1, 0, 0],
+  [1, 1, 0],
+  [0, 1, 0],
+  [0, 0, 1],
+  [1, 0, 1],
+  [1, 1, 1],
+  [0, 1, 1],
+] as const;
+const CORNER_XYZ = Int8Array.from(CORNERS.flat());
+/** Edge e joins corners EDGES[2e] → EDGES[2e + 1] (interpolated in that direction, as three does). */
+const EDGES = Int8Array.from([0, 1, 1, 2, 3, 2, 0, 3, 4, 5, 5, 6, 7, 6, 4, 7, 0, 4, 1, 5, 2, 6, 3, 7]);
+
+// Per-cell scratch: the 12 edge vertices.
+const vp = new Float32Array(36);
+const vn = new Float32Array(36);
+const vc = new Float32Array(36);
+const cornerIndex = new Int32Array(8);
+
+/** Polygonizes `block` into `out` (appending). Returns the triangles added. */
+export function polygonize(block: FieldBlock, o: PolygonizeOptions, out: MeshBuffers): number {
+  const { dims, first, field, born, depth } = block;
+  const [nx, ny] = dims;
+  const yd = nx;
+  const zd = nx * ny;
+  const { iso, cellSize: c, mask, groove } = o;
+  const [i0, i1, j0, j1, k0, k1] = o.cells;
+  if (i0 > i1 || j0 > j1 || k0 > k1) return 0;
+  const offsets = CORNERS.map(([x, y, z]) => x + y * yd + z * zd);
+  // Per sample row (j, k): the first and last i with a sample inside (and, with a mask, a
+  // masked one). A cell emits only with an inside corner (and a masked one): a cell row
+  // walks only from one before the first to the last of its four sample rows.
+  const rowsY = j1 - j0 + 2;
+  const rowCount = rowsY * (k1 - k0 + 2);
+  const ranges = rowRanges(4 * rowCount);
+  for (let k = k0; k <= k1 + 1; k++) {
+    for (let j = j0; j <= j1 + 1; j++) {
+      const row = k * zd + j * yd;
+      const r = 4 * ((k - k0) * rowsY + (j - j0));
+      let inLo = NONE;
+      let inHi = -1;
+      // Without a mask, no restriction; with one, its range (none: an empty range).
+      let mLo = mask ? NONE : -1;
+      let mHi = mask ? -1 : NONE;
+      for (let i = i0; i <= i1 + 1; i++) {
+        if (field[row + i] >= iso) {
+          if (inLo === NONE) inLo = i;
+          inHi = i;
+        }
+        if (mask && mask[row + i]) {
+          if (mLo === NONE) mLo = i;
+          mHi = i;
+        }
+      }
+      ranges[r] = inLo;
+      ranges[r + 1] = inHi;
+      ranges[r + 2] = mLo;
+      ranges[r + 3] = mHi;
+    }
+  }
+  let triangles = 0;
+  for (let k = k0; k <= k1; k++) {
+    for (let j = j0; j <= j1; j++) {
+      const r0 = 4 * ((k - k0) * rowsY + (j - j0));
+      let inLo = NONE;
+      let inHi = -1;
+      let mLo = NONE;
+      let mHi = -1;
+      for (let n = 0; n < 4; n++) {
+        const r = r0 + (n & 1 ? 4 : 0) + (n & 2 ? 4 * rowsY : 0);
+        inLo = Math.min(inLo, ranges[r]);
+        inHi = Math.max(inHi, ranges[r + 1]);
+        mLo = Math.min(mLo, ranges[r + 2]);
+        mHi = Math.max(mHi, ranges[r + 3]);
+      }
+      const from = Math.max(i0, inLo - 1, mLo - 1);
+      const to = Math.min(i1, inHi, mHi);
+      if (from > to) continue;
+      const base = k * zd + j * yd;
+      // The x−0 face of the first cell; each cell's x+1 face becomes the next one's x−0 face.
+      let f0 = field[base + from];
+      let f3 = field[base + from + yd];
+      let f4 = field[base + from + zd];
+      let f7 = field[base + from + yd + zd];
+      for (let i = from; i <= to; i++) {
+        const q = base + i;
+        const f1 = field[q + 1];
+        const f2 = field[q + 1 + yd];
+        const f5 = field[q + 1 + zd];
+        const f6 = field[q + 1 + yd + zd];
+        let cube = 0;
+        if (f0 < iso) cube |= 1;
+        if (f1 < iso) cube |= 2;
+        if (f2 < iso) cube |= 4;
+        if (f3 < iso) cube |= 8;
+        if (f4 < iso) cube |= 16;
+        if (f5 < iso) cube |= 32;
+        if (f6 < iso) cube |= 64;
+        if (f7 < iso) cube |= 128;
+        const bits = edgeTable[cube];
+        f0 = f1;
+        f3 = f2;
+        f4 = f5;
+        f7 = f6;
+        if (bits === 0) continue;
+        if (mask && !cellMasked(mask, q, offsets)) continue;
+        for (let n = 0; n < 8; n++) cornerIndex[n] = q + offsets[n];
+        for (let e = 0; e < 12; e++) {
+          if (!(bits & (1 << e))) continue;
+          const ca = EDGES[2 * e];
+          const cb = EDGES[2 * e + 1];
+          const qa = cornerIndex[ca];
+          const qb = cornerIndex[cb];
+          const fa = field[qa];
+          const fb = field[qb];
+          const mu = (iso - fa) / (fb - fa);
+          const v = 3 * e;
+          const a = 3 * ca;
+          const b = 3 * cb;
+          vp[v] = (first[0] + i + CORNER_XYZ[a] + mu * (CORNER_XYZ[b] - CORNER_XYZ[a])) * c;
+          vp[v + 1] = (first[1] + j + CORNER_XYZ[a + 1] + mu * (CORNER_XYZ[b + 1] - CORNER_XYZ[a + 1])) * c;
+          vp[v + 2] = (first[2] + k + CORNER_XYZ[a + 2] + mu * (CORNER_XYZ[b + 2] - CORNER_XYZ[a + 2])) * c;
+          // Outward normal: minus the gradient (central differences), as MarchingCubes.
+          const nxv =
+            (1 - mu) * (field[qa - 1] - field[qa + 1]) + mu * (field[qb - 1] - field[qb + 1]);
+          const nyv =
+            (1 - mu) * (field[qa - yd] - field[qa + yd]) + mu * (field[qb - yd] - field[qb + yd]);
+          const nzv =
+            (1 - mu) * (field[qa - zd] - field[qa + zd]) + mu * (field[qb - zd] - field[qb + zd]);
+          const l = Math.sqrt(nxv * nxv + nyv * nyv + nzv * nzv) || 1;
+          vn[v] = nxv / l;
+          vn[v + 1] = nyv / l;
+          vn[v + 2] = nzv / l;
+          // Weighted means at both ends (a corner out of every ball's reach takes the other's).
+          const wa = fa > 0 ? 1 / fa : 0;
+          const wb = fb > 0 ? 1 / fb : 0;
+          const ta = fa > 0 ? 1 - mu : 0;
+          const tb = fb > 0 ? (fa > 0 ? mu : 1) : 0;
+          const t = ta + tb || 1;
+          vc[v] = (ta * born[qa] * wa + tb * born[qb] * wb) / t;
+          vc[v + 1] = (ta * depth[qa] * wa + tb * depth[qb] * wb) / t;
+          vc[v + 2] = groove ? (ta * groove[qa] * wa + tb * groove[qb] * wb) / t : 1;
+        }
+        out.reserve(15);
+        const table = cube << 4;
+        for (let t = 0; triTable[table + t] !== -1; t++) {
+          const v = 3 * triTable[table + t];
+          const w = 3 * out.count++;
+          out.positions[w] = vp[v];
+          out.positions[w + 1] = vp[v + 1];
+          out.positions[w + 2] = vp[v + 2];
+          out.normals[w] = vn[v];
+          out.normals[w + 1] = vn[v + 1];
+          out.normals[w + 2] = vn[v + 2];
+          out.colors[w] = vc[v];
+          out.colors[w + 1] = vc[v + 1];
+          out.colors[w + 2] = vc[v + 2];
+          if (t % 3 === 2) triangles++;
+        }
+      }
+    }
+  }
+  return triangles;
+}
+
+function cellMasked(mask: Uint8Array, q: number, offsets: number[]): boolean {
+  for (let n = 0; n < 8; n++) if (mask[q + offsets[n]]) return true;
+  return false;
+}
+
+const NONE = 0x7fff;
+let ranges = new Int16Array(1024);
+/** Scratch for `n` row range entries (kept between calls). */
+function rowRanges(n: number): Int16Array {
+  if (ranges.length < n) ranges = new Int16Array(2 * n);
+  return ranges;
+}
