@@ -1,8 +1,7 @@
 // BleedingView against a scripted stand-in for the WASM Bleeding (no WASM, no WebGL:
 // three's MarchingCubes and meshes run fine in node without a renderer).
 import { describe, expect, it } from "vitest";
-import { Mesh } from "three";
-import { MarchingCubes } from "three/examples/jsm/objects/MarchingCubes.js";
+import { BufferGeometry, Mesh } from "three";
 import {
   BALL_STRIDE,
   SOURCE_BALL_STRIDE,
@@ -34,7 +33,16 @@ class ScriptedBleeding {
   /** Drops let go while true. */
   dripping = true;
   gravity: Vec3 = [0, -1, 0];
-  readonly options = { ballRadius: r, ballSpacing: r / 4, dropletRadius: 1.6 * r, c1: 0.04, gravity: [0, -1, 0] };
+  readonly options: {
+    ballRadius: number;
+    ballSpacing: number;
+    dropletRadius: number;
+    c1: number;
+    gravity: Vec3;
+    widthModel?: "thin-film" | "fixed";
+  } = { ballRadius: r, ballSpacing: r / 4, dropletRadius: 1.6 * r, c1: 0.04, gravity: [0, -1, 0] };
+  /** The film section each source's balls report (width, depth in m), by source id; none: zeros. */
+  sections: [number, number][] = [];
   constructor(
     readonly length: number,
     readonly stopAs: StopReason,
@@ -101,9 +109,12 @@ class ScriptedBleeding {
     this.sources.forEach((s, id) => {
       while ((s.sent + 1) * this.options.ballSpacing <= s.travelled + 1e-12) {
         s.sent++;
-        const ball = new Array(BALL_STRIDE).fill(0);
-        ball.splice(0, 6, s.start[0], s.start[1] - s.sent * this.options.ballSpacing, 0, 0, 0, 1);
-        out.push(id, ...ball.slice(0, BALL_STRIDE));
+        const [width, depth] = this.sections[id] ?? [0, 0];
+        const y = s.start[1] - s.sent * this.options.ballSpacing;
+        const born = (s.sent * this.options.ballSpacing) / this.speed;
+        const ball = [s.start[0], y, 0, 0, 0, 1, width, depth, 0.01, born];
+        expect(ball).toHaveLength(BALL_STRIDE);
+        out.push(id, ...ball);
       }
     });
     expect(BALL_STRIDE + 1).toBe(SOURCE_BALL_STRIDE);
@@ -147,7 +158,8 @@ function countInstances(view: BleedingView) {
   let wounds = 0;
   let drops = 0;
   view.traverse((o) => {
-    if (o instanceof MarchingCubes) cubes++;
+    // "cubes": what is polygonized every frame (a front's block with something in it).
+    if (o instanceof Mesh && o.name === "front") cubes += o.visible ? 1 : 0;
     else if (o instanceof Mesh && o.name === "frozen tile") frozen++;
     else if (o.name === "wound") wounds++;
     else if (o.name === "drop") drops++;
@@ -169,9 +181,13 @@ describe("BleedingView", () => {
     expect(running.balls).toBeGreaterThan(250);
     expect(running.frozenTiles).toBeGreaterThan(running.tiles / 2);
     expect(Math.max(...perFrame)).toBeLessThanOrEqual(16);
-    // Only the blocks near the front are MarchingCubes; the rest are plain static meshes.
+    // Tiles are redone once per stretch the front hands over, not every frame it is near.
+    const busyFrames = perFrame.filter((n) => n > 0).length;
+    expect(busyFrames).toBeLessThan(perFrame.length / 3);
+    expect(running.polygonizations).toBeLessThan(3 * running.tiles);
+    // Only the front's block is redrawn each frame; the rest are plain static meshes.
     const seen = countInstances(view);
-    expect(seen.cubes).toBeLessThanOrEqual(16);
+    expect(seen.cubes).toBe(1);
     expect(seen.frozen).toBeGreaterThan(3);
     expect(seen.wounds).toBe(1);
     for (let i = 0; i < 200; i++) view.update(1 / 60);
@@ -182,6 +198,130 @@ describe("BleedingView", () => {
     expect(view.stats().polygonized).toBe(0);
     expect(countInstances(view).cubes).toBe(0);
     view.dispose();
+  });
+
+  it("takes removed balls out and redoes only the tiles that held them; frozen tiles elsewhere stay frozen", () => {
+    const { view } = makeView(0.1, "max-length");
+    view.addSource([0, 0, 0]);
+    for (let i = 0; i < 60 * 4; i++) view.update(1 / 60);
+    const before = view.stats();
+    expect(before.moving).toBe(0);
+    expect(before.frozenTiles).toBe(before.tiles);
+    // Suck up a 6 mm stretch of the groove: the balls of the view's own tiles there, by their core x, y, z.
+    const picked = new Map<string, readonly number[]>();
+    for (const tile of view.grid.tiles.values()) {
+      for (const b of tile.balls) {
+        if (b.origin && b.origin[1] < -0.03 && b.origin[1] > -0.036) picked.set(b.origin.join(), b.origin);
+      }
+    }
+    expect(picked.size).toBeGreaterThan(8);
+    const holding = new Set([...view.grid.tiles.values()].filter((t) => t.balls.some((b) => picked.has(String(b.origin?.join())))));
+    const counts = new Map([...view.grid.tiles.values()].map((t) => [t, t.polygonizations]));
+    const flat = new Float32Array(picked.size * SOURCE_BALL_STRIDE);
+    [...picked.values()].forEach((o, i) => flat.set([0, o[0], o[1], o[2]], i * SOURCE_BALL_STRIDE));
+    expect(view.removeBalls(flat)).toBe(picked.size);
+    expect(view.stats().balls).toBe(before.balls - picked.size);
+    for (let i = 0; view.busy && i < 100; i++) view.update(1 / 60); // within the frame budget: maybe over a few updates
+    let redone = 0;
+    for (const [tile, count] of counts) {
+      if (holding.has(tile)) {
+        expect(tile.polygonizations).toBe(count + 1);
+        redone++;
+      } else expect(tile.polygonizations).toBe(count);
+      expect(tile.frozen).toBe(true);
+      expect(tile.balls.some((b) => picked.has(String(b.origin?.join())))).toBe(false);
+    }
+    expect(redone).toBe(holding.size);
+    expect(redone).toBeGreaterThan(0);
+    expect(redone).toBeLessThan(view.grid.tiles.size / 2);
+    // Balls named twice or not drawn are ignored.
+    expect(view.removeBalls(flat)).toBe(0);
+    view.dispose();
+  });
+
+  it("spreads a flood of new blood over updates within the frame budget, and draws all of it in the end", () => {
+    const bleeding = new ScriptedBleeding(0.3, "max-length", 0.05);
+    const view = new BleedingView(bleeding as unknown as Bleeding, { stepBleeding: false, frameBudget: 0 });
+    view.addSource([0, 0, 0]);
+    view.addSource([0.02, 0, 0]);
+    bleeding.step(6); // both fronts run their 30 cm at once: 2 × 600 balls arrive in one update
+    view.update(1 / 60);
+    const first = view.stats();
+    expect(view.backlog().queued).toBeGreaterThan(0);
+    expect(first.balls).toBeLessThan(1200);
+    let updates = 1;
+    while (view.busy && updates < 2000) {
+      view.update(1 / 60);
+      updates++;
+    }
+    const done = view.stats();
+    expect(updates).toBeGreaterThan(2);
+    expect(done.balls).toBe(1202); // the two resting droplets too
+    expect(view.backlog()).toEqual({ queued: 0, pendingTiles: 0 });
+    expect(done.frozenTiles).toBe(done.tiles);
+    view.dispose();
+  });
+
+  it("gives every groove vertex its blood's data in the color attribute: born s, depth mm, groove 1 / droplet 0", () => {
+    const bleeding = new ScriptedBleeding(0.05, "max-length");
+    bleeding.sections[0] = [0.003, 0.0006];
+    const view = new BleedingView(bleeding as unknown as Bleeding);
+    view.addSource([0, 0, 0]);
+    for (let i = 0; i < 45; i++) view.update(1 / 60);
+    const front = meshesNamed(view, "front")[0];
+    const droplet = colors(front.geometry).filter(([, , b]) => b < 0.05);
+    expect(droplet.length).toBeGreaterThan(50);
+    for (let i = 0; i < 60 * 3; i++) view.update(1 / 60);
+    const tiles = meshesNamed(view, "frozen tile").flatMap((m) => colors(m.geometry));
+    expect(tiles.length).toBeGreaterThan(300);
+    let groove = 0;
+    for (const [born, depth, b] of tiles) {
+      expect(b).toBe(1);
+      expect(born).toBeGreaterThanOrEqual(0);
+      expect(born).toBeLessThanOrEqual(bleeding.time + 1e-6);
+      if (depth > 0.55 && depth < 0.65) groove++; // 0.6 mm, as the core reported
+    }
+    expect(groove).toBeGreaterThan(tiles.length / 2);
+    // Older blood upstream: born grows along the track (the front ran down −y).
+    const byY = meshesNamed(view, "frozen tile").flatMap((m) => bornAlongY(m.geometry));
+    const up = byY.filter(([y]) => y > -0.015).map(([, t]) => t);
+    const down = byY.filter(([y]) => y < -0.035).map(([, t]) => t);
+    expect(Math.max(...up)).toBeLessThan(Math.min(...down));
+    view.dispose();
+  });
+
+  it("shapes the film from the core's per-ball width and depth: flatter than wide, wider where the flow is", () => {
+    const bleeding = new ScriptedBleeding(0.05, "max-length");
+    bleeding.options.widthModel = "thin-film";
+    bleeding.sections[0] = [0.0024, 0.0005];
+    bleeding.sections[1] = [0.0048, 0.0009];
+    const view = new BleedingView(bleeding as unknown as Bleeding, { woundMarks: false });
+    view.addSource([0, 0, 0]);
+    view.addSource([0.03, 0, 0]);
+    for (let i = 0; i < 60 * 3; i++) view.update(1 / 60);
+    const measured = [0, 0.03].map((x0) => section(view, x0));
+    for (const [i, [width, depth]] of bleeding.sections.entries()) {
+      const m = measured[i];
+      expect(m.vertices).toBeGreaterThan(100);
+      expect(m.width / width).toBeGreaterThan(0.85);
+      expect(m.width / width).toBeLessThan(1.2);
+      expect(m.height / depth).toBeGreaterThan(0.8);
+      expect(m.height / depth).toBeLessThan(1.35);
+      expect(m.height).toBeLessThan(m.width / 3);
+    }
+    expect(measured[1].width).toBeGreaterThan(1.6 * measured[0].width);
+    // Fixed: the paper's tube of ballRadius whatever the core reports.
+    const fixed = new ScriptedBleeding(0.05, "max-length");
+    fixed.options.widthModel = "fixed";
+    fixed.sections[0] = [0.0024, 0.0005];
+    const paper = new BleedingView(fixed as unknown as Bleeding, { woundMarks: false });
+    paper.addSource([0, 0, 0]);
+    for (let i = 0; i < 60 * 3; i++) paper.update(1 / 60);
+    const tube = section(paper, 0);
+    expect(tube.width / (2 * r)).toBeGreaterThan(0.9);
+    expect(tube.width / (2 * r)).toBeLessThan(1.1);
+    view.dispose();
+    paper.dispose();
   });
 
   it("draws the pool the core fills where the front stops, growing with its area, then goes static", () => {
@@ -293,3 +433,42 @@ describe("BleedingView", () => {
     view.dispose();
   });
 });
+
+function meshesNamed(view: BleedingView, name: string): Mesh[] {
+  const out: Mesh[] = [];
+  view.traverse((o) => {
+    if (o instanceof Mesh && o.name === name && o.visible) out.push(o);
+  });
+  return out;
+}
+
+/** The drawn vertices' color triples. */
+function colors(g: BufferGeometry): [number, number, number][] {
+  const c = g.getAttribute("color");
+  const n = Math.min(c.count, g.drawRange.count);
+  return Array.from({ length: n }, (_, i) => [c.getX(i), c.getY(i), c.getZ(i)]);
+}
+
+function bornAlongY(g: BufferGeometry): [number, number][] {
+  const p = g.getAttribute("position");
+  const c = g.getAttribute("color");
+  return Array.from({ length: p.count }, (_, i) => [p.getY(i), c.getX(i)]);
+}
+
+/** Across the groove at x0 (plane z = 0, normal +z), over its middle: full width at the tissue and height above it. */
+function section(view: BleedingView, x0: number) {
+  let half = 0;
+  let height = 0;
+  let vertices = 0;
+  for (const mesh of meshesNamed(view, "frozen tile")) {
+    const p = mesh.geometry.getAttribute("position");
+    for (let i = 0; i < p.count; i++) {
+      const [x, y, z] = [p.getX(i), p.getY(i), p.getZ(i)];
+      if (Math.abs(x - x0) > 0.01 || y > -0.01 || y < -0.04 || z < 0) continue;
+      vertices++;
+      half = Math.max(half, Math.abs(x - x0));
+      height = Math.max(height, z);
+    }
+  }
+  return { width: 2 * half, height, vertices };
+}

@@ -1,8 +1,15 @@
 import { describe, expect, it } from "vitest";
-import { MeshBasicMaterial, Vector3 } from "three";
-import { MarchingCubes } from "three/examples/jsm/objects/MarchingCubes.js";
 import { TileGrid, type Tile } from "../../web/src/render/TileGrid.js";
-import { GROOVE_SUPPORT, ISOLATION, fieldAt, grooveWeight, type FieldBall } from "../../web/src/render/field.js";
+import {
+  GROOVE_SUPPORT,
+  ISOLATION,
+  accumulateBall,
+  fieldAt,
+  fieldBlock,
+  grooveWeight,
+  type FieldBall,
+} from "../../web/src/render/field.js";
+import { MeshBuffers, polygonize } from "../../web/src/render/polygonize.js";
 
 const r = 0.002;
 const cellSize = r / 3.5;
@@ -20,32 +27,28 @@ function samplePosition(grid: TileGrid, tile: Tile, i: number, j: number, k: num
   ];
 }
 
-/** A droplet running down a bent track for `frames` frames, laying balls; the grid's loop as BleedingView runs it. */
-function simulate(grid: TileGrid, frames: number, speedPerFrame: number) {
+/** A track down a bent line, laid `perFrame` balls a frame; every pending tile polygonized each frame (no front holds any). */
+function simulate(grid: TileGrid, frames: number, perFrame: number) {
   const spacing = r / 4;
-  // Bends left and right but keeps going down: the front never comes back to a tile it left.
+  // Bends left and right but keeps going down: the track never comes back to a tile it left.
   const track = (s: number): [number, number, number] => [0.02 * Math.sin(s * 12), -s, 0.006 * Math.cos(s * 9)];
   let laid = 0;
-  const frozenAt = new Map<Tile, { frame: number; count: number }>();
-  const perFrame: number[] = [];
-  let violations = 0;
+  const polygonized: number[] = [];
   for (let frame = 0; frame < frames; frame++) {
-    const moving = frame < frames - 5;
-    const front = Math.min(frame, frames - 5) * speedPerFrame;
-    while (laid + spacing <= front) {
-      laid += spacing;
-      grid.addBall(grooveBall(...track(laid)));
-    }
-    const p = track(front);
-    const dynamic: FieldBall[] = moving ? [{ x: p[0], y: p[1], z: p[2], radius: 3.5 * r, weight: 3 }] : [];
-    const todo = grid.plan(dynamic);
-    perFrame.push(todo.length);
-    for (const tile of todo) {
-      if (frozenAt.has(tile)) violations++;
-      if (grid.markPolygonized(tile)) frozenAt.set(tile, { frame, count: tile.polygonizations });
-    }
+    for (let i = 0; i < perFrame; i++) grid.addBall(grooveBall(...track((laid += spacing))));
+    const todo = [...grid.pending];
+    polygonized.push(todo.length);
+    for (const tile of todo) grid.markPolygonized(tile);
   }
-  return { frozenAt, perFrame, violations };
+  return { polygonized };
+}
+
+/** A tile's triangles from the sparse polygonizer, world positions. */
+function tileVertices(grid: TileGrid, tile: Tile): number[][] {
+  const out = new MeshBuffers();
+  const last = grid.size - 3;
+  polygonize(grid.fieldOf(tile), { iso: ISOLATION, cellSize: grid.cellSize, cells: [1, last, 1, last, 1, last] }, out);
+  return Array.from({ length: out.count }, (_, v) => [...out.positions.subarray(3 * v, 3 * v + 3)]);
 }
 
 describe("TileGrid", () => {
@@ -84,12 +87,8 @@ describe("TileGrid", () => {
     for (const b of balls) grid.addBall(b);
     const a = grid.tiles.get("0,0,0")!;
     const b = grid.tiles.get("1,0,0")!;
-    const dynamic: FieldBall = { x: border + 0.2 * r, y: mid, z: mid, radius: 4 * r, weight: 2 };
-    grid.plan([dynamic]);
-    const fa = new Float32Array(grid.size ** 3);
-    const fb = new Float32Array(grid.size ** 3);
-    grid.fillField(a, fa);
-    grid.fillField(b, fb);
+    const fa = grid.fieldOf(a).field;
+    const fb = grid.fieldOf(b).field;
     const n = grid.size;
     let compared = 0;
     // Tile a's samples i = n-3 … n-1 are tile b's samples 0 … 2 (the overlap).
@@ -106,11 +105,11 @@ describe("TileGrid", () => {
     }
     expect(compared).toBeGreaterThan(100);
     const p = samplePosition(grid, a, n - 2, n / 2, n / 2);
-    const exact = fieldAt([...balls, dynamic], p);
+    const exact = fieldAt(balls, p);
     expect(fa[((n / 2) * n + n / 2) * n + n - 2]).toBeCloseTo(exact, 4);
   });
 
-  it("polygonizes seamlessly: MarchingCubes vertices on the shared plane agree between tiles", () => {
+  it("polygonizes seamlessly: vertices on the shared plane agree between tiles", () => {
     const grid = new TileGrid({ cellSize, tileCells: 24 });
     const border = grid.tileSize;
     const mid = 0.5 * grid.tileSize;
@@ -119,70 +118,99 @@ describe("TileGrid", () => {
       const s = (k * r) / 4;
       grid.addBall(grooveBall(border - 7 * r + s, mid + 0.4 * s, mid + 0.2 * s));
     }
-    const planes: Vector3[][] = [];
+    const planes: string[][] = [];
     for (const key of ["0,0,0", "1,0,0"]) {
-      const tile = grid.tiles.get(key)!;
-      const cubes = new MarchingCubes(grid.size, new MeshBasicMaterial(), false, false, 20000);
-      cubes.isolation = ISOLATION;
-      grid.fillField(tile, cubes.field);
-      cubes.update();
-      const half = grid.size / 2;
-      const onPlane: Vector3[] = [];
-      for (let v = 0; v < cubes.count; v++) {
-        const local = new Vector3().fromArray(cubes.positionArray, v * 3);
-        const world = local
-          .multiplyScalar(half * cellSize)
-          .add(new Vector3(...tile.first).addScalar(half).multiplyScalar(cellSize));
-        if (Math.abs(world.x - border) < 1e-7) onPlane.push(world);
-      }
-      planes.push(onPlane);
-      expect(cubes.count).toBeGreaterThan(0);
+      const vertices = tileVertices(grid, grid.tiles.get(key)!);
+      expect(vertices.length).toBeGreaterThan(0);
+      planes.push(vertices.filter((v) => Math.abs(v[0] - border) < 1e-7).map((v) => `${v[1].toFixed(7)},${v[2].toFixed(7)}`));
     }
-    const key = (v: Vector3) => `${v.y.toFixed(7)},${v.z.toFixed(7)}`;
-    const a = new Set(planes[0].map(key));
-    const b = new Set(planes[1].map(key));
+    const a = new Set(planes[0]);
+    const b = new Set(planes[1]);
     expect(a.size).toBeGreaterThan(8);
     expect([...a].sort()).toEqual([...b].sort());
   });
 
-  it("freezes tiles behind the front and never polygonizes them again", () => {
+  it("polygonizes like three's MarchingCubes would: a closed tube whose normals point out of it", () => {
     const grid = new TileGrid({ cellSize, tileCells: 24 });
-    const { frozenAt, violations } = simulate(grid, 600, 0.0006);
-    expect(violations).toBe(0);
-    for (const [tile, at] of frozenAt) expect(tile.polygonizations).toBe(at.count);
-    // Every tile with blood ends frozen, and each was polygonized a bounded number of times.
+    const mid = 0.5 * grid.tileSize;
+    for (let k = 0; k < 40; k++) grid.addBall(grooveBall(mid - 5 * r + (k * r) / 4, mid, mid));
+    const out = new MeshBuffers();
+    const last = grid.size - 3;
+    const tile = grid.tiles.get("0,0,0")!;
+    const triangles = polygonize(grid.fieldOf(tile), { iso: ISOLATION, cellSize, cells: [1, last, 1, last, 1, last] }, out);
+    expect(triangles).toBeGreaterThan(200);
+    let checked = 0;
+    for (let v = 0; v < out.count; v++) {
+      const [x, y, z] = out.positions.subarray(3 * v, 3 * v + 3);
+      if (x < mid - 3 * r || x > mid + 3 * r) continue; // the middle, away from the capped ends
+      // On the tube of radius r round the line (y, z) = (mid, mid), normal pointing away from it.
+      expect(Math.hypot(y - mid, z - mid) / r).toBeCloseTo(1, 1);
+      const [nx, ny, nz] = out.normals.subarray(3 * v, 3 * v + 3);
+      expect((ny * (y - mid) + nz * (z - mid)) / Math.hypot(y - mid, z - mid)).toBeGreaterThan(0.95);
+      expect(Math.abs(nx)).toBeLessThan(0.2);
+      checked++;
+    }
+    expect(checked).toBeGreaterThan(100);
+    // Winding as three's: counter-clockwise seen from outside (the face normal agrees with the vertex normals).
+    for (let t = 0; t < out.count; t += 3) {
+      const p = [0, 1, 2].map((k) => out.positions.subarray(3 * (t + k), 3 * (t + k) + 3));
+      const e1 = [0, 1, 2].map((k) => p[1][k] - p[0][k]);
+      const e2 = [0, 1, 2].map((k) => p[2][k] - p[0][k]);
+      const face = [e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]];
+      const n = out.normals.subarray(3 * t, 3 * t + 3);
+      if (Math.hypot(...face) > 1e-14) expect(face[0] * n[0] + face[1] * n[1] + face[2] * n[2]).toBeGreaterThan(0);
+    }
+  });
+
+  it("freezes tiles behind the track and never polygonizes them again", () => {
+    const grid = new TileGrid({ cellSize, tileCells: 24 });
+    simulate(grid, 600, 2);
     const stats = grid.stats();
     expect(stats.frozen).toBe(stats.tiles);
     expect(stats.tiles).toBeGreaterThan(30);
+    const counts = new Map([...grid.tiles.values()].map((t) => [t, t.polygonizations]));
+    expect([...grid.pending]).toEqual([]);
+    for (const [tile, count] of counts) expect(tile.polygonizations).toBe(count);
   });
 
-  it("does a frame's work near the front only: the cost does not grow with the groove's length", () => {
+  it("does a frame's work where balls land only: the cost does not grow with the groove's length", () => {
     const grid = new TileGrid({ cellSize, tileCells: 24 });
-    const { perFrame } = simulate(grid, 1200, 0.0006);
+    const { polygonized } = simulate(grid, 1200, 2);
     const mean = (a: number[]) => a.reduce((x, y) => x + y, 0) / a.length;
-    const early = perFrame.slice(50, 250);
-    const late = perFrame.slice(950, 1150);
-    // The groove is 3.5× longer late than early, the work per frame is the same.
-    expect(mean(late)).toBeLessThan(1.5 * mean(early));
-    // At most the 3×3×3 tiles around the front.
-    expect(Math.max(...perFrame)).toBeLessThanOrEqual(27);
-    // Total work is linear in the track's length, not quadratic.
-    const half = new TileGrid({ cellSize, tileCells: 24 });
-    simulate(half, 600, 0.0006);
-    expect(grid.stats().total / half.stats().total).toBeLessThan(2.3);
+    expect(mean(polygonized.slice(950, 1150))).toBeLessThan(1.5 * mean(polygonized.slice(50, 250)));
+    expect(Math.max(...polygonized)).toBeLessThanOrEqual(8);
   });
 
-  it("opens a frozen tile again only when a later source lays balls in it", () => {
+  it("opens a frozen tile again only when balls come into it or go out of it, and only that tile", () => {
     const grid = new TileGrid({ cellSize, tileCells: 24 });
     const ball = grooveBall(0.005, 0.005, 0.005);
+    const far = grooveBall(0.005 + 3 * grid.tileSize, 0.005, 0.005);
     grid.addBall(ball);
-    for (const t of grid.plan([])) grid.markPolygonized(t);
-    expect(grid.plan([])).toEqual([]);
+    grid.addBall(far);
+    for (const t of [...grid.pending]) {
+      grid.fieldOf(t);
+      grid.markPolygonized(t);
+    }
+    expect([...grid.pending]).toEqual([]);
     const tile = grid.tiles.get("0,0,0")!;
+    const other = grid.tiles.get("3,0,0")!;
     expect(tile.frozen).toBe(true);
-    expect(tile.staticField).toBeNull(); // frozen tiles keep only their ball list
-    grid.addBall(grooveBall(0.0052, 0.005, 0.005));
+    grid.coolIdle(-1);
+    expect(tile.block).toBeNull(); // frozen tiles keep only their ball list
+    const second = grooveBall(0.0052, 0.005, 0.005);
+    grid.addBall(second);
     expect(tile.frozen).toBe(false);
-    expect(grid.plan([])).toContain(tile);
+    expect([...grid.pending]).toEqual([tile]);
+    grid.markPolygonized(tile);
+    // Taking a ball out: only the tile that held it, its field rebuilt from the balls left.
+    const changed = grid.removeBalls(grid.tiles.values(), (b) => b === second);
+    expect(changed).toEqual([tile]);
+    expect([...grid.pending]).toEqual([tile]);
+    expect(other.frozen).toBe(true);
+    expect(tile.balls).toEqual([ball]);
+    const only = fieldBlock([grid.size, grid.size, grid.size], [...tile.first]);
+    accumulateBall(only, cellSize, ball);
+    expect(grid.fieldOf(tile).field).toEqual(only.field);
+    expect(only.field.some((v) => v > 0)).toBe(true);
   });
 });

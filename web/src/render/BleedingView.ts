@@ -53,10 +53,6 @@ export interface BleedingViewStats {
   frozenTiles: number;
   /** Front blocks drawn in the last update (one per moving front, and per front whose last stretch the tiles have not drawn yet). */
   activeTiles: number;
-  /** Tiles waiting to be polygonized. */
-  pendingTiles?: number;
-  /** Static balls waiting to be taken into the tiles (the frame budget ran out). */
-  queued?: number;
   /** Tiles polygonized in the last update. */
   polygonized: number;
   /** Polygonizations since the start (or the last clear). */
@@ -110,7 +106,7 @@ export class BleedingView extends Object3D<BleedingViewEventMap> {
   private incomingHead = 0;
   /** Tiles blood was taken out of: redone first, whatever a front holds. */
   private readonly urgent = new Set<Tile>();
-  /** A front hands its undrawn balls to the tiles once it holds this many. */
+  /** A front hands its undrawn balls to the tiles once it holds this many (a tile's length of groove). */
   private readonly handOver: number;
   /** The farthest any static ball reaches (where to look for a ball to remove). */
   private maxReach = 0;
@@ -143,7 +139,7 @@ export class BleedingView extends Object3D<BleedingViewEventMap> {
     this.gravity = new Vector3(...(options.gravity ?? DOWN));
     this.localDown = new Vector3(...core.gravity).normalize();
     this.grid = new TileGrid({ cellSize: o.cellSize, tileCells: o.tileCells });
-    this.handOver = Math.max(4, Math.ceil((0.5 * this.grid.tileSize) / o.ballSpacing));
+    this.handOver = Math.max(4, Math.ceil(this.grid.tileSize / o.ballSpacing));
     this.ownsMaterial = !options.material;
     this.material = options.material ?? createBloodMaterial();
     this.tiles = new TileMeshes(this.grid, this.material);
@@ -218,8 +214,6 @@ export class BleedingView extends Object3D<BleedingViewEventMap> {
       tiles: grid.tiles,
       frozenTiles: grid.frozen,
       activeTiles: this.blocks.size,
-      pendingTiles: grid.pending,
-      queued: this.incoming.length - this.incomingHead,
       polygonized: this.polygonizedLast,
       polygonizations: grid.total,
       balls: this.ballCount,
@@ -271,6 +265,11 @@ export class BleedingView extends Object3D<BleedingViewEventMap> {
       fieldBytes: this.grid.warm.size * n * 12,
       ballBytes: this.ballCount * BYTES_PER_BALL_OBJECT + refs * 8,
     };
+  }
+
+  /** Work left for later updates (the frame budget ran out): static balls not yet in the tiles, tiles not yet polygonized. */
+  backlog(): { queued: number; pendingTiles: number } {
+    return { queued: this.incoming.length - this.incomingHead, pendingTiles: this.grid.pending.size };
   }
 
   /** Frees what the view made: meshes, geometries, its material, and (on a Mesh) the Bleeding and Surface. */
