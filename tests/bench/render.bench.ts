@@ -1,16 +1,20 @@
 // Render costs, the paper's key claim: the groove is static, so one frame costs the same
 // however long the groove behind the front is. One frame = BleedingView.update(1/60): step
-// the (real, WASM) bleeding, put the new balls into tiles, polygonize with three's
-// MarchingCubes only the tiles the front is in or has just left (no WebGL: polygonizing is
-// CPU work). Against it, a naive frame that also re-polygonizes every other tile the
-// groove touches, as a renderer without frozen tiles must (its fields kept, so it pays only
-// for marching cubes: a generous baseline).
-import { bench, describe } from "vitest";
+// the (real, WASM) bleeding, put the new balls into tiles, draw each moving front's small
+// block and redo the tiles a front hands over (no WebGL: polygonizing is CPU work).
+// Against it, side by side (issue 9): today's tile strategy kept as a baseline
+// (tests/bench/baseline: whole 24³ tiles through three's MarchingCubes, every tile a front
+// touches redone every frame), a frame that re-polygonizes every tile (no frozen tiles),
+// and the naive one-grid MarchingCubes use. The figures go to bench/results.json ("frame").
+import { afterAll, bench, describe } from "vitest";
 import { MarchingCubes } from "three/examples/jsm/objects/MarchingCubes.js";
 import { Bleeding, initNode, Surface, type Vec3 } from "../../web/src/core/node.js";
 import { BleedingView } from "../../web/src/render/BleedingView.js";
-import type { Tile } from "../../web/src/render/TileGrid.js";
+import { ISOLATION } from "../../web/src/render/field.js";
+import { MeshBuffers, polygonize } from "../../web/src/render/polygonize.js";
 import { heightField } from "../meshes.js";
+import { BaselineBleedingView } from "./baseline/BleedingView.js";
+import { recordResults } from "./results.js";
 
 await initNode();
 
@@ -24,17 +28,20 @@ const FRAMES = 60;
 
 interface Groove {
   bleeding: Bleeding;
-  view: BleedingView;
+  view: BleedingView | BaselineBleedingView;
 }
 
-/** A fresh bleeding whose front has run `length` meters down the plane, still moving. */
-function groove(length: number): Groove {
-  const bleeding = new Bleeding(surface);
-  const view = new BleedingView(bleeding, { surface });
-  view.addSource(TOP);
-  while (bleeding.droplet(0).travelled < length) view.update(1 / 20);
-  view.update(FRAME); // settle: the tiles the front left in the last big step freeze
-  if (bleeding.droplet(0).stop !== null) throw new Error(`the front stopped: ${bleeding.droplet(0).stop}`);
+/** A fresh bleeding whose `fronts` fronts (4 cm apart) have run `length` meters down `on`, still moving. */
+function groove(length: number, fronts = 1, baseline = false, on = surface, top = TOP): Groove {
+  const bleeding = new Bleeding(on);
+  const View = baseline ? BaselineBleedingView : BleedingView;
+  const view = new View(bleeding, { surface: on, maxStep: 0.25 });
+  for (let i = 0; i < fronts; i++) view.addSource([top[0] + (i - (fronts - 1) / 2) * 0.04, top[1], top[2]]);
+  while (bleeding.droplet(0).travelled < length) view.update(length > 0.2 ? 0.25 : 1 / 20);
+  for (let i = 0; i < 3; i++) view.update(FRAME); // settle: the tiles the front left in the last big step freeze
+  for (let i = 0; i < fronts; i++) {
+    if (bleeding.droplet(i).stop !== null) throw new Error(`front ${i} stopped: ${bleeding.droplet(i).stop}`);
+  }
   return { bleeding, view };
 }
 
@@ -55,19 +62,45 @@ const LONG = 0.5;
 const short = describeGroove(SHORT);
 const long = describeGroove(LONG);
 
+/**
+ * Mean ms of each named case's timed frames, measured here too for results.json as CPU
+ * time (process.cpuUsage): the development machine is shared, and wall time there counts
+ * whatever else runs; the table vitest prints is wall time.
+ */
+const timings = new Map<string, { ms: number; frames: number }>();
+function meanMs(name: string): number {
+  const t = timings.get(name);
+  return t && t.frames > 0 ? t.ms / t.frames : Number.NaN;
+}
+
 /** Timed frames only; each run (warm-up, then measurement) starts from a fresh groove. */
-function frameBench(length: number, frame: (g: Groove) => void) {
+function frameBench(
+  length: number,
+  frame: (g: Groove) => void,
+  make = () => groove(length),
+  name = "",
+  frames = FRAMES,
+) {
   let current: Groove | null = null;
   return {
-    fn: () => frame(current!),
+    fn: () => {
+      const t0 = process.cpuUsage();
+      frame(current!);
+      const used = process.cpuUsage(t0);
+      const t = timings.get(name) ?? { ms: 0, frames: 0 };
+      t.ms += (used.user + used.system) / 1000;
+      t.frames++;
+      timings.set(name, t);
+    },
     options: {
       time: 0,
-      iterations: FRAMES,
+      iterations: frames,
       warmupTime: 0,
       warmupIterations: 5,
       setup: () => {
         if (current) free(current);
-        current = groove(length);
+        current = make();
+        timings.delete(name); // only the last run (after the warm-up) counts
       },
       teardown: () => {
         if (current) free(current);
@@ -79,27 +112,173 @@ function frameBench(length: number, frame: (g: Groove) => void) {
 
 const incremental = (g: Groove) => g.view.update(FRAME);
 
-/** One block for the naive pass; MarchingCubes.update() redoes the whole block. */
-let scratch: MarchingCubes | null = null;
-function naive(g: Groove): void {
-  const grid = g.view.grid;
-  const done = new Map<Tile, number>();
-  for (const tile of grid.tiles.values()) done.set(tile, tile.polygonizations);
-  g.view.update(FRAME);
-  scratch ??= new MarchingCubes(grid.size, g.view.material, false, false, 12 * grid.size * grid.size);
+/** The naive pass: after the view's frame, every tile it did not redo is polygonized again (no frozen tiles). */
+const scratch = new MeshBuffers();
+function everyTile(g: Groove): void {
+  const view = g.view as BleedingView;
+  const grid = view.grid;
+  const done = new Map([...grid.tiles.values()].map((t) => [t, t.polygonizations]));
+  view.update(FRAME);
+  const last = grid.size - 3;
   for (const tile of grid.tiles.values()) {
     if (tile.polygonizations !== done.get(tile)) continue; // the view just did this one
-    grid.fillField(tile, scratch.field);
-    scratch.normal_cache.fill(0);
-    scratch.update();
+    tile.used = grid.frame; // keeps its field: this pass pays only for polygonizing
+    scratch.reset();
+    polygonize(
+      grid.fieldOf(tile),
+      { iso: ISOLATION, cellSize: grid.cellSize, cells: [1, last, 1, last, 1, last] },
+      scratch,
+    );
   }
 }
 
 describe("one frame of BleedingView (1/60 s, one moving front, r = 2 mm)", () => {
   const a = frameBench(SHORT, incremental);
   const b = frameBench(LONG, incremental);
-  const c = frameBench(LONG, naive);
+  const c = frameBench(LONG, everyTile);
   bench(`(a) ${short}, frozen tiles kept`, a.fn, a.options);
   bench(`(b) ${long}, frozen tiles kept`, b.fn, b.options);
   bench(`(c) ${long}, naive: every tile re-polygonized`, c.fn, c.options);
+});
+
+const FRONTS = [1, 5, 20] as const;
+const FRONT_GROOVE = 0.02;
+
+describe("fronts side by side, 2 cm grooves (issue 9): sparse blocks vs today's tiles (baseline)", () => {
+  for (const n of FRONTS) {
+    const ours = frameBench(FRONT_GROOVE, incremental, () => groove(FRONT_GROOVE, n), `ours ${n}`, 30);
+    const base = frameBench(FRONT_GROOVE, incremental, () => groove(FRONT_GROOVE, n, true), `baseline ${n}`, 30);
+    bench(`${n} front(s), sparse blocks`, ours.fn, ours.options);
+    bench(`${n} front(s), baseline: today's tile strategy`, base.fn, base.options);
+  }
+});
+
+/** A 4 m × 4 m plane at 45°: room for one front to lay 10,000 balls (5 m) and keep moving. */
+const bigPlane = heightField(40, 2, (_x, z) => -z);
+const big = Surface.fromArrays(bigPlane.positions, bigPlane.indices);
+const BIG_TOP: Vec3 = [0, 1.98, -1.98];
+const BALLS = [100, 1000, 2000, 10000] as const;
+/** The groove that holds `balls` balls behind its still moving front. */
+function grooveOf(balls: number): Groove {
+  const probe = new Bleeding(big);
+  const spacing = probe.options.ballSpacing;
+  probe.free();
+  const g = groove(balls * spacing, 1, false, big, BIG_TOP);
+  return g;
+}
+const ballCount = new Map<number, number>();
+let bytesPerBall = Number.NaN;
+
+describe("one moving front in front of a groove of N balls: the cost must not grow with N", () => {
+  for (const n of BALLS) {
+    const run = frameBench(
+      0,
+      incremental,
+      () => {
+        const g = grooveOf(n);
+        ballCount.set(n, (g.view as BleedingView).stats().balls);
+        if (n === 10000) {
+          const m = (g.view as BleedingView).memory();
+          bytesPerBall = (m.vertexBytes + m.fieldBytes + m.ballBytes) / (g.view as BleedingView).stats().balls;
+        }
+        return g;
+      },
+      `balls ${n}`,
+    );
+    bench(`${n} balls`, run.fn, run.options);
+  }
+});
+
+/**
+ * The naive use of three's MarchingCubes a user would write: one block over the whole
+ * groove's bounding cube, every frame reset, addBall for each ball and the droplet,
+ * update. Resolution 128 (5.5 mm cells over a 0.7 m groove: already coarser than the
+ * film; matching our 0.57 mm cells would need ~1,200³).
+ */
+function naiveOneGrid(g: Groove, state: { cubes: MarchingCubes; balls: Float32Array; min: Vec3; size: number }): void {
+  g.bleeding.step(FRAME);
+  const fresh = g.bleeding.takeAllNewBalls();
+  const { cubes, min, size } = state;
+  const all = new Float32Array(state.balls.length + fresh.length);
+  all.set(state.balls);
+  all.set(fresh, state.balls.length);
+  state.balls = all;
+  cubes.reset();
+  const strength = 0.5 / (cubes.resolution / 2);
+  for (let i = 0; i + 11 <= all.length; i += 11) {
+    cubes.addBall(
+      (all[i + 1] - min[0]) / size,
+      (all[i + 2] - min[1]) / size,
+      (all[i + 3] - min[2]) / size,
+      strength,
+      12,
+    );
+  }
+  const d = g.bleeding.droplet(0).position;
+  cubes.addBall((d[0] - min[0]) / size, (d[1] - min[1]) / size, (d[2] - min[2]) / size, 2 * strength, 12);
+  cubes.update();
+}
+
+describe("2,000 balls: ours vs the naive one-grid three.js MarchingCubes", () => {
+  let state: Parameters<typeof naiveOneGrid>[1] | null = null;
+  const naive = frameBench(
+    0,
+    (g) => naiveOneGrid(g, state!),
+    () => {
+      const g = grooveOf(2000);
+      const balls = new Float32Array(0);
+      // What the naive renderer holds: every ball the core laid (the view's own copy is not used).
+      const bleeding = new Bleeding(big);
+      bleeding.addSource(BIG_TOP);
+      let all = new Float32Array(0);
+      while (bleeding.droplet(0).travelled < g.bleeding.droplet(0).travelled) {
+        bleeding.step(0.25);
+        const more = bleeding.takeAllNewBalls();
+        const next = new Float32Array(all.length + more.length);
+        next.set(all);
+        next.set(more, all.length);
+        all = next;
+      }
+      bleeding.free();
+      let lo: Vec3 = [Infinity, Infinity, Infinity];
+      let hi: Vec3 = [-Infinity, -Infinity, -Infinity];
+      for (let i = 0; i + 11 <= all.length; i += 11) {
+        lo = [0, 1, 2].map((k) => Math.min(lo[k], all[i + 1 + k])) as Vec3;
+        hi = [0, 1, 2].map((k) => Math.max(hi[k], all[i + 1 + k])) as Vec3;
+      }
+      const size = Math.max(hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]) * 1.2 + 0.02;
+      const min: Vec3 = [lo[0] - 0.01, lo[1] - 0.1 * size, lo[2] - 0.01];
+      const cubes = new MarchingCubes(128, g.view.material, false, false, 200000);
+      state = { cubes, balls: all.length > 0 ? all : balls, min, size };
+      return g;
+    },
+    "naive 2000",
+    10,
+  );
+  bench("naive: one MarchingCubes(128) over the groove, addBall per ball, update per frame", naive.fn, naive.options);
+});
+
+afterAll(() => {
+  const round = (x: number, d = 3) => Number(x.toFixed(d));
+  const byFronts = (prefix: string) =>
+    Object.fromEntries(FRONTS.map((n) => [String(n), round(meanMs(`${prefix} ${n}`))]));
+  const msByBalls = Object.fromEntries([100, 1000, 10000].map((n) => [String(n), round(meanMs(`balls ${n}`))]));
+  const values = {
+    msByFronts: byFronts("ours"),
+    baselineMsByFronts: byFronts("baseline"),
+    speedupAt20: round(meanMs("baseline 20") / meanMs("ours 20"), 2),
+    msByBalls,
+    ballsHeld: Object.fromEntries([...ballCount].map(([k, v]) => [String(k), v])),
+    growth: round(meanMs("balls 10000") / meanMs("balls 100"), 2),
+    msAt2000: round(meanMs("balls 2000")),
+    naiveMsAt2000: round(meanMs("naive 2000")),
+    speedupVsNaive: round(meanMs("naive 2000") / meanMs("balls 2000"), 1),
+    bytesPerBall: Math.round(bytesPerBall),
+  };
+  if (Object.values(values).some((v) => typeof v === "number" && !Number.isFinite(v))) {
+    console.warn("frame bench: some figures are missing (a filtered run?); results.json not updated", values);
+    return;
+  }
+  recordResults("frame", values);
+  console.log("frame:", JSON.stringify(values));
 });

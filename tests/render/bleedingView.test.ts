@@ -215,7 +215,9 @@ describe("BleedingView", () => {
       }
     }
     expect(picked.size).toBeGreaterThan(8);
-    const holding = new Set([...view.grid.tiles.values()].filter((t) => t.balls.some((b) => picked.has(String(b.origin?.join())))));
+    const holding = new Set(
+      [...view.grid.tiles.values()].filter((t) => t.balls.some((b) => picked.has(String(b.origin?.join())))),
+    );
     const counts = new Map([...view.grid.tiles.values()].map((t) => [t, t.polygonizations]));
     const flat = new Float32Array(picked.size * SOURCE_BALL_STRIDE);
     [...picked.values()].forEach((o, i) => flat.set([0, o[0], o[1], o[2]], i * SOURCE_BALL_STRIDE));

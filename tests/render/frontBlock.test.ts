@@ -21,7 +21,8 @@ function droplet(x: number, y: number, z: number): FieldBall {
   return { x, y, z, radius: 1.4 * iso, weight: blobWeight(iso, 1.4 * iso), axis: [1, 0, 0], stretch: 1.5 };
 }
 
-const key = (p: ArrayLike<number>, i: number) => `${p[3 * i].toFixed(9)},${p[3 * i + 1].toFixed(9)},${p[3 * i + 2].toFixed(9)}`;
+const key = (p: ArrayLike<number>, i: number) =>
+  `${p[3 * i].toFixed(9)},${p[3 * i + 1].toFixed(9)},${p[3 * i + 2].toFixed(9)}`;
 
 /** The front mesh's open edges (used by one triangle only), as vertex keys. */
 function openEdgeVertices(mesh: Mesh): string[] {

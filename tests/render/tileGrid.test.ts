@@ -122,7 +122,9 @@ describe("TileGrid", () => {
     for (const key of ["0,0,0", "1,0,0"]) {
       const vertices = tileVertices(grid, grid.tiles.get(key)!);
       expect(vertices.length).toBeGreaterThan(0);
-      planes.push(vertices.filter((v) => Math.abs(v[0] - border) < 1e-7).map((v) => `${v[1].toFixed(7)},${v[2].toFixed(7)}`));
+      planes.push(
+        vertices.filter((v) => Math.abs(v[0] - border) < 1e-7).map((v) => `${v[1].toFixed(7)},${v[2].toFixed(7)}`),
+      );
     }
     const a = new Set(planes[0]);
     const b = new Set(planes[1]);
@@ -137,7 +139,11 @@ describe("TileGrid", () => {
     const out = new MeshBuffers();
     const last = grid.size - 3;
     const tile = grid.tiles.get("0,0,0")!;
-    const triangles = polygonize(grid.fieldOf(tile), { iso: ISOLATION, cellSize, cells: [1, last, 1, last, 1, last] }, out);
+    const triangles = polygonize(
+      grid.fieldOf(tile),
+      { iso: ISOLATION, cellSize, cells: [1, last, 1, last, 1, last] },
+      out,
+    );
     expect(triangles).toBeGreaterThan(200);
     let checked = 0;
     for (let v = 0; v < out.count; v++) {

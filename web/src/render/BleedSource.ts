@@ -5,7 +5,15 @@ import { BALL_STRIDE, type DropletState } from "../core/stream.js";
 import type { Surface } from "../core/surface.js";
 import type { PoolShape } from "../core/stream.js";
 import type { StopReason, Vec3 } from "../core/types.js";
-import { grooveBall, grooveSection, normalized, poolBall, poolBallWeight, restingDropletBall, type GrooveShape } from "./balls.js";
+import {
+  grooveBall,
+  grooveSection,
+  normalized,
+  poolBall,
+  poolBallWeight,
+  restingDropletBall,
+  type GrooveShape,
+} from "./balls.js";
 import type { FieldBall } from "./field.js";
 import { PoolPattern, tangentFrame } from "./pool.js";
 

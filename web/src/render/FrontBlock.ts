@@ -27,7 +27,13 @@ export class FrontBlock {
   /** Triangles drawn in the last `draw`. */
   triangles = 0;
   private readonly buffers = new MeshBuffers();
-  private block: FieldBlock = { dims: [0, 0, 0], first: [0, 0, 0], field: new Float32Array(0), born: new Float32Array(0), depth: new Float32Array(0) };
+  private block: FieldBlock = {
+    dims: [0, 0, 0],
+    first: [0, 0, 0],
+    field: new Float32Array(0),
+    born: new Float32Array(0),
+    depth: new Float32Array(0),
+  };
   private groove = new Float32Array(0);
   private mask = new Uint8Array(0);
   private attributeArrays: Float32Array | null = null;
@@ -48,7 +54,9 @@ export class FrontBlock {
 
   /** Forgets the balls whose tiles have all been polygonized since they came. */
   settle(): void {
-    this.undrawn = this.undrawn.filter((u) => u.tiles.some((t) => t.dirty));
+    let kept = 0;
+    for (const u of this.undrawn) if (u.tiles.some((t) => t.dirty)) this.undrawn[kept++] = u;
+    this.undrawn.length = kept;
   }
 
   /** Every tile an undrawn ball is in. */
@@ -65,15 +73,19 @@ export class FrontBlock {
     this.triangles = 0;
     if (own.length > 0) {
       const box = boxOf(own, c);
-      const others = droplets.filter((d) => d !== this.droplet && overlaps(boxOf([d], c), box));
+      const others = droplets.filter((d) => d !== this.droplet && overlaps(boxOf(d, c), box));
       const dims: [number, number, number] = [box[3] - box[0] + 1, box[4] - box[1] + 1, box[5] - box[2] + 1];
       const block = this.prepare(dims, [box[0], box[1], box[2]]);
       const mask = this.mask;
-      for (const u of this.undrawn) markBox(block, mask, boxOf([u.ball], c, 0));
+      for (const u of this.undrawn) markBox(block, mask, boxOf(u.ball, c, 0));
       for (const d of this.droplet ? [this.droplet, ...others] : others) accumulateBall(block, c, d, mask);
-      addStatic(grid, block, this.groove, neededRows(block, mask));
+      addStatic(grid, block, this.groove, neededRanges(block, mask));
       const cells = [1, dims[0] - 3, 1, dims[1] - 3, 1, dims[2] - 3] as const;
-      this.triangles = polygonize(block, { iso: ISOLATION, cellSize: c, cells, mask, groove: this.groove }, this.buffers);
+      this.triangles = polygonize(
+        block,
+        { iso: ISOLATION, cellSize: c, cells, mask, groove: this.groove },
+        this.buffers,
+      );
       this.bound(box, c);
     }
     this.upload();
@@ -134,9 +146,9 @@ export class FrontBlock {
 }
 
 /** Global sample box of the balls' reach, widened by `margin` (2: room for the cells and their normals). */
-function boxOf(balls: readonly FieldBall[], c: number, margin = 2): Box {
+function boxOf(balls: readonly FieldBall[] | FieldBall, c: number, margin = 2): Box {
   const box: Box = [Infinity, Infinity, Infinity, -Infinity, -Infinity, -Infinity];
-  for (const b of balls) {
+  for (const b of Array.isArray(balls) ? balls : [balls]) {
     const p = [b.x, b.y, b.z];
     for (let k = 0; k < 3; k++) {
       const r = halfExtent(b, k);
@@ -170,51 +182,79 @@ function markBox(block: FieldBlock, mask: Uint8Array, box: Box): void {
   const k0 = Math.max(0, box[2] - f[2]);
   const k1 = Math.min(nz - 1, box[5] - f[2]);
   if (i0 > i1) return;
-  for (let k = k0; k <= k1; k++) for (let j = j0; j <= j1; j++) mask.fill(1, (k * ny + j) * nx + i0, (k * ny + j) * nx + i1 + 1);
-}
-
-const rowScratch = [new Uint8Array(256), new Uint8Array(256)];
-/** Zeroed scratch row flags number `which`, `n` long (kept between frames). */
-function scratchRows(which: number, n: number): Uint8Array {
-  if (rowScratch[which].length < n) rowScratch[which] = new Uint8Array(2 * n);
-  rowScratch[which].fill(0, 0, n);
-  return rowScratch[which];
+  for (let k = k0; k <= k1; k++)
+    for (let j = j0; j <= j1; j++) mask.fill(1, (k * ny + j) * nx + i0, (k * ny + j) * nx + i1 + 1);
 }
 
 /**
- * The sample rows (j, k) whose static field the block needs: within two rows of a masked
- * sample (a masked cell's corners and the neighbours their normals read).
+ * Where the block needs the tiles' static field: per sample row (j, k), the i range within
+ * two rows and two samples of a masked sample (a masked cell's corners and the neighbours
+ * their normals read); rows needing none get an empty range. Two entries a row: lo, hi.
  */
-function neededRows(block: FieldBlock, mask: Uint8Array): Uint8Array {
+function neededRanges(block: FieldBlock, mask: Uint8Array): Int16Array {
   const [nx, ny, nz] = block.dims;
-  const marked = scratchRows(0, ny * nz);
-  for (let r = 0; r < ny * nz; r++) {
+  const rows = ny * nz;
+  const masked = scratchRanges(0, 2 * rows);
+  for (let r = 0; r < rows; r++) {
     const row = r * nx;
+    let lo = NONE;
+    let hi = -1;
     for (let i = 0; i < nx; i++) {
       if (mask[row + i]) {
-        marked[r] = 1;
-        break;
+        if (lo === NONE) lo = i;
+        hi = i;
       }
     }
+    masked[2 * r] = lo;
+    masked[2 * r + 1] = hi;
   }
-  const near = scratchRows(1, ny * nz);
+  // Dilated by two rows along j, then along k (separable: 10 looks a row, not 25).
+  const alongJ = scratchRanges(1, 2 * rows);
   for (let k = 0; k < nz; k++) {
     for (let j = 0; j < ny; j++) {
-      if (!marked[k * ny + j]) continue;
-      for (let kk = Math.max(0, k - 2); kk <= Math.min(nz - 1, k + 2); kk++) {
-        near.fill(1, kk * ny + Math.max(0, j - 2), kk * ny + Math.min(ny - 1, j + 2) + 1);
+      let lo = NONE;
+      let hi = -1;
+      for (let jj = Math.max(0, j - 2); jj <= Math.min(ny - 1, j + 2); jj++) {
+        const m = 2 * (k * ny + jj);
+        if (masked[m] < lo) lo = masked[m];
+        if (masked[m + 1] > hi) hi = masked[m + 1];
       }
+      alongJ[2 * (k * ny + j)] = lo;
+      alongJ[2 * (k * ny + j) + 1] = hi;
     }
   }
-  return near;
+  const need = scratchRanges(2, 2 * rows);
+  for (let k = 0; k < nz; k++) {
+    for (let j = 0; j < ny; j++) {
+      let lo = NONE;
+      let hi = -1;
+      for (let kk = Math.max(0, k - 2); kk <= Math.min(nz - 1, k + 2); kk++) {
+        const m = 2 * (kk * ny + j);
+        if (alongJ[m] < lo) lo = alongJ[m];
+        if (alongJ[m + 1] > hi) hi = alongJ[m + 1];
+      }
+      const r = 2 * (k * ny + j);
+      need[r] = lo === NONE ? NONE : Math.max(0, lo - 2);
+      need[r + 1] = hi < 0 ? -1 : Math.min(nx - 1, hi + 2);
+    }
+  }
+  return need;
+}
+
+const NONE = 0x7fff;
+const rangeScratch = [new Int16Array(512), new Int16Array(512), new Int16Array(512)];
+/** Scratch range array number `which`, `n` long (kept between frames). */
+function scratchRanges(which: number, n: number): Int16Array {
+  if (rangeScratch[which].length < n) rangeScratch[which] = new Int16Array(2 * n);
+  return rangeScratch[which];
 }
 
 /**
- * Adds the tiles' static field (and its born and depth sums) to the block on the rows
- * `rows` names, row segment by row segment, and keeps it apart in `groove`. Where no
+ * Adds the tiles' static field (and its born and depth sums) to the block where `need`
+ * says, row segment by row segment, and keeps it apart in `groove`. Where no
  * droplet reaches, the block's field is then exactly the tiles' (0 + x is x).
  */
-function addStatic(grid: TileGrid, block: FieldBlock, groove: Float32Array, rows: Uint8Array): void {
+function addStatic(grid: TileGrid, block: FieldBlock, groove: Float32Array, need: Int16Array): void {
   const [nx, ny, nz] = block.dims;
   const [gx0, gy0, gz0] = block.first;
   const s = grid.stride;
@@ -239,17 +279,19 @@ function addStatic(grid: TileGrid, block: FieldBlock, groove: Float32Array, rows
     const tz = grid.tileIndexOf(gz);
     const lz = gz - (tz * s - 1);
     for (let j = 0; j < ny; j++) {
-      if (!rows[k * ny + j]) continue;
+      const from = need[2 * (k * ny + j)];
+      const to = need[2 * (k * ny + j) + 1];
+      if (from > to) continue;
       const gy = gy0 + j;
       const ty = grid.tileIndexOf(gy);
       const ly = gy - (ty * s - 1);
       const row = (k * ny + j) * nx;
-      let i = 0;
-      while (i < nx) {
+      let i = from;
+      while (i <= to) {
         const gx = gx0 + i;
         const tx = grid.tileIndexOf(gx);
         const lx = gx - (tx * s - 1);
-        const len = Math.min(nx - i, s - lx);
+        const len = Math.min(to + 1 - i, s - lx);
         const f = fields[((tz - t0[2]) * span[1] + (ty - t0[1])) * span[0] + (tx - t0[0])];
         if (f) {
           const from = (lz * n + ly) * n + lx - (row + i);

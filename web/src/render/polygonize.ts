@@ -62,11 +62,23 @@ const CORNER_XYZ = Int8Array.from(CORNERS.flat());
 /** Edge e joins corners EDGES[2e] → EDGES[2e + 1] (interpolated in that direction, as three does). */
 const EDGES = Int8Array.from([0, 1, 1, 2, 3, 2, 0, 3, 4, 5, 5, 6, 7, 6, 4, 7, 0, 4, 1, 5, 2, 6, 3, 7]);
 
-// Per-cell scratch: the 12 edge vertices.
-const vp = new Float32Array(36);
-const vn = new Float32Array(36);
-const vc = new Float32Array(36);
+/** The axis each edge runs along (0 x, 1 y, 2 z). */
+const EDGE_AXIS = Int8Array.from([0, 1, 0, 1, 0, 1, 0, 1, 2, 2, 2, 2]);
+
+// Scratch kept between calls: the cell's corners and edge vertex slots, the edge cache, the vertex store (9 floats a vertex).
 const cornerIndex = new Int32Array(8);
+const cornerOffsets = new Int32Array(8);
+const edgeSlot = new Int32Array(12);
+let stamps = new Uint32Array(0);
+let slots = new Int32Array(0);
+let generation = 0;
+let store = new Float32Array(9 * 1024);
+
+function grown(a: Float32Array, need: number): Float32Array<ArrayBuffer> {
+  const b = new Float32Array(Math.max(need, 2 * a.length));
+  b.set(a);
+  return b;
+}
 
 /** Polygonizes `block` into `out` (appending). Returns the triangles added. */
 export function polygonize(block: FieldBlock, o: PolygonizeOptions, out: MeshBuffers): number {
@@ -77,7 +89,8 @@ export function polygonize(block: FieldBlock, o: PolygonizeOptions, out: MeshBuf
   const { iso, cellSize: c, mask, groove } = o;
   const [i0, i1, j0, j1, k0, k1] = o.cells;
   if (i0 > i1 || j0 > j1 || k0 > k1) return 0;
-  const offsets = CORNERS.map(([x, y, z]) => x + y * yd + z * zd);
+  const offsets = cornerOffsets;
+  for (let n = 0; n < 8; n++) offsets[n] = CORNER_XYZ[3 * n] + CORNER_XYZ[3 * n + 1] * yd + CORNER_XYZ[3 * n + 2] * zd;
   // Per sample row (j, k): the first and last i with a sample inside (and, with a mask, a
   // masked one). A cell emits only with an inside corner (and a masked one): a cell row
   // walks only from one before the first to the last of its four sample rows.
@@ -109,6 +122,15 @@ export function polygonize(block: FieldBlock, o: PolygonizeOptions, out: MeshBuf
       ranges[r + 3] = mHi;
     }
   }
+  // Edge vertices made in this call, by 3·(sample of its lower end) + axis (stamped, never cleared).
+  const samples = field.length;
+  if (stamps.length < 3 * samples) {
+    stamps = new Uint32Array(3 * samples);
+    slots = new Int32Array(3 * samples);
+  }
+  generation = generation === 0xffffffff ? 1 : generation + 1;
+  if (generation === 1) stamps.fill(0);
+  let vertices = 0;
   let triangles = 0;
   for (let k = k0; k <= k1; k++) {
     for (let j = j0; j <= j1; j++) {
@@ -158,54 +180,63 @@ export function polygonize(block: FieldBlock, o: PolygonizeOptions, out: MeshBuf
         for (let n = 0; n < 8; n++) cornerIndex[n] = q + offsets[n];
         for (let e = 0; e < 12; e++) {
           if (!(bits & (1 << e))) continue;
-          const ca = EDGES[2 * e];
-          const cb = EDGES[2 * e + 1];
-          const qa = cornerIndex[ca];
-          const qb = cornerIndex[cb];
+          // An edge is shared by up to four cells: its vertex is made once per call (and so
+          // comes out bit-identical in each of them). All edges run from corner a toward +axis.
+          const qa = cornerIndex[EDGES[2 * e]];
+          const key = 3 * qa + EDGE_AXIS[e];
+          if (stamps[key] === generation) {
+            edgeSlot[e] = slots[key];
+            continue;
+          }
+          const slot = vertices++;
+          if (9 * vertices > store.length) store = grown(store, 9 * vertices);
+          stamps[key] = generation;
+          slots[key] = slot;
+          edgeSlot[e] = slot;
+          const axis = EDGE_AXIS[e];
+          const step = axis === 0 ? 1 : axis === 1 ? yd : zd;
+          const qb = qa + step;
           const fa = field[qa];
           const fb = field[qb];
           const mu = (iso - fa) / (fb - fa);
-          const v = 3 * e;
-          const a = 3 * ca;
-          const b = 3 * cb;
-          vp[v] = (first[0] + i + CORNER_XYZ[a] + mu * (CORNER_XYZ[b] - CORNER_XYZ[a])) * c;
-          vp[v + 1] = (first[1] + j + CORNER_XYZ[a + 1] + mu * (CORNER_XYZ[b + 1] - CORNER_XYZ[a + 1])) * c;
-          vp[v + 2] = (first[2] + k + CORNER_XYZ[a + 2] + mu * (CORNER_XYZ[b + 2] - CORNER_XYZ[a + 2])) * c;
+          const ca = 3 * EDGES[2 * e];
+          const v = 9 * slot;
+          store[v] = (first[0] + i + CORNER_XYZ[ca] + (axis === 0 ? mu : 0)) * c;
+          store[v + 1] = (first[1] + j + CORNER_XYZ[ca + 1] + (axis === 1 ? mu : 0)) * c;
+          store[v + 2] = (first[2] + k + CORNER_XYZ[ca + 2] + (axis === 2 ? mu : 0)) * c;
           // Outward normal: minus the gradient (central differences), as MarchingCubes.
-          const nxv =
-            (1 - mu) * (field[qa - 1] - field[qa + 1]) + mu * (field[qb - 1] - field[qb + 1]);
-          const nyv =
-            (1 - mu) * (field[qa - yd] - field[qa + yd]) + mu * (field[qb - yd] - field[qb + yd]);
-          const nzv =
-            (1 - mu) * (field[qa - zd] - field[qa + zd]) + mu * (field[qb - zd] - field[qb + zd]);
+          const nxv = (1 - mu) * (field[qa - 1] - field[qa + 1]) + mu * (field[qb - 1] - field[qb + 1]);
+          const nyv = (1 - mu) * (field[qa - yd] - field[qa + yd]) + mu * (field[qb - yd] - field[qb + yd]);
+          const nzv = (1 - mu) * (field[qa - zd] - field[qa + zd]) + mu * (field[qb - zd] - field[qb + zd]);
           const l = Math.sqrt(nxv * nxv + nyv * nyv + nzv * nzv) || 1;
-          vn[v] = nxv / l;
-          vn[v + 1] = nyv / l;
-          vn[v + 2] = nzv / l;
+          store[v + 3] = nxv / l;
+          store[v + 4] = nyv / l;
+          store[v + 5] = nzv / l;
           // Weighted means at both ends (a corner out of every ball's reach takes the other's).
           const wa = fa > 0 ? 1 / fa : 0;
           const wb = fb > 0 ? 1 / fb : 0;
           const ta = fa > 0 ? 1 - mu : 0;
           const tb = fb > 0 ? (fa > 0 ? mu : 1) : 0;
           const t = ta + tb || 1;
-          vc[v] = (ta * born[qa] * wa + tb * born[qb] * wb) / t;
-          vc[v + 1] = (ta * depth[qa] * wa + tb * depth[qb] * wb) / t;
-          vc[v + 2] = groove ? (ta * groove[qa] * wa + tb * groove[qb] * wb) / t : 1;
+          store[v + 6] = (ta * born[qa] * wa + tb * born[qb] * wb) / t;
+          store[v + 7] = (ta * depth[qa] * wa + tb * depth[qb] * wb) / t;
+          store[v + 8] = groove ? (ta * groove[qa] * wa + tb * groove[qb] * wb) / t : 1;
         }
         out.reserve(15);
         const table = cube << 4;
+        const { positions, normals, colors } = out;
         for (let t = 0; triTable[table + t] !== -1; t++) {
-          const v = 3 * triTable[table + t];
+          const v = 9 * edgeSlot[triTable[table + t]];
           const w = 3 * out.count++;
-          out.positions[w] = vp[v];
-          out.positions[w + 1] = vp[v + 1];
-          out.positions[w + 2] = vp[v + 2];
-          out.normals[w] = vn[v];
-          out.normals[w + 1] = vn[v + 1];
-          out.normals[w + 2] = vn[v + 2];
-          out.colors[w] = vc[v];
-          out.colors[w + 1] = vc[v + 1];
-          out.colors[w + 2] = vc[v + 2];
+          positions[w] = store[v];
+          positions[w + 1] = store[v + 1];
+          positions[w + 2] = store[v + 2];
+          normals[w] = store[v + 3];
+          normals[w + 1] = store[v + 4];
+          normals[w + 2] = store[v + 5];
+          colors[w] = store[v + 6];
+          colors[w + 1] = store[v + 7];
+          colors[w + 2] = store[v + 8];
           if (t % 3 === 2) triangles++;
         }
       }
@@ -214,7 +245,7 @@ export function polygonize(block: FieldBlock, o: PolygonizeOptions, out: MeshBuf
   return triangles;
 }
 
-function cellMasked(mask: Uint8Array, q: number, offsets: number[]): boolean {
+function cellMasked(mask: Uint8Array, q: number, offsets: Int32Array): boolean {
   for (let n = 0; n < 8; n++) if (mask[q + offsets[n]]) return true;
   return false;
 }
