@@ -258,6 +258,45 @@ describe("2,000 balls: ours vs the naive one-grid three.js MarchingCubes", () =>
   bench("naive: one MarchingCubes(128) over the groove, addBall per ball, update per frame", naive.fn, naive.options);
 });
 
+/** Catching up: 20 s of five fronts' blood reaches the view in one update (the core stepped elsewhere). */
+const catchUp = { balls: 0, updates: 0, longestMs: 0 };
+describe("catching up: 20 s of 5 fronts' blood at once, drawn within the frame budget", () => {
+  let g: Groove | null = null;
+  bench(
+    "updates until every ball is drawn",
+    () => {
+      const view = g!.view as BleedingView;
+      g!.bleeding.step(20);
+      let updates = 0;
+      let longest = 0;
+      do {
+        const t0 = process.cpuUsage();
+        view.update(FRAME);
+        const used = process.cpuUsage(t0);
+        longest = Math.max(longest, (used.user + used.system) / 1000);
+        updates++;
+      } while ((view.backlog().queued > 0 || view.backlog().pendingTiles > 0) && updates < 10000);
+      Object.assign(catchUp, { balls: view.stats().balls, updates, longestMs: longest });
+    },
+    {
+      time: 0,
+      iterations: 1,
+      warmupIterations: 0,
+      setup: () => {
+        const bleeding = new Bleeding(surface);
+        const view = new BleedingView(bleeding, { surface, stepBleeding: false });
+        for (let i = 0; i < 5; i++) view.addSource([TOP[0] + (i - 2) * 0.04, TOP[1], TOP[2]]);
+        view.update(FRAME);
+        g = { bleeding, view };
+      },
+      teardown: () => {
+        if (g) free(g);
+        g = null;
+      },
+    },
+  );
+});
+
 afterAll(() => {
   const round = (x: number, d = 3) => Number(x.toFixed(d));
   const byFronts = (prefix: string) =>
@@ -274,6 +313,9 @@ afterAll(() => {
     naiveMsAt2000: round(meanMs("naive 2000")),
     speedupVsNaive: round(meanMs("naive 2000") / meanMs("balls 2000"), 1),
     bytesPerBall: Math.round(bytesPerBall),
+    catchUpBalls: catchUp.balls,
+    catchUpUpdates: catchUp.updates,
+    catchUpLongestUpdateMs: round(catchUp.longestMs, 1),
   };
   if (Object.values(values).some((v) => typeof v === "number" && !Number.isFinite(v))) {
     console.warn("frame bench: some figures are missing (a filtered run?); results.json not updated", values);

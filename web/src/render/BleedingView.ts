@@ -481,7 +481,8 @@ export class BleedingView extends Object3D<BleedingViewEventMap> {
   private frontBlock(id: number): FrontBlock {
     let block = this.blocks.get(id);
     if (!block) {
-      block = new FrontBlock(this.material);
+      const near = 2 * this.handOver * this.ballSpacing + 4 * this.options.dropletRadius;
+      block = new FrontBlock(this.material, 2 * this.handOver, near);
       this.blocks.set(id, block);
       this.fronts.add(block.mesh);
     }

@@ -19,11 +19,18 @@ export interface Undrawn {
 
 type Box = [number, number, number, number, number, number];
 
+/** A block larger than this (samples) is not drawn: its balls wait for the tiles. */
+const MAX_BLOCK_SAMPLES = 1 << 18;
+
 export class FrontBlock {
   readonly mesh: Mesh;
   /** The moving front droplet this frame, or null once it stopped. */
   droplet: FieldBall | null = null;
   undrawn: Undrawn[] = [];
+  /** The block draws at most this many of the newest undrawn balls… */
+  maxDrawn: number;
+  /** …and, while its droplet moves, only those this close to it (meters). */
+  near: number;
   /** Triangles drawn in the last `draw`. */
   triangles = 0;
   private readonly buffers = new MeshBuffers();
@@ -38,7 +45,9 @@ export class FrontBlock {
   private mask = new Uint8Array(0);
   private attributeArrays: Float32Array | null = null;
 
-  constructor(material: Material) {
+  constructor(material: Material, maxDrawn = 64, near = Infinity) {
+    this.maxDrawn = maxDrawn;
+    this.near = near;
     const geometry = new BufferGeometry();
     geometry.boundingSphere = new Sphere(new Vector3(), 0);
     this.mesh = new Mesh(geometry, material);
@@ -67,7 +76,13 @@ export class FrontBlock {
   /** Polygonizes the block around the droplet and the undrawn balls; `droplets` are all moving droplets (neighbours merge). */
   draw(grid: TileGrid, droplets: readonly FieldBall[]): void {
     const c = grid.cellSize;
-    const own: FieldBall[] = this.undrawn.map((u) => u.ball);
+    // Only the newest undrawn balls: when a flood arrives at once (catching up) the older
+    // ones show as the tiles take them, oldest first, and the block stays small.
+    let drawn = this.undrawn.length > this.maxDrawn ? this.undrawn.slice(-this.maxDrawn) : this.undrawn;
+    const d = this.droplet;
+    if (d)
+      drawn = drawn.filter(({ ball: b }) => (b.x - d.x) ** 2 + (b.y - d.y) ** 2 + (b.z - d.z) ** 2 < this.near ** 2);
+    const own: FieldBall[] = drawn.map((u) => u.ball);
     if (this.droplet) own.push(this.droplet);
     this.buffers.reset();
     this.triangles = 0;
@@ -75,9 +90,14 @@ export class FrontBlock {
       const box = boxOf(own, c);
       const others = droplets.filter((d) => d !== this.droplet && overlaps(boxOf(d, c), box));
       const dims: [number, number, number] = [box[3] - box[0] + 1, box[4] - box[1] + 1, box[5] - box[2] + 1];
+      if (dims[0] * dims[1] * dims[2] > MAX_BLOCK_SAMPLES) {
+        // A flood of undrawn balls spread far (a stopped stream's): the tiles will show them.
+        this.upload();
+        return;
+      }
       const block = this.prepare(dims, [box[0], box[1], box[2]]);
       const mask = this.mask;
-      for (const u of this.undrawn) markBox(block, mask, boxOf(u.ball, c, 0));
+      for (const u of drawn) markBox(block, mask, boxOf(u.ball, c, 0));
       for (const d of this.droplet ? [this.droplet, ...others] : others) accumulateBall(block, c, d, mask);
       addStatic(grid, block, this.groove, neededRanges(block, mask));
       const cells = [1, dims[0] - 3, 1, dims[1] - 3, 1, dims[2] - 3] as const;
