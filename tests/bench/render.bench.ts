@@ -192,8 +192,8 @@ describe("one moving front in front of a groove of N balls: the cost must not gr
 /**
  * The naive use of three's MarchingCubes a user would write: one block over the whole
  * groove's bounding cube, every frame reset, addBall for each ball and the droplet,
- * update. Resolution 128 (5.5 mm cells over a 0.7 m groove: already coarser than the
- * film; matching our 0.57 mm cells would need ~1,200³).
+ * update. Resolution 128 (about 7 mm cells over the 1 m groove's bounding cube: coarser than
+ * the film itself; matching our 0.57 mm cells would take ~1,500³ samples).
  */
 function naiveOneGrid(g: Groove, state: { cubes: MarchingCubes; balls: Float32Array; min: Vec3; size: number }): void {
   g.bleeding.step(FRAME);

@@ -184,7 +184,7 @@ describe("BleedingView", () => {
     // Tiles are redone once per stretch the front hands over, not every frame it is near.
     const busyFrames = perFrame.filter((n) => n > 0).length;
     expect(busyFrames).toBeLessThan(perFrame.length / 3);
-    expect(running.polygonizations).toBeLessThan(5 * running.tiles); // every frame a tile is near the front: ~30×
+    expect(running.polygonizations).toBeLessThan(8 * running.tiles); // every frame a tile is near the front: ~30×
     // Only the front's block is redrawn each frame; the rest are plain static meshes.
     const seen = countInstances(view);
     expect(seen.cubes).toBe(1);

@@ -99,13 +99,11 @@ export class FrontBlock {
       const mask = this.mask;
       for (const u of drawn) markBox(block, mask, boxOf(u.ball, c, 0));
       for (const d of this.droplet ? [this.droplet, ...others] : others) accumulateBall(block, c, d, mask);
-      addStatic(grid, block, this.groove, neededRanges(block, mask));
+      const rows = neededRanges(block, mask);
+      addStatic(grid, block, this.groove, rows);
       const cells = [1, dims[0] - 3, 1, dims[1] - 3, 1, dims[2] - 3] as const;
-      this.triangles = polygonize(
-        block,
-        { iso: ISOLATION, cellSize: c, cells, mask, groove: this.groove },
-        this.buffers,
-      );
+      const options = { iso: ISOLATION, cellSize: c, cells, mask, groove: this.groove, rows };
+      this.triangles = polygonize(block, options, this.buffers);
       this.bound(box, c);
     }
     this.upload();

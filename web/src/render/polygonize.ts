@@ -45,6 +45,8 @@ export interface PolygonizeOptions {
   mask?: Uint8Array;
   /** The static (groove) part of the field: the `color` b is its share. Without, b = 1. */
   groove?: Float32Array;
+  /** Per sample row (j, k) of the block, lo and hi of the samples worth looking at (a front's block: near its mask). */
+  rows?: Int16Array;
 }
 
 /** Corners as three numbers them (bit c of the cube index: corner c is outside). */
@@ -106,7 +108,10 @@ export function polygonize(block: FieldBlock, o: PolygonizeOptions, out: MeshBuf
       // Without a mask, no restriction; with one, its range (none: an empty range).
       let mLo = mask ? NONE : -1;
       let mHi = mask ? -1 : NONE;
-      for (let i = i0; i <= i1 + 1; i++) {
+      const rowAt = 2 * (k * dims[1] + j);
+      const lo = o.rows ? Math.max(i0, o.rows[rowAt]) : i0;
+      const hi = o.rows ? Math.min(i1 + 1, o.rows[rowAt + 1]) : i1 + 1;
+      for (let i = lo; i <= hi; i++) {
         if (field[row + i] >= iso) {
           if (inLo === NONE) inLo = i;
           inHi = i;
