@@ -19,6 +19,22 @@ export interface Undrawn {
 
 type Box = [number, number, number, number, number, number];
 
+/**
+ * The field arrays every block draws into, one after the other (shared: they stay in the
+ * cache however many fronts move; only the vertex buffers are each block's own).
+ */
+const scratch = {
+  block: {
+    dims: [0, 0, 0],
+    first: [0, 0, 0],
+    field: new Float32Array(0),
+    born: new Float32Array(0),
+    depth: new Float32Array(0),
+  } as FieldBlock,
+  groove: new Float32Array(0),
+  mask: new Uint8Array(0),
+};
+
 /** A block larger than this (samples) is not drawn: its balls wait for the tiles. */
 const MAX_BLOCK_SAMPLES = 1 << 18;
 
@@ -34,15 +50,6 @@ export class FrontBlock {
   /** Triangles drawn in the last `draw`. */
   triangles = 0;
   private readonly buffers = new MeshBuffers();
-  private block: FieldBlock = {
-    dims: [0, 0, 0],
-    first: [0, 0, 0],
-    field: new Float32Array(0),
-    born: new Float32Array(0),
-    depth: new Float32Array(0),
-  };
-  private groove = new Float32Array(0);
-  private mask = new Uint8Array(0);
   private attributeArrays: Float32Array | null = null;
 
   constructor(material: Material, maxDrawn = 64, near = Infinity) {
@@ -96,13 +103,13 @@ export class FrontBlock {
         return;
       }
       const block = this.prepare(dims, [box[0], box[1], box[2]]);
-      const mask = this.mask;
+      const mask = scratch.mask;
       for (const u of drawn) markBox(block, mask, boxOf(u.ball, c, 0));
       for (const d of this.droplet ? [this.droplet, ...others] : others) accumulateBall(block, c, d, mask);
       const rows = neededRanges(block, mask);
-      addStatic(grid, block, this.groove, rows);
+      addStatic(grid, block, scratch.groove, rows);
       const cells = [1, dims[0] - 3, 1, dims[1] - 3, 1, dims[2] - 3] as const;
-      const options = { iso: ISOLATION, cellSize: c, cells, mask, groove: this.groove, rows };
+      const options = { iso: ISOLATION, cellSize: c, cells, mask, groove: scratch.groove, rows };
       this.triangles = polygonize(block, options, this.buffers);
       this.bound(box, c);
     }
@@ -117,22 +124,22 @@ export class FrontBlock {
   /** The block's arrays for `dims` samples at `first`, zeroed (kept between frames, grown as needed). */
   private prepare(dims: [number, number, number], first: [number, number, number]): FieldBlock {
     const n = dims[0] * dims[1] * dims[2];
-    if (this.block.field.length < n) {
+    if (scratch.block.field.length < n) {
       const size = Math.ceil(n * 1.5);
-      this.block.field = new Float32Array(size);
-      this.block.born = new Float32Array(size);
-      this.block.depth = new Float32Array(size);
-      this.groove = new Float32Array(size);
-      this.mask = new Uint8Array(size);
+      scratch.block.field = new Float32Array(size);
+      scratch.block.born = new Float32Array(size);
+      scratch.block.depth = new Float32Array(size);
+      scratch.groove = new Float32Array(size);
+      scratch.mask = new Uint8Array(size);
     }
-    const b = this.block;
+    const b = scratch.block;
     b.dims = dims;
     b.first = first;
     b.field.fill(0, 0, n);
     b.born.fill(0, 0, n);
     b.depth.fill(0, 0, n);
-    this.groove.fill(0, 0, n);
-    this.mask.fill(0, 0, n);
+    scratch.groove.fill(0, 0, n);
+    scratch.mask.fill(0, 0, n);
     return { dims, first, field: b.field, born: b.born, depth: b.depth };
   }
 
