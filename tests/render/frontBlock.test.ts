@@ -108,4 +108,43 @@ describe("FrontBlock", () => {
     block.dispose();
     tiles.dispose();
   });
+
+  it("leaves out what lies below the tissue, and draws all above it the same", () => {
+    const grid = new TileGrid({ cellSize, tileCells: 24 });
+    // Tissue tilted in y and z; the droplet sits on it, its centre 0.35 iso radii up.
+    const n = [0, 0.6, 0.8] as const;
+    const foot = [0.3 * grid.tileSize, 0.4 * grid.tileSize, 0.5 * grid.tileSize];
+    const lift = 0.35 * 1.6 * r;
+    const height = (p: ArrayLike<number>, i: number) =>
+      (p[3 * i] - foot[0]) * n[0] + (p[3 * i + 1] - foot[1]) * n[1] + (p[3 * i + 2] - foot[2]) * n[2];
+    const drawWith = (tissue: boolean) => {
+      const d = droplet(foot[0], foot[1] + n[1] * lift, foot[2] + n[2] * lift);
+      if (tissue) d.tissue = [n[0], n[1], n[2], n[1] * foot[1] + n[2] * foot[2]];
+      const block = new FrontBlock(material);
+      block.droplet = d;
+      grid.startFrame();
+      block.draw(grid, [d]);
+      const p = block.mesh.geometry.getAttribute("position").array;
+      const count = block.mesh.geometry.drawRange.count;
+      const heights = Array.from({ length: count }, (_, i) => height(p, i));
+      const above = new Set<string>();
+      for (let i = 0; i < count; i++) if (heights[i] > cellSize) above.add(key(p, i));
+      const triangles = block.triangles;
+      block.dispose();
+      return { heights, above, triangles };
+    };
+    const all = drawWith(false);
+    const clipped = drawWith(true);
+    // Without the tissue the droplet's underside is drawn, well below it.
+    expect(Math.min(...all.heights)).toBeLessThan(-2.5 * cellSize);
+    // With it: nothing deeper than the cells touching half a cell below the tissue…
+    expect(Math.min(...clipped.heights)).toBeGreaterThan(-(0.5 + Math.sqrt(3)) * cellSize);
+    expect(clipped.triangles).toBeLessThan(0.9 * all.triangles);
+    // …the surface still goes down through the tissue line (no gap where it meets the tissue)…
+    expect(clipped.heights.filter((h) => h < -0.25 * cellSize).length).toBeGreaterThan(20);
+    // …and everything above it is the very same surface.
+    expect(clipped.above.size).toBeGreaterThan(200);
+    expect([...all.above].filter((v) => !clipped.above.has(v))).toEqual([]);
+    expect(clipped.above.size).toBe(all.above.size);
+  });
 });

@@ -106,7 +106,7 @@ export class BleedingView extends Object3D<BleedingViewEventMap> {
   private incomingHead = 0;
   /** Tiles blood was taken out of: redone first, whatever a front holds. */
   private readonly urgent = new Set<Tile>();
-  /** A front hands its undrawn balls to the tiles once it holds this many (a quarter of a tile's length of groove: the block stays small). */
+  /** A front hands its undrawn balls to the tiles once it holds this many (half a tile's length of groove: each tile is redone about twice as a front crosses it). */
   private readonly handOver: number;
   /** The farthest any static ball reaches (where to look for a ball to remove). */
   private maxReach = 0;
@@ -139,7 +139,7 @@ export class BleedingView extends Object3D<BleedingViewEventMap> {
     this.gravity = new Vector3(...(options.gravity ?? DOWN));
     this.localDown = new Vector3(...core.gravity).normalize();
     this.grid = new TileGrid({ cellSize: o.cellSize, tileCells: o.tileCells });
-    this.handOver = Math.max(4, Math.ceil((0.25 * this.grid.tileSize) / o.ballSpacing));
+    this.handOver = Math.max(4, Math.ceil((0.5 * this.grid.tileSize) / o.ballSpacing));
     this.ownsMaterial = !options.material;
     this.material = options.material ?? createBloodMaterial();
     this.tiles = new TileMeshes(this.grid, this.material);

@@ -35,6 +35,9 @@ const scratch = {
   mask: new Uint8Array(0),
 };
 
+/** A block does not draw blood deeper than this many cells below the tissue plane (hidden; the margin covers a curved tissue's bulge). */
+const HIDDEN_BELOW = 0.5;
+
 /** A block larger than this (samples) is not drawn: its balls wait for the tiles. */
 const MAX_BLOCK_SAMPLES = 1 << 18;
 
@@ -95,7 +98,7 @@ export class FrontBlock {
     this.triangles = 0;
     if (own.length > 0) {
       const box = boxOf(own, c);
-      const others = droplets.filter((d) => d !== this.droplet && overlaps(boxOf(d, c), box));
+      const others = droplets.filter((d) => d !== this.droplet && overlaps(dropletBox(d, c), box));
       const dims: [number, number, number] = [box[3] - box[0] + 1, box[4] - box[1] + 1, box[5] - box[2] + 1];
       if (dims[0] * dims[1] * dims[2] > MAX_BLOCK_SAMPLES) {
         // A flood of undrawn balls spread far (a stopped stream's): the tiles will show them.
@@ -104,13 +107,20 @@ export class FrontBlock {
       }
       const block = this.prepare(dims, [box[0], box[1], box[2]]);
       const mask = scratch.mask;
-      for (const u of drawn) markBox(block, mask, boxOf(u.ball, c, 0));
-      for (const d of this.droplet ? [this.droplet, ...others] : others) accumulateBall(block, c, d, mask);
-      const rows = neededRanges(block, mask);
+      const masked = emptyRanges(dims[1] * dims[2]);
+      const hidden = HIDDEN_BELOW * c;
+      const moving = this.droplet ? [this.droplet, ...others] : others;
+      for (const u of drawn) markBall(block, c, mask, masked, u.ball, hidden, true);
+      for (const d of moving) markBall(block, c, mask, masked, d, hidden, false);
+      // Only the samples the cells to draw read are made: zeroed, then the droplets and the static field.
+      const rows = neededRanges(block, masked);
+      zeroRows(block, scratch.groove, rows);
+      for (const d of moving) accumulateBall(block, c, d, undefined, rows);
       addStatic(grid, block, scratch.groove, rows);
       const cells = [1, dims[0] - 3, 1, dims[1] - 3, 1, dims[2] - 3] as const;
-      const options = { iso: ISOLATION, cellSize: c, cells, mask, groove: scratch.groove, rows };
+      const options = { iso: ISOLATION, cellSize: c, cells, mask, groove: scratch.groove, rows, maskRows: masked };
       this.triangles = polygonize(block, options, this.buffers);
+      clearRows(mask, dims[0], masked, dims[1] * dims[2]);
       this.bound(box, c);
     }
     this.upload();
@@ -121,7 +131,7 @@ export class FrontBlock {
     this.mesh.removeFromParent();
   }
 
-  /** The block's arrays for `dims` samples at `first`, zeroed (kept between frames, grown as needed). */
+  /** The block's arrays for `dims` samples at `first` (kept between frames, grown as needed; the mask all clear, the rest left for `zeroRows`). */
   private prepare(dims: [number, number, number], first: [number, number, number]): FieldBlock {
     const n = dims[0] * dims[1] * dims[2];
     if (scratch.block.field.length < n) {
@@ -135,11 +145,6 @@ export class FrontBlock {
     const b = scratch.block;
     b.dims = dims;
     b.first = first;
-    b.field.fill(0, 0, n);
-    b.born.fill(0, 0, n);
-    b.depth.fill(0, 0, n);
-    scratch.groove.fill(0, 0, n);
-    scratch.mask.fill(0, 0, n);
     return { dims, first, field: b.field, born: b.born, depth: b.depth };
   }
 
@@ -174,12 +179,23 @@ export class FrontBlock {
 function boxOf(balls: readonly FieldBall[] | FieldBall, c: number, margin = 2): Box {
   const box: Box = [Infinity, Infinity, Infinity, -Infinity, -Infinity, -Infinity];
   for (const b of Array.isArray(balls) ? balls : [balls]) {
-    const p = [b.x, b.y, b.z];
     for (let k = 0; k < 3; k++) {
+      const p = k === 0 ? b.x : k === 1 ? b.y : b.z;
       const r = halfExtent(b, k);
-      box[k] = Math.min(box[k], Math.ceil((p[k] - r) / c) - margin);
-      box[k + 3] = Math.max(box[k + 3], Math.floor((p[k] + r) / c) + margin);
+      box[k] = Math.min(box[k], Math.ceil((p - r) / c) - margin);
+      box[k + 3] = Math.max(box[k + 3], Math.floor((p + r) / c) + margin);
     }
+  }
+  return box;
+}
+
+/** Each moving droplet's box (margin 2), made once a frame however many blocks look at it. */
+const dropletBoxes = new WeakMap<FieldBall, Box>();
+function dropletBox(d: FieldBall, c: number): Box {
+  let box = dropletBoxes.get(d);
+  if (!box) {
+    box = boxOf(d, c);
+    dropletBoxes.set(d, box);
   }
   return box;
 }
@@ -196,78 +212,168 @@ function overlaps(a: Box, b: Box): boolean {
   return a[0] <= b[3] && b[0] <= a[3] && a[1] <= b[4] && b[1] <= a[4] && a[2] <= b[5] && b[2] <= a[5];
 }
 
-/** Sets `mask` over a global sample box (clipped to the block). */
-function markBox(block: FieldBlock, mask: Uint8Array, box: Box): void {
+/**
+ * Sets `mask` where `ball` reaches (its support; `asBox`: its support's box), except where
+ * it lies more than `hidden` below the ball's tissue plane: a cell there with no other
+ * masked corner is not drawn (hidden in the tissue), so the block's surface ends below the
+ * tissue line, never at it. `masked` gets each sample row's masked lo and hi.
+ */
+function markBall(
+  block: FieldBlock,
+  c: number,
+  mask: Uint8Array,
+  masked: Int16Array,
+  ball: FieldBall,
+  hidden: number,
+  asBox: boolean,
+): void {
   const [nx, ny, nz] = block.dims;
   const f = block.first;
-  const i0 = Math.max(0, box[0] - f[0]);
-  const i1 = Math.min(nx - 1, box[3] - f[0]);
+  const box = boxOf(ball, c, 0);
   const j0 = Math.max(0, box[1] - f[1]);
   const j1 = Math.min(ny - 1, box[4] - f[1]);
   const k0 = Math.max(0, box[2] - f[2]);
   const k1 = Math.min(nz - 1, box[5] - f[2]);
-  if (i0 > i1) return;
-  for (let k = k0; k <= k1; k++)
-    for (let j = j0; j <= j1; j++) mask.fill(1, (k * ny + j) * nx + i0, (k * ny + j) * nx + i1 + 1);
+  const t = ball.tissue;
+  const s = ball.stretch ?? 1;
+  const beta = ball.axis && s !== 1 ? 1 - 1 / (s * s) : 0;
+  const [ax, ay, az] = ball.axis ?? [0, 0, 0];
+  // The support's chord along a row: A·dx² + B·dx + C < R² (as accumulateBall), a hair wider.
+  const qa = 1 - beta * ax * ax;
+  const r2 = ball.radius * ball.radius * (1 + 1e-6);
+  for (let k = k0; k <= k1; k++) {
+    const z = (f[2] + k) * c;
+    for (let j = j0; j <= j1; j++) {
+      const y = (f[1] + j) * c;
+      let lo = Math.max(0, box[0] - f[0]);
+      let hi = Math.min(nx - 1, box[3] - f[0]);
+      if (!asBox) {
+        const dy = y - ball.y;
+        const dz = z - ball.z;
+        const yzAlong = dy * ay + dz * az;
+        const qb = -2 * beta * ax * yzAlong;
+        const disc = qb * qb - 4 * qa * (dy * dy + dz * dz - beta * yzAlong * yzAlong - r2);
+        if (disc <= 0) continue;
+        const root = Math.sqrt(disc);
+        lo = Math.max(lo, Math.ceil((ball.x + (-qb - root) / (2 * qa)) / c) - f[0]);
+        hi = Math.min(hi, Math.floor((ball.x + (-qb + root) / (2 * qa)) / c) - f[0]);
+      }
+      if (t) {
+        // Samples at height ≥ −hidden: t0·x ≥ t3 − hidden − t1·y − t2·z.
+        const need = t[3] - hidden - t[1] * y - t[2] * z;
+        if (Math.abs(t[0]) < 1e-9) {
+          if (need > 0) continue;
+        } else if (t[0] > 0) lo = Math.max(lo, Math.ceil(need / (t[0] * c)) - f[0]);
+        else hi = Math.min(hi, Math.floor(need / (t[0] * c)) - f[0]);
+      }
+      if (lo > hi) continue;
+      const r = k * ny + j;
+      mask.fill(1, r * nx + lo, r * nx + hi + 1);
+      if (lo < masked[2 * r]) masked[2 * r] = lo;
+      if (hi > masked[2 * r + 1]) masked[2 * r + 1] = hi;
+    }
+  }
+}
+
+/** Zeroes the block's field, born, depth and `groove` within each row's range. */
+function zeroRows(block: FieldBlock, groove: Float32Array, rows: Int16Array): void {
+  const [nx, ny, nz] = block.dims;
+  for (let r = 0; r < ny * nz; r++) {
+    const lo = rows[2 * r];
+    const hi = rows[2 * r + 1];
+    if (lo > hi) continue;
+    block.field.fill(0, r * nx + lo, r * nx + hi + 1);
+    block.born.fill(0, r * nx + lo, r * nx + hi + 1);
+    block.depth.fill(0, r * nx + lo, r * nx + hi + 1);
+    groove.fill(0, r * nx + lo, r * nx + hi + 1);
+  }
+}
+
+/** Clears `mask` within each row's range (what `markBall` set), so it is all clear for the next block. */
+function clearRows(mask: Uint8Array, nx: number, rows: Int16Array, count: number): void {
+  for (let r = 0; r < count; r++)
+    if (rows[2 * r] <= rows[2 * r + 1]) mask.fill(0, r * nx + rows[2 * r], r * nx + rows[2 * r + 1] + 1);
+}
+
+/** `rows` empty row ranges (lo NONE, hi −1) in scratch 0. */
+function emptyRanges(rows: number): Int16Array {
+  const ranges = scratchRanges(0, 2 * rows);
+  for (let r = 0; r < rows; r++) {
+    ranges[2 * r] = NONE;
+    ranges[2 * r + 1] = -1;
+  }
+  return ranges;
 }
 
 /**
- * Where the block needs the tiles' static field: per sample row (j, k), the i range within
- * two rows and two samples of a masked sample (a masked cell's corners and the neighbours
- * their normals read); rows needing none get an empty range. Two entries a row: lo, hi.
+ * Where the block's cells read the field: per sample row (j, k), the i range of the corners
+ * of every cell with a masked corner (the masked samples dilated by one sample along each
+ * axis at once) and of the neighbours their normals read (one more along one axis at a
+ * time); rows needing none get an empty range. Two entries a row: lo, hi. `masked` holds
+ * each row's masked lo and hi.
  */
-function neededRanges(block: FieldBlock, mask: Uint8Array): Int16Array {
+function neededRanges(block: FieldBlock, masked: Int16Array): Int16Array {
   const [nx, ny, nz] = block.dims;
   const rows = ny * nz;
-  const masked = scratchRanges(0, 2 * rows);
-  for (let r = 0; r < rows; r++) {
-    const row = r * nx;
-    let lo = NONE;
-    let hi = -1;
-    for (let i = 0; i < nx; i++) {
-      if (mask[row + i]) {
-        if (lo === NONE) lo = i;
-        hi = i;
-      }
-    }
-    masked[2 * r] = lo;
-    masked[2 * r + 1] = hi;
-  }
-  // Dilated by two rows along j, then along k (separable: 10 looks a row, not 25).
-  const alongJ = scratchRanges(1, 2 * rows);
+  const alongJ = dilateRows(masked, scratchRanges(1, 2 * rows), ny, nz, 1, 0);
+  const corners = dilateRows(alongJ, scratchRanges(2, 2 * rows), ny, nz, 0, 1);
+  const need = scratchRanges(3, 2 * rows);
   for (let k = 0; k < nz; k++) {
     for (let j = 0; j < ny; j++) {
-      let lo = NONE;
-      let hi = -1;
-      for (let jj = Math.max(0, j - 2); jj <= Math.min(ny - 1, j + 2); jj++) {
-        const m = 2 * (k * ny + jj);
-        if (masked[m] < lo) lo = masked[m];
-        if (masked[m + 1] > hi) hi = masked[m + 1];
-      }
-      alongJ[2 * (k * ny + j)] = lo;
-      alongJ[2 * (k * ny + j) + 1] = hi;
-    }
-  }
-  const need = scratchRanges(2, 2 * rows);
-  for (let k = 0; k < nz; k++) {
-    for (let j = 0; j < ny; j++) {
-      let lo = NONE;
-      let hi = -1;
-      for (let kk = Math.max(0, k - 2); kk <= Math.min(nz - 1, k + 2); kk++) {
-        const m = 2 * (kk * ny + j);
-        if (alongJ[m] < lo) lo = alongJ[m];
-        if (alongJ[m + 1] > hi) hi = alongJ[m + 1];
-      }
       const r = 2 * (k * ny + j);
-      need[r] = lo === NONE ? NONE : Math.max(0, lo - 2);
-      need[r + 1] = hi < 0 ? -1 : Math.min(nx - 1, hi + 2);
+      // The cells' corners one sample wider along i, and the rows beside along j and k.
+      let lo = corners[r] === NONE ? NONE : corners[r] - 2;
+      let hi = corners[r + 1] < 0 ? -1 : corners[r + 1] + 2;
+      for (let n = 0; n < 4; n++) {
+        const m =
+          n === 0
+            ? j > 0
+              ? r - 2
+              : -1
+            : n === 1
+              ? j < ny - 1
+                ? r + 2
+                : -1
+              : n === 2
+                ? k > 0
+                  ? r - 2 * ny
+                  : -1
+                : k < nz - 1
+                  ? r + 2 * ny
+                  : -1;
+        if (m < 0 || corners[m] === NONE) continue;
+        if (corners[m] - 1 < lo) lo = corners[m] - 1;
+        if (corners[m + 1] + 1 > hi) hi = corners[m + 1] + 1;
+      }
+      need[r] = lo === NONE ? NONE : Math.max(0, lo);
+      need[r + 1] = hi < 0 ? -1 : Math.min(nx - 1, hi);
     }
   }
   return need;
 }
 
+/** Each row's range widened to the union of the rows one step along j (`dj` 1) or k (`dk` 1). */
+function dilateRows(from: Int16Array, into: Int16Array, ny: number, nz: number, dj: number, dk: number): Int16Array {
+  for (let k = 0; k < nz; k++) {
+    for (let j = 0; j < ny; j++) {
+      let lo = NONE;
+      let hi = -1;
+      for (let kk = Math.max(0, k - dk); kk <= Math.min(nz - 1, k + dk); kk++) {
+        for (let jj = Math.max(0, j - dj); jj <= Math.min(ny - 1, j + dj); jj++) {
+          const m = 2 * (kk * ny + jj);
+          if (from[m] < lo) lo = from[m];
+          if (from[m + 1] > hi) hi = from[m + 1];
+        }
+      }
+      into[2 * (k * ny + j)] = lo;
+      into[2 * (k * ny + j) + 1] = hi;
+    }
+  }
+  return into;
+}
+
 const NONE = 0x7fff;
-const rangeScratch = [new Int16Array(512), new Int16Array(512), new Int16Array(512)];
+const rangeScratch = [new Int16Array(512), new Int16Array(512), new Int16Array(512), new Int16Array(512)];
 /** Scratch range array number `which`, `n` long (kept between frames). */
 function scratchRanges(which: number, n: number): Int16Array {
   if (rangeScratch[which].length < n) rangeScratch[which] = new Int16Array(2 * n);

@@ -17,6 +17,9 @@
 
 import { accumulateBall, fieldBlock, reach, type FieldBall, type FieldBlock } from "./field.js";
 
+/** Cooled tiles' fields kept for reuse (at 24³ samples, 166 kB each). */
+const MAX_SPARE_FIELDS = 32;
+
 export interface TileGridOptions {
   /** Edge of one field cell in meters (set it from the ball radius: radius / cells-per-radius). */
   cellSize: number;
@@ -78,6 +81,8 @@ export class TileGrid {
   readonly pending = new Set<Tile>();
   /** Tiles holding their field. */
   readonly warm = new Set<Tile>();
+  /** Fields of cooled tiles, kept for the next tile made warm (allocating them costs more than zeroing). */
+  private readonly spare: FieldBlock[] = [];
   /** Counts `startFrame()` calls (what `Tile.used` refers to). */
   frame = 0;
   private lastFrame = 0;
@@ -202,7 +207,14 @@ export class TileGrid {
   fieldOf(tile: Tile): FieldBlock {
     if (!tile.block) {
       const n = this.size;
-      tile.block = fieldBlock([n, n, n], [...tile.first]);
+      const reused = this.spare.pop();
+      if (reused) {
+        reused.field.fill(0);
+        reused.born.fill(0);
+        reused.depth.fill(0);
+        reused.first = [...tile.first];
+      }
+      tile.block = reused ?? fieldBlock([n, n, n], [...tile.first]);
       for (const ball of tile.balls) accumulateBall(tile.block, this.cellSize, ball);
       this.warm.add(tile);
     }
@@ -211,6 +223,7 @@ export class TileGrid {
 
   /** Drops the tile's field (rebuilt from its balls when next needed). */
   cool(tile: Tile): void {
+    if (tile.block && this.spare.length < MAX_SPARE_FIELDS) this.spare.push(tile.block);
     tile.block = null;
     this.warm.delete(tile);
   }
@@ -254,6 +267,7 @@ export class TileGrid {
   }
 
   clear(): void {
+    for (const tile of this.warm) this.cool(tile);
     this.tiles.clear();
     this.pending.clear();
     this.warm.clear();

@@ -61,14 +61,16 @@ export const DROPLET_SUPPORT = 1.4;
 export function grooveBall(p: Vec3, n: Vec3, spacing: number, s: GrooveSection): FieldBall {
   // Squashed along the normal (stretch < 1): `across` wide either side, `along` high.
   const c = offsetAlongNormal(p, n, s.lift);
+  const axis = normalized(n);
   return {
     x: c[0],
     y: c[1],
     z: c[2],
     radius: GROOVE_SUPPORT * s.across,
     weight: grooveWeight(spacing, s.across),
-    axis: normalized(n),
+    axis,
     stretch: s.along / s.across,
+    tissue: tissuePlane(p, axis),
   };
 }
 
@@ -110,14 +112,21 @@ export function movingDropletBall(
     weight: blobWeight(iso, support),
     axis,
     stretch,
+    tissue: tissuePlane(d.position, normalized(d.normal)),
   };
+}
+
+/** The tissue plane through surface point `p` with unit normal `n` (FieldBall.tissue). */
+export function tissuePlane(p: Vec3, n: Vec3): [number, number, number, number] {
+  return [n[0], n[1], n[2], n[0] * p[0] + n[1] * p[1] + n[2] * p[2]];
 }
 
 /** The droplet come to rest: a round static ball of radius `radius` on the tissue. */
 export function restingDropletBall(d: DropletState, radius: number, normalOffset: number): FieldBall {
   const support = 1.6 * radius;
   const c = offsetAlongNormal(d.position, d.normal, normalOffset * radius);
-  return { x: c[0], y: c[1], z: c[2], radius: support, weight: blobWeight(radius, support) };
+  const tissue = tissuePlane(d.position, normalized(d.normal));
+  return { x: c[0], y: c[1], z: c[2], radius: support, weight: blobWeight(radius, support), tissue };
 }
 
 /** Weight of a pool's balls `spacing` apart: a sheet 0.55·r thick either side, for groove radius `r`. */
@@ -128,7 +137,7 @@ export function poolBallWeight(spacing: number, r: number): number {
 /** A ball of a pool's sheet on surface point `p` (normal `n`), barely lifted off the tissue. */
 export function poolBall(p: Vec3, n: Vec3, r: number, weight: number): FieldBall {
   const c = offsetAlongNormal(p, n, 0.15 * r);
-  return { x: c[0], y: c[1], z: c[2], radius: GROOVE_SUPPORT * r, weight };
+  return { x: c[0], y: c[1], z: c[2], radius: GROOVE_SUPPORT * r, weight, tissue: tissuePlane(p, normalized(n)) };
 }
 
 export function normalized(v: Vec3): Vec3 {

@@ -31,6 +31,12 @@ export interface FieldBall {
   born?: number;
   /** Film depth there, millimetres. */
   depth?: number;
+  /**
+   * The tissue under the ball, a plane: unit normal (out of the tissue) and offset, so
+   * n·p − offset is a point's height above it. Blood far below it is hidden: a front's
+   * block does not draw there.
+   */
+  tissue?: readonly [number, number, number, number];
   /** The core's ball record's x, y, z (float32 values) it was made from: what removal matches. */
   origin?: readonly [number, number, number];
 }
@@ -141,9 +147,17 @@ export function fieldBlock(dims: [number, number, number], first: [number, numbe
 /**
  * Adds one ball to a block. Positions come from global integers, so two blocks that share
  * samples compute bit-identical values there (balls added in the same order). Samples the
- * ball reaches are set to 1 in `mask` when one is given. Returns how many samples it reached.
+ * ball reaches are set to 1 in `mask` when one is given. With `rows` (per sample row j, k:
+ * lo and hi), only the samples within them are added to (the rest of the block is not
+ * read). Returns how many samples it reached.
  */
-export function accumulateBall(block: FieldBlock, cellSize: number, ball: FieldBall, mask?: Uint8Array): number {
+export function accumulateBall(
+  block: FieldBlock,
+  cellSize: number,
+  ball: FieldBall,
+  mask?: Uint8Array,
+  rows?: Int16Array,
+): number {
   const { dims, first, field, born, depth } = block;
   const [nx, ny, nz] = dims;
   const r2 = ball.radius * ball.radius;
@@ -178,8 +192,12 @@ export function accumulateBall(block: FieldBlock, cellSize: number, ball: FieldB
       const disc = qb * qb - 4 * qa * (yz2 - beta * yzAlong * yzAlong - r2);
       if (disc <= 0) continue;
       const root = Math.sqrt(disc);
-      const from = Math.max(i0, Math.ceil((ball.x + (-qb - root) / (2 * qa)) / cellSize) - first[0]);
-      const to = Math.min(i1, Math.floor((ball.x + (-qb + root) / (2 * qa)) / cellSize) - first[0]);
+      let from = Math.max(i0, Math.ceil((ball.x + (-qb - root) / (2 * qa)) / cellSize) - first[0]);
+      let to = Math.min(i1, Math.floor((ball.x + (-qb + root) / (2 * qa)) / cellSize) - first[0]);
+      if (rows) {
+        from = Math.max(from, rows[2 * (k * ny + j)]);
+        to = Math.min(to, rows[2 * (k * ny + j) + 1]);
+      }
       for (let i = from; i <= to; i++) {
         const dx = (first[0] + i) * cellSize - ball.x;
         const along = dx * ax + yzAlong;

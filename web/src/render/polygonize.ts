@@ -47,6 +47,8 @@ export interface PolygonizeOptions {
   groove?: Float32Array;
   /** Per sample row (j, k) of the block, lo and hi of the samples worth looking at (a front's block: near its mask). */
   rows?: Int16Array;
+  /** Per sample row (j, k), lo and hi of the samples set in `mask` (hi < lo: none), when the caller knows them. */
+  maskRows?: Int16Array;
 }
 
 /** Corners as three numbers them (bit c of the cube index: corner c is outside). */
@@ -113,12 +115,29 @@ export function polygonize(block: FieldBlock, o: PolygonizeOptions, out: MeshBuf
       const hi = o.rows ? Math.min(i1 + 1, o.rows[rowAt + 1]) : i1 + 1;
       for (let i = lo; i <= hi; i++) {
         if (field[row + i] >= iso) {
-          if (inLo === NONE) inLo = i;
-          inHi = i;
+          inLo = i;
+          break;
         }
-        if (mask && mask[row + i]) {
-          if (mLo === NONE) mLo = i;
-          mHi = i;
+      }
+      if (inLo !== NONE) {
+        for (let i = hi; i >= inLo; i--) {
+          if (field[row + i] >= iso) {
+            inHi = i;
+            break;
+          }
+        }
+      }
+      if (o.maskRows) {
+        if (o.maskRows[rowAt] <= o.maskRows[rowAt + 1]) {
+          mLo = o.maskRows[rowAt];
+          mHi = o.maskRows[rowAt + 1];
+        }
+      } else if (mask) {
+        for (let i = lo; i <= hi; i++) {
+          if (mask[row + i]) {
+            if (mLo === NONE) mLo = i;
+            mHi = i;
+          }
         }
       }
       ranges[r] = inLo;
@@ -135,6 +154,18 @@ export function polygonize(block: FieldBlock, o: PolygonizeOptions, out: MeshBuf
   }
   generation = generation === 0xffffffff ? 1 : generation + 1;
   if (generation === 1) stamps.fill(0);
+  // Locals for the hot loop (module bindings cost a context load and a hole check each use).
+  const stampL = stamps;
+  const slotL = slots;
+  const gen = generation;
+  let st = store;
+  const edgeT = edgeTable;
+  const triT = triTable;
+  const edges = EDGES;
+  const edgeAxis = EDGE_AXIS;
+  const cornerXyz = CORNER_XYZ;
+  const corner = cornerIndex;
+  const slotOf = edgeSlot;
   let vertices = 0;
   let triangles = 0;
   for (let k = k0; k <= k1; k++) {
@@ -175,78 +206,81 @@ export function polygonize(block: FieldBlock, o: PolygonizeOptions, out: MeshBuf
         if (f5 < iso) cube |= 32;
         if (f6 < iso) cube |= 64;
         if (f7 < iso) cube |= 128;
-        const bits = edgeTable[cube];
+        const bits = edgeT[cube];
         f0 = f1;
         f3 = f2;
         f4 = f5;
         f7 = f6;
         if (bits === 0) continue;
         if (mask && !cellMasked(mask, q, offsets)) continue;
-        for (let n = 0; n < 8; n++) cornerIndex[n] = q + offsets[n];
+        for (let n = 0; n < 8; n++) corner[n] = q + offsets[n];
         for (let e = 0; e < 12; e++) {
           if (!(bits & (1 << e))) continue;
           // An edge is shared by up to four cells: its vertex is made once per call (and so
           // comes out bit-identical in each of them). All edges run from corner a toward +axis.
-          const qa = cornerIndex[EDGES[2 * e]];
-          const key = 3 * qa + EDGE_AXIS[e];
-          if (stamps[key] === generation) {
-            edgeSlot[e] = slots[key];
+          const qa = corner[edges[2 * e]];
+          const key = 3 * qa + edgeAxis[e];
+          if (stampL[key] === gen) {
+            slotOf[e] = slotL[key];
             continue;
           }
           const slot = vertices++;
-          if (9 * vertices > store.length) store = grown(store, 9 * vertices);
-          stamps[key] = generation;
-          slots[key] = slot;
-          edgeSlot[e] = slot;
-          const axis = EDGE_AXIS[e];
+          if (9 * vertices > st.length) st = grown(st, 9 * vertices);
+          stampL[key] = gen;
+          slotL[key] = slot;
+          slotOf[e] = slot;
+          const axis = edgeAxis[e];
           const step = axis === 0 ? 1 : axis === 1 ? yd : zd;
           const qb = qa + step;
           const fa = field[qa];
           const fb = field[qb];
           const mu = (iso - fa) / (fb - fa);
-          const ca = 3 * EDGES[2 * e];
+          const ca = 3 * edges[2 * e];
           const v = 9 * slot;
-          store[v] = (first[0] + i + CORNER_XYZ[ca] + (axis === 0 ? mu : 0)) * c;
-          store[v + 1] = (first[1] + j + CORNER_XYZ[ca + 1] + (axis === 1 ? mu : 0)) * c;
-          store[v + 2] = (first[2] + k + CORNER_XYZ[ca + 2] + (axis === 2 ? mu : 0)) * c;
+          st[v] = (first[0] + i + cornerXyz[ca] + (axis === 0 ? mu : 0)) * c;
+          st[v + 1] = (first[1] + j + cornerXyz[ca + 1] + (axis === 1 ? mu : 0)) * c;
+          st[v + 2] = (first[2] + k + cornerXyz[ca + 2] + (axis === 2 ? mu : 0)) * c;
           // Outward normal: minus the gradient (central differences), as MarchingCubes.
           const nxv = (1 - mu) * (field[qa - 1] - field[qa + 1]) + mu * (field[qb - 1] - field[qb + 1]);
           const nyv = (1 - mu) * (field[qa - yd] - field[qa + yd]) + mu * (field[qb - yd] - field[qb + yd]);
           const nzv = (1 - mu) * (field[qa - zd] - field[qa + zd]) + mu * (field[qb - zd] - field[qb + zd]);
           const l = Math.sqrt(nxv * nxv + nyv * nyv + nzv * nzv) || 1;
-          store[v + 3] = nxv / l;
-          store[v + 4] = nyv / l;
-          store[v + 5] = nzv / l;
+          st[v + 3] = nxv / l;
+          st[v + 4] = nyv / l;
+          st[v + 5] = nzv / l;
           // Weighted means at both ends (a corner out of every ball's reach takes the other's).
           const wa = fa > 0 ? 1 / fa : 0;
           const wb = fb > 0 ? 1 / fb : 0;
           const ta = fa > 0 ? 1 - mu : 0;
           const tb = fb > 0 ? (fa > 0 ? mu : 1) : 0;
           const t = ta + tb || 1;
-          store[v + 6] = (ta * born[qa] * wa + tb * born[qb] * wb) / t;
-          store[v + 7] = (ta * depth[qa] * wa + tb * depth[qb] * wb) / t;
-          store[v + 8] = groove ? (ta * groove[qa] * wa + tb * groove[qb] * wb) / t : 1;
+          st[v + 6] = (ta * born[qa] * wa + tb * born[qb] * wb) / t;
+          st[v + 7] = (ta * depth[qa] * wa + tb * depth[qb] * wb) / t;
+          st[v + 8] = groove ? (ta * groove[qa] * wa + tb * groove[qb] * wb) / t : 1;
         }
-        out.reserve(15);
+        if (3 * (out.count + 15) > out.positions.length) out.reserve(15);
         const table = cube << 4;
         const { positions, normals, colors } = out;
-        for (let t = 0; triTable[table + t] !== -1; t++) {
-          const v = 9 * edgeSlot[triTable[table + t]];
-          const w = 3 * out.count++;
-          positions[w] = store[v];
-          positions[w + 1] = store[v + 1];
-          positions[w + 2] = store[v + 2];
-          normals[w] = store[v + 3];
-          normals[w + 1] = store[v + 4];
-          normals[w + 2] = store[v + 5];
-          colors[w] = store[v + 6];
-          colors[w + 1] = store[v + 7];
-          colors[w + 2] = store[v + 8];
-          if (t % 3 === 2) triangles++;
+        let w = 3 * out.count;
+        let t = 0;
+        for (; triT[table + t] !== -1; t++, w += 3) {
+          const v = 9 * slotOf[triT[table + t]];
+          positions[w] = st[v];
+          positions[w + 1] = st[v + 1];
+          positions[w + 2] = st[v + 2];
+          normals[w] = st[v + 3];
+          normals[w + 1] = st[v + 4];
+          normals[w + 2] = st[v + 5];
+          colors[w] = st[v + 6];
+          colors[w + 1] = st[v + 7];
+          colors[w + 2] = st[v + 8];
         }
+        out.count += t;
+        triangles += t / 3;
       }
     }
   }
+  store = st;
   return triangles;
 }
 
