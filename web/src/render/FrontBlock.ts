@@ -107,16 +107,15 @@ export class FrontBlock {
       }
       const block = this.prepare(dims, [box[0], box[1], box[2]]);
       const mask = scratch.mask;
-      const masked = emptyRanges(dims[1] * dims[2]);
+      const masked = emptyRanges(0, dims[1] * dims[2]);
       const hidden = HIDDEN_BELOW * c;
       const moving = this.droplet ? [this.droplet, ...others] : others;
       for (const u of drawn) markBall(block, c, mask, masked, u.ball, hidden, true);
       for (const d of moving) markBall(block, c, mask, masked, d, hidden, false);
       // Only the samples the cells to draw read are made: zeroed, then the droplets and the static field.
       const rows = neededRanges(block, masked);
-      zeroRows(block, scratch.groove, rows);
+      setStatic(grid, block, scratch.groove, rows);
       for (const d of moving) accumulateBall(block, c, d, undefined, rows);
-      addStatic(grid, block, scratch.groove, rows);
       const cells = [1, dims[0] - 3, 1, dims[1] - 3, 1, dims[2] - 3] as const;
       const options = { iso: ISOLATION, cellSize: c, cells, mask, groove: scratch.groove, rows, maskRows: masked };
       this.triangles = polygonize(block, options, this.buffers);
@@ -131,7 +130,7 @@ export class FrontBlock {
     this.mesh.removeFromParent();
   }
 
-  /** The block's arrays for `dims` samples at `first` (kept between frames, grown as needed; the mask all clear, the rest left for `zeroRows`). */
+  /** The block's arrays for `dims` samples at `first` (kept between frames, grown as needed; the mask all clear, the rest set by `setStatic` where needed). */
   private prepare(dims: [number, number, number], first: [number, number, number]): FieldBlock {
     const n = dims[0] * dims[1] * dims[2];
     if (scratch.block.field.length < n) {
@@ -275,29 +274,15 @@ function markBall(
   }
 }
 
-/** Zeroes the block's field, born, depth and `groove` within each row's range. */
-function zeroRows(block: FieldBlock, groove: Float32Array, rows: Int16Array): void {
-  const [nx, ny, nz] = block.dims;
-  for (let r = 0; r < ny * nz; r++) {
-    const lo = rows[2 * r];
-    const hi = rows[2 * r + 1];
-    if (lo > hi) continue;
-    block.field.fill(0, r * nx + lo, r * nx + hi + 1);
-    block.born.fill(0, r * nx + lo, r * nx + hi + 1);
-    block.depth.fill(0, r * nx + lo, r * nx + hi + 1);
-    groove.fill(0, r * nx + lo, r * nx + hi + 1);
-  }
-}
-
 /** Clears `mask` within each row's range (what `markBall` set), so it is all clear for the next block. */
 function clearRows(mask: Uint8Array, nx: number, rows: Int16Array, count: number): void {
   for (let r = 0; r < count; r++)
     if (rows[2 * r] <= rows[2 * r + 1]) mask.fill(0, r * nx + rows[2 * r], r * nx + rows[2 * r + 1] + 1);
 }
 
-/** `rows` empty row ranges (lo NONE, hi −1) in scratch 0. */
-function emptyRanges(rows: number): Int16Array {
-  const ranges = scratchRanges(0, 2 * rows);
+/** `rows` empty row ranges (lo NONE, hi −1) in scratch `which`. */
+function emptyRanges(which: number, rows: number): Int16Array {
+  const ranges = scratchRanges(which, 2 * rows);
   for (let r = 0; r < rows; r++) {
     ranges[2 * r] = NONE;
     ranges[2 * r + 1] = -1;
@@ -315,36 +300,43 @@ function emptyRanges(rows: number): Int16Array {
 function neededRanges(block: FieldBlock, masked: Int16Array): Int16Array {
   const [nx, ny, nz] = block.dims;
   const rows = ny * nz;
-  const alongJ = dilateRows(masked, scratchRanges(1, 2 * rows), ny, nz, 1, 0);
-  const corners = dilateRows(alongJ, scratchRanges(2, 2 * rows), ny, nz, 0, 1);
-  const need = scratchRanges(3, 2 * rows);
+  const need = emptyRanges(3, rows);
+  // The rows with masked samples, and two rows round them: no other row needs anything.
+  let j0 = ny;
+  let j1 = -1;
+  let k0 = nz;
+  let k1 = -1;
   for (let k = 0; k < nz; k++) {
     for (let j = 0; j < ny; j++) {
       const r = 2 * (k * ny + j);
+      if (masked[r] > masked[r + 1]) continue;
+      j0 = Math.min(j0, j);
+      j1 = Math.max(j1, j);
+      k0 = Math.min(k0, k);
+      k1 = Math.max(k1, k);
+    }
+  }
+  if (j1 < 0) return need;
+  const rect: Rect = [Math.max(0, j0 - 2), Math.min(ny - 1, j1 + 2), Math.max(0, k0 - 2), Math.min(nz - 1, k1 + 2)];
+  const alongJ = dilateRows(masked, scratchRanges(1, 2 * rows), ny, rect, 1, 0);
+  const corners = dilateRows(alongJ, scratchRanges(2, 2 * rows), ny, rect, 0, 1);
+  let lo = NONE;
+  let hi = -1;
+  const beside = (m: number) => {
+    if (corners[m] === NONE) return;
+    if (corners[m] - 1 < lo) lo = corners[m] - 1;
+    if (corners[m + 1] + 1 > hi) hi = corners[m + 1] + 1;
+  };
+  for (let k = rect[2]; k <= rect[3]; k++) {
+    for (let j = rect[0]; j <= rect[1]; j++) {
+      const r = 2 * (k * ny + j);
       // The cells' corners one sample wider along i, and the rows beside along j and k.
-      let lo = corners[r] === NONE ? NONE : corners[r] - 2;
-      let hi = corners[r + 1] < 0 ? -1 : corners[r + 1] + 2;
-      for (let n = 0; n < 4; n++) {
-        const m =
-          n === 0
-            ? j > 0
-              ? r - 2
-              : -1
-            : n === 1
-              ? j < ny - 1
-                ? r + 2
-                : -1
-              : n === 2
-                ? k > 0
-                  ? r - 2 * ny
-                  : -1
-                : k < nz - 1
-                  ? r + 2 * ny
-                  : -1;
-        if (m < 0 || corners[m] === NONE) continue;
-        if (corners[m] - 1 < lo) lo = corners[m] - 1;
-        if (corners[m + 1] + 1 > hi) hi = corners[m + 1] + 1;
-      }
+      lo = corners[r] === NONE ? NONE : corners[r] - 2;
+      hi = corners[r + 1] < 0 ? -1 : corners[r + 1] + 2;
+      if (j > rect[0]) beside(r - 2);
+      if (j < rect[1]) beside(r + 2);
+      if (k > rect[2]) beside(r - 2 * ny);
+      if (k < rect[3]) beside(r + 2 * ny);
       need[r] = lo === NONE ? NONE : Math.max(0, lo);
       need[r + 1] = hi < 0 ? -1 : Math.min(nx - 1, hi);
     }
@@ -352,14 +344,17 @@ function neededRanges(block: FieldBlock, masked: Int16Array): Int16Array {
   return need;
 }
 
-/** Each row's range widened to the union of the rows one step along j (`dj` 1) or k (`dk` 1). */
-function dilateRows(from: Int16Array, into: Int16Array, ny: number, nz: number, dj: number, dk: number): Int16Array {
-  for (let k = 0; k < nz; k++) {
-    for (let j = 0; j < ny; j++) {
+/** Rows j0 … j1, k0 … k1 of a block. */
+type Rect = [number, number, number, number];
+
+/** Within `rect`, each row's range widened to the union of the rows `dj` along j and `dk` along k of it (in `rect`). */
+function dilateRows(from: Int16Array, into: Int16Array, ny: number, rect: Rect, dj: number, dk: number): Int16Array {
+  for (let k = rect[2]; k <= rect[3]; k++) {
+    for (let j = rect[0]; j <= rect[1]; j++) {
       let lo = NONE;
       let hi = -1;
-      for (let kk = Math.max(0, k - dk); kk <= Math.min(nz - 1, k + dk); kk++) {
-        for (let jj = Math.max(0, j - dj); jj <= Math.min(ny - 1, j + dj); jj++) {
+      for (let kk = Math.max(rect[2], k - dk); kk <= Math.min(rect[3], k + dk); kk++) {
+        for (let jj = Math.max(rect[0], j - dj); jj <= Math.min(rect[1], j + dj); jj++) {
           const m = 2 * (kk * ny + jj);
           if (from[m] < lo) lo = from[m];
           if (from[m + 1] > hi) hi = from[m + 1];
@@ -381,11 +376,12 @@ function scratchRanges(which: number, n: number): Int16Array {
 }
 
 /**
- * Adds the tiles' static field (and its born and depth sums) to the block where `need`
- * says, row segment by row segment, and keeps it apart in `groove`. Where no
- * droplet reaches, the block's field is then exactly the tiles' (0 + x is x).
+ * Sets the block to the tiles' static field (and its born and depth sums) where `need`
+ * says, row segment by row segment (zero where no tile has blood), and keeps it apart in
+ * `groove`; the droplets are added after. Where none reaches, the block's field is then
+ * exactly the tiles'.
  */
-function addStatic(grid: TileGrid, block: FieldBlock, groove: Float32Array, need: Int16Array): void {
+function setStatic(grid: TileGrid, block: FieldBlock, groove: Float32Array, need: Int16Array): void {
   const [nx, ny, nz] = block.dims;
   const [gx0, gy0, gz0] = block.first;
   const s = grid.stride;
@@ -424,19 +420,24 @@ function addStatic(grid: TileGrid, block: FieldBlock, groove: Float32Array, need
         const lx = gx - (tx * s - 1);
         const len = Math.min(to + 1 - i, s - lx);
         const f = fields[((tz - t0[2]) * span[1] + (ty - t0[1])) * span[0] + (tx - t0[0])];
+        const q0 = row + i;
         if (f) {
-          const from = (lz * n + ly) * n + lx - (row + i);
+          const off = (lz * n + ly) * n + lx - q0;
           const tf = f.field;
           const tb = f.born;
           const td = f.depth;
-          for (let q = row + i, end = row + i + len; q < end; q++) {
-            const v = tf[q + from];
-            if (v === 0) continue;
-            field[q] += v;
+          for (let q = q0, end = q0 + len; q < end; q++) {
+            const v = tf[q + off];
+            field[q] = v;
             groove[q] = v;
-            born[q] += tb[q + from];
-            depth[q] += td[q + from];
+            born[q] = tb[q + off];
+            depth[q] = td[q + off];
           }
+        } else {
+          field.fill(0, q0, q0 + len);
+          groove.fill(0, q0, q0 + len);
+          born.fill(0, q0, q0 + len);
+          depth.fill(0, q0, q0 + len);
         }
         i += len;
       }
