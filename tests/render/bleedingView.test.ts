@@ -444,11 +444,12 @@ function meshesNamed(view: BleedingView, name: string): Mesh[] {
   return out;
 }
 
-/** The drawn vertices' color triples. */
+/** The drawn vertices' color triples (one per triangle corner; a front's mesh is indexed). */
 function colors(g: BufferGeometry): [number, number, number][] {
   const c = g.getAttribute("color");
-  const n = Math.min(c.count, g.drawRange.count);
-  return Array.from({ length: n }, (_, i) => [c.getX(i), c.getY(i), c.getZ(i)]);
+  const n = Math.min(g.index ? g.index.count : c.count, g.drawRange.count);
+  const at = (i: number) => (g.index ? g.index.getX(i) : i);
+  return Array.from({ length: n }, (_, i) => [c.getX(at(i)), c.getY(at(i)), c.getZ(at(i))]);
 }
 
 function bornAlongY(g: BufferGeometry): [number, number][] {

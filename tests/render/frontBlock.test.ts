@@ -24,14 +24,21 @@ function droplet(x: number, y: number, z: number): FieldBall {
 const key = (p: ArrayLike<number>, i: number) =>
   `${p[3 * i].toFixed(9)},${p[3 * i + 1].toFixed(9)},${p[3 * i + 2].toFixed(9)}`;
 
+/** The vertex of each drawn triangle corner, in order (a front's mesh is indexed). */
+function corners(mesh: Mesh): number[] {
+  const g = mesh.geometry;
+  const n = g.drawRange.count;
+  return g.index ? Array.from(g.index.array.subarray(0, n)) : Array.from({ length: n }, (_, i) => i);
+}
+
 /** The front mesh's open edges (used by one triangle only), as vertex keys. */
 function openEdgeVertices(mesh: Mesh): string[] {
   const p = mesh.geometry.getAttribute("position").array;
-  const n = mesh.geometry.drawRange.count;
+  const v = corners(mesh);
   const edges = new Map<string, number>();
-  for (let t = 0; t < n; t += 3) {
+  for (let t = 0; t < v.length; t += 3) {
     for (let e = 0; e < 3; e++) {
-      const [a, b] = [key(p, t + e), key(p, t + ((e + 1) % 3))].sort();
+      const [a, b] = [key(p, v[t + e]), key(p, v[t + ((e + 1) % 3)])].sort();
       if (a === b) continue; // degenerate (a vertex on a cell corner)
       edges.set(`${a}|${b}`, (edges.get(`${a}|${b}`) ?? 0) + 1);
     }
@@ -78,13 +85,13 @@ describe("FrontBlock", () => {
     const stretch = (x: number) => x > 0.0645 && x < 0.0675;
     const p = block.mesh.geometry.getAttribute("position");
     let undrawn = 0;
-    for (let i = 0; i < block.mesh.geometry.drawRange.count; i++) if (stretch(p.getX(i))) undrawn++;
+    for (const i of corners(block.mesh)) if (stretch(p.getX(i))) undrawn++;
     expect(undrawn).toBeGreaterThan(30);
     expect([...drawn].filter((v) => stretch(Number(v.split(",")[0])))).toEqual([]);
     // The droplet's vertices say so in b (0), the groove's in the block say 1.
     const c = block.mesh.geometry.getAttribute("color");
     let bead = 0;
-    for (let i = 0; i < block.mesh.geometry.drawRange.count; i++) if (c.getZ(i) < 0.01) bead++;
+    for (const i of corners(block.mesh)) if (c.getZ(i) < 0.01) bead++;
     expect(bead).toBeGreaterThan(50);
     block.dispose();
     tiles.dispose();
@@ -125,10 +132,10 @@ describe("FrontBlock", () => {
       grid.startFrame();
       block.draw(grid, [d]);
       const p = block.mesh.geometry.getAttribute("position").array;
-      const count = block.mesh.geometry.drawRange.count;
-      const heights = Array.from({ length: count }, (_, i) => height(p, i));
+      const drawn = corners(block.mesh);
+      const heights = drawn.map((i) => height(p, i));
       const above = new Set<string>();
-      for (let i = 0; i < count; i++) if (heights[i] > cellSize) above.add(key(p, i));
+      for (const i of drawn) if (height(p, i) > cellSize) above.add(key(p, i));
       const triangles = block.triangles;
       block.dispose();
       return { heights, above, triangles };

@@ -256,12 +256,16 @@ export class BleedingView extends Object3D<BleedingViewEventMap> {
   /** Bytes the drawing holds: vertex data of tiles and fronts, warm fields, and the balls. */
   memory(): { vertexBytes: number; fieldBytes: number; ballBytes: number } {
     let frontVertices = 0;
-    for (const block of this.blocks.values()) frontVertices += block.mesh.geometry.drawRange.count;
+    let frontIndices = 0;
+    for (const block of this.blocks.values()) {
+      frontVertices += block.vertices;
+      frontIndices += block.mesh.geometry.drawRange.count;
+    }
     const n = this.grid.size ** 3;
     let refs = 0;
     for (const tile of this.grid.tiles.values()) refs += tile.balls.length;
     return {
-      vertexBytes: this.tiles.bytes + frontVertices * BYTES_PER_VERTEX,
+      vertexBytes: this.tiles.bytes + frontVertices * BYTES_PER_VERTEX + frontIndices * 4,
       fieldBytes: this.grid.warm.size * n * 12,
       ballBytes: this.ballCount * BYTES_PER_BALL_OBJECT + refs * 8,
     };

@@ -50,8 +50,10 @@ export class FrontBlock {
   maxDrawn: number;
   /** …and, while its droplet moves, only those this close to it (meters). */
   near: number;
-  /** Triangles drawn in the last `draw`. */
+  /** Triangles drawn in the last `draw` (indexed: the draw range counts their indices). */
   triangles = 0;
+  /** Vertices drawn in the last `draw`. */
+  vertices = 0;
   private readonly buffers = new MeshBuffers();
   private attributeArrays: Float32Array | null = null;
 
@@ -117,7 +119,16 @@ export class FrontBlock {
       setStatic(grid, block, scratch.groove, rows);
       for (const d of moving) accumulateBall(block, c, d, undefined, rows);
       const cells = [1, dims[0] - 3, 1, dims[1] - 3, 1, dims[2] - 3] as const;
-      const options = { iso: ISOLATION, cellSize: c, cells, mask, groove: scratch.groove, rows, maskRows: masked };
+      const options = {
+        iso: ISOLATION,
+        cellSize: c,
+        cells,
+        mask,
+        groove: scratch.groove,
+        rows,
+        maskRows: masked,
+        indexed: true,
+      };
       this.triangles = polygonize(block, options, this.buffers);
       clearRows(mask, dims[0], masked, dims[1] * dims[2]);
       this.bound(box, c);
@@ -153,7 +164,7 @@ export class FrontBlock {
     sphere.radius = (Math.hypot(box[3] - box[0], box[4] - box[1], box[5] - box[2]) / 2) * c;
   }
 
-  /** Hands this frame's vertices to the geometry (the arrays are shared; re-set when they grew). */
+  /** Hands this frame's vertices and indices to the geometry (the arrays are shared; re-set when they grew). */
   private upload(): void {
     const g = this.mesh.geometry;
     const b = this.buffers;
@@ -163,14 +174,20 @@ export class FrontBlock {
       g.setAttribute("normal", new BufferAttribute(b.normals, 3));
       g.setAttribute("color", new BufferAttribute(b.colors, 3));
     }
+    if (g.index?.array !== b.indices) g.setIndex(new BufferAttribute(b.indices, 1));
     for (const name of ["position", "normal", "color"]) {
       const a = g.getAttribute(name) as BufferAttribute;
       a.clearUpdateRanges();
       a.addUpdateRange(0, b.count * 3);
       a.needsUpdate = true;
     }
-    g.setDrawRange(0, b.count);
-    this.mesh.visible = b.count > 0;
+    const index = g.index!;
+    index.clearUpdateRanges();
+    index.addUpdateRange(0, b.indexCount);
+    index.needsUpdate = true;
+    g.setDrawRange(0, b.indexCount);
+    this.vertices = b.count;
+    this.mesh.visible = b.indexCount > 0;
   }
 }
 
@@ -421,23 +438,24 @@ function setStatic(grid: TileGrid, block: FieldBlock, groove: Float32Array, need
         const len = Math.min(to + 1 - i, s - lx);
         const f = fields[((tz - t0[2]) * span[1] + (ty - t0[1])) * span[0] + (tx - t0[0])];
         const q0 = row + i;
+        field.fill(0, q0, q0 + len);
+        groove.fill(0, q0, q0 + len);
+        born.fill(0, q0, q0 + len);
+        depth.fill(0, q0, q0 + len);
         if (f) {
+          // Mostly empty (a groove fills little of a tile): one look at a zero sample.
           const off = (lz * n + ly) * n + lx - q0;
           const tf = f.field;
           const tb = f.born;
           const td = f.depth;
           for (let q = q0, end = q0 + len; q < end; q++) {
             const v = tf[q + off];
+            if (v === 0) continue;
             field[q] = v;
             groove[q] = v;
             born[q] = tb[q + off];
             depth[q] = td[q + off];
           }
-        } else {
-          field.fill(0, q0, q0 + len);
-          groove.fill(0, q0, q0 + len);
-          born.fill(0, q0, q0 + len);
-          depth.fill(0, q0, q0 + len);
         }
         i += len;
       }

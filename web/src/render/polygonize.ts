@@ -8,16 +8,32 @@
 import { edgeTable, triTable } from "three/examples/jsm/objects/MarchingCubes.js";
 import type { FieldBlock } from "./field.js";
 
-/** Growable vertex arrays: position, normal and the `color` data (born s, depth mm, groove 1/droplet 0). */
+/**
+ * Growable vertex arrays: position, normal and the `color` data (born s, depth mm, groove
+ * 1/droplet 0), and the triangles' vertex indices when polygonized `indexed`.
+ */
 export class MeshBuffers {
   positions = new Float32Array(3 * 1024);
   normals = new Float32Array(3 * 1024);
   colors = new Float32Array(3 * 1024);
-  /** Vertices written (three per triangle, not indexed, as MarchingCubes draws). */
+  indices = new Uint32Array(3 * 1024);
+  /** Vertices written (not indexed: three per triangle, as MarchingCubes draws). */
   count = 0;
+  /** Indices written (indexed: three per triangle). */
+  indexCount = 0;
 
   reset(): void {
     this.count = 0;
+    this.indexCount = 0;
+  }
+
+  /** Room for `more` indices. */
+  reserveIndices(more: number): void {
+    const need = this.indexCount + more;
+    if (need <= this.indices.length) return;
+    const b = new Uint32Array(Math.max(need, 2 * this.indices.length));
+    b.set(this.indices.subarray(0, this.indexCount));
+    this.indices = b;
   }
 
   /** Room for `more` vertices. */
@@ -47,6 +63,8 @@ export interface PolygonizeOptions {
   groove?: Float32Array;
   /** Per sample row (j, k) of the block, lo and hi of the samples worth looking at (a front's block: near its mask). */
   rows?: Int16Array;
+  /** Each edge vertex written once and the triangles as indices (a front's block: a third of the data to write and upload). */
+  indexed?: boolean;
   /** Per sample row (j, k), lo and hi of the samples set in `mask` (hi < lo: none), when the caller knows them. */
   maskRows?: Int16Array;
 }
@@ -166,6 +184,8 @@ export function polygonize(block: FieldBlock, o: PolygonizeOptions, out: MeshBuf
   const cornerXyz = CORNER_XYZ;
   const corner = cornerIndex;
   const slotOf = edgeSlot;
+  const indexed = o.indexed === true;
+  const firstVertex = out.count;
   let vertices = 0;
   let triangles = 0;
   for (let k = k0; k <= k1; k++) {
@@ -258,8 +278,18 @@ export function polygonize(block: FieldBlock, o: PolygonizeOptions, out: MeshBuf
           st[v + 7] = (ta * depth[qa] * wa + tb * depth[qb] * wb) / t;
           st[v + 8] = groove ? (ta * groove[qa] * wa + tb * groove[qb] * wb) / t : 1;
         }
-        if (3 * (out.count + 15) > out.positions.length) out.reserve(15);
         const table = cube << 4;
+        if (indexed) {
+          if (out.indexCount + 15 > out.indices.length) out.reserveIndices(15);
+          const indices = out.indices;
+          let w = out.indexCount;
+          let t = 0;
+          for (; triT[table + t] !== -1; t++) indices[w++] = firstVertex + slotOf[triT[table + t]];
+          out.indexCount = w;
+          triangles += t / 3;
+          continue;
+        }
+        if (3 * (out.count + 15) > out.positions.length) out.reserve(15);
         const { positions, normals, colors } = out;
         let w = 3 * out.count;
         let t = 0;
@@ -279,6 +309,25 @@ export function polygonize(block: FieldBlock, o: PolygonizeOptions, out: MeshBuf
         triangles += t / 3;
       }
     }
+  }
+  if (indexed) {
+    // The vertices once each, after those already in `out`.
+    out.reserve(vertices);
+    const { positions, normals, colors } = out;
+    for (let n = 0; n < vertices; n++) {
+      const v = 9 * n;
+      const w = 3 * (firstVertex + n);
+      positions[w] = st[v];
+      positions[w + 1] = st[v + 1];
+      positions[w + 2] = st[v + 2];
+      normals[w] = st[v + 3];
+      normals[w + 1] = st[v + 4];
+      normals[w + 2] = st[v + 5];
+      colors[w] = st[v + 6];
+      colors[w + 1] = st[v + 7];
+      colors[w + 2] = st[v + 8];
+    }
+    out.count += vertices;
   }
   store = st;
   return triangles;
