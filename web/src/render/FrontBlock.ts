@@ -284,7 +284,7 @@ function markBall(
       }
       if (lo > hi) continue;
       const r = k * ny + j;
-      mask.fill(1, r * nx + lo, r * nx + hi + 1);
+      for (let q = r * nx + lo, end = r * nx + hi; q <= end; q++) mask[q] = 1; // short: no fill call
       if (lo < masked[2 * r]) masked[2 * r] = lo;
       if (hi > masked[2 * r + 1]) masked[2 * r + 1] = hi;
     }
@@ -294,7 +294,7 @@ function markBall(
 /** Clears `mask` within each row's range (what `markBall` set), so it is all clear for the next block. */
 function clearRows(mask: Uint8Array, nx: number, rows: Int16Array, count: number): void {
   for (let r = 0; r < count; r++)
-    if (rows[2 * r] <= rows[2 * r + 1]) mask.fill(0, r * nx + rows[2 * r], r * nx + rows[2 * r + 1] + 1);
+    for (let q = r * nx + rows[2 * r], end = r * nx + rows[2 * r + 1]; q <= end; q++) mask[q] = 0;
 }
 
 /** `rows` empty row ranges (lo NONE, hi −1) in scratch `which`. */
@@ -437,18 +437,24 @@ function setStatic(grid: TileGrid, block: FieldBlock, groove: Float32Array, need
         const lx = gx - (tx * s - 1);
         const len = Math.min(to + 1 - i, s - lx);
         const f = fields[((tz - t0[2]) * span[1] + (ty - t0[1])) * span[0] + (tx - t0[0])];
-        const q0 = row + i;
-        field.fill(0, q0, q0 + len);
-        groove.fill(0, q0, q0 + len);
-        born.fill(0, q0, q0 + len);
-        depth.fill(0, q0, q0 + len);
+        // Zeroed by hand: a few samples a segment, where fill's call costs more than the stores.
+        for (let q = row + i, end = row + i + len; q < end; q++) {
+          field[q] = 0;
+          groove[q] = 0;
+          born[q] = 0;
+          depth[q] = 0;
+        }
         if (f) {
-          // Mostly empty (a groove fills little of a tile): one look at a zero sample.
-          const off = (lz * n + ly) * n + lx - q0;
+          // Only the tile row's samples some ball reached (a groove fills little of a tile).
+          const at = (lz * n + ly) * n;
+          const ext = f.extent;
+          const lo = ext ? Math.max(lx, ext[2 * (lz * n + ly)]) : lx;
+          const hi = ext ? Math.min(lx + len - 1, ext[2 * (lz * n + ly) + 1]) : lx + len - 1;
+          const off = at - (row + i - lx);
           const tf = f.field;
           const tb = f.born;
           const td = f.depth;
-          for (let q = q0, end = q0 + len; q < end; q++) {
+          for (let q = row + i + (lo - lx), end = row + i + (hi - lx); q <= end; q++) {
             const v = tf[q + off];
             if (v === 0) continue;
             field[q] = v;

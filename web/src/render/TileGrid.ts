@@ -15,7 +15,7 @@
 //   the normals), so tile t covers global cells [t·stride, (t+1)·stride]
 //   with stride = size − 3, and neighbouring tiles share exactly one plane of samples.
 
-import { accumulateBall, fieldBlock, reach, type FieldBall, type FieldBlock } from "./field.js";
+import { accumulateBall, fieldBlock, reach, trackExtent, type FieldBall, type FieldBlock } from "./field.js";
 
 /** Cooled tiles' fields kept for reuse (at 24³ samples, 166 kB each). */
 const MAX_SPARE_FIELDS = 32;
@@ -215,6 +215,7 @@ export class TileGrid {
         reused.first = [...tile.first];
       }
       tile.block = reused ?? fieldBlock([n, n, n], [...tile.first]);
+      trackExtent(tile.block);
       for (const ball of tile.balls) accumulateBall(tile.block, this.cellSize, ball);
       this.warm.add(tile);
     }

@@ -136,12 +136,27 @@ export interface FieldBlock {
   field: Float32Array;
   born: Float32Array;
   depth: Float32Array;
+  /**
+   * Per sample row (j, k), lo and hi of the samples any ball added to (hi < lo: none), kept
+   * by `accumulateBall` when present: a tile's, so a front's block reads only those.
+   */
+  extent?: Int16Array;
 }
 
 /** An empty block of `dims` samples whose sample (0, 0, 0) is global cell `first`. */
 export function fieldBlock(dims: [number, number, number], first: [number, number, number]): FieldBlock {
   const n = dims[0] * dims[1] * dims[2];
   return { dims, first, field: new Float32Array(n), born: new Float32Array(n), depth: new Float32Array(n) };
+}
+
+/** Gives `block` an empty `extent` (or empties its own). */
+export function trackExtent(block: FieldBlock): void {
+  const rows = block.dims[1] * block.dims[2];
+  block.extent ??= new Int16Array(2 * rows);
+  for (let r = 0; r < rows; r++) {
+    block.extent[2 * r] = 0x7fff;
+    block.extent[2 * r + 1] = -1;
+  }
 }
 
 /**
@@ -158,7 +173,7 @@ export function accumulateBall(
   mask?: Uint8Array,
   rows?: Int16Array,
 ): number {
-  const { dims, first, field, born, depth } = block;
+  const { dims, first, field, born, depth, extent } = block;
   const [nx, ny, nz] = dims;
   const r2 = ball.radius * ball.radius;
   const rb = reach(ball);
@@ -197,6 +212,11 @@ export function accumulateBall(
       if (rows) {
         from = Math.max(from, rows[2 * (k * ny + j)]);
         to = Math.min(to, rows[2 * (k * ny + j) + 1]);
+      }
+      if (extent && from <= to) {
+        const r = 2 * (k * ny + j);
+        if (from < extent[r]) extent[r] = from;
+        if (to > extent[r + 1]) extent[r + 1] = to;
       }
       for (let i = from; i <= to; i++) {
         const dx = (first[0] + i) * cellSize - ball.x;
