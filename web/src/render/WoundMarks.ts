@@ -9,6 +9,7 @@ export class WoundMarks extends Group {
   private readonly ballRadius: number;
   private readonly woundGeometry = new CircleGeometry(1, 24);
   private readonly woundMaterial = createWoundMaterial();
+  private readonly byWound = new Map<number, Mesh>();
 
   constructor(ballRadius: number) {
     super();
@@ -17,7 +18,7 @@ export class WoundMarks extends Group {
   }
 
   /** Marks a cut at surface point `at` (normal `normal`), with unit `down` the gravity. */
-  mark(at: Vec3, normal: Vec3, down: Vector3): void {
+  mark(at: Vec3, normal: Vec3, down: Vector3, wound?: number): void {
     const n = new Vector3(...normal).normalize();
     // A slit across the slope: along n × down, so the blood runs out of its lower lip.
     const along = new Vector3().crossVectors(n, down);
@@ -31,7 +32,21 @@ export class WoundMarks extends Group {
     mark.matrix.makeBasis(along.multiplyScalar(1.7 * r), across.multiplyScalar(0.55 * r), n.clone().multiplyScalar(1));
     mark.matrix.setPosition(new Vector3(...at).addScaledVector(n, 0.05 * r));
     mark.renderOrder = 1;
+    if (wound !== undefined) this.byWound.set(wound, mark);
     this.add(mark);
+  }
+
+  /** Takes the mark of a removed (undone) wound away. */
+  unmark(wound: number): void {
+    const mark = this.byWound.get(wound);
+    if (!mark) return;
+    this.remove(mark);
+    this.byWound.delete(wound);
+  }
+
+  override clear(): this {
+    this.byWound.clear();
+    return super.clear();
   }
 
   dispose(): void {
