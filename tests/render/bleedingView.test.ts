@@ -103,6 +103,10 @@ class ScriptedBleeding {
   setGravity(g: Vec3): void {
     this.gravity = g;
   }
+  /** No tools here: nothing is ever taken away. */
+  takeRemovedBalls(): Float32Array {
+    return new Float32Array(0);
+  }
   /** Each ball as the core lays it: the source id, then BALL_STRIDE floats (centre, normal first). */
   takeAllNewBalls(): Float32Array {
     const out: number[] = [];
