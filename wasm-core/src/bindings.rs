@@ -5,7 +5,7 @@ use crate::error::Error;
 use crate::load::{self, BufferRequest};
 use crate::options::{JsFlowOptions, JsOptions, JsSurfaceOptions};
 use crate::stream::{timed_trace, Ball, Bleeding, Droplet, StreamOptions, TimedTrack};
-use crate::surface::Surface;
+use crate::surface::{Surface, SurfaceParts};
 use crate::walk::Stop;
 use glam::DVec3;
 use std::rc::Rc;
@@ -69,6 +69,25 @@ fn thrown_message(thrown: &JsValue) -> String {
     }
 }
 
+/// A surface's parts (`RawSurface.toParts`): take each array once.
+#[wasm_bindgen]
+pub struct RawParts {
+    floats: Vec<f64>,
+    ints: Vec<u32>,
+}
+
+#[wasm_bindgen]
+impl RawParts {
+    #[wasm_bindgen(js_name = takeFloats)]
+    pub fn take_floats(&mut self) -> Vec<f64> {
+        std::mem::take(&mut self.floats)
+    }
+    #[wasm_bindgen(js_name = takeInts)]
+    pub fn take_ints(&mut self) -> Vec<u32> {
+        std::mem::take(&mut self.ints)
+    }
+}
+
 #[wasm_bindgen]
 pub struct RawSurface {
     inner: Rc<Surface>,
@@ -104,6 +123,28 @@ impl RawSurface {
         Ok(RawSurface {
             inner: Rc::new(Surface::new(&soup, &options.surface()?)?),
         })
+    }
+
+    /// A surface from another instance's `toParts` (the info as `infoJson` gave it):
+    /// a copy and a check, not a rebuild; malformed parts are an "invalid" error.
+    #[wasm_bindgen(js_name = fromParts)]
+    pub fn from_parts(floats: Vec<f64>, ints: Vec<u32>, info_json: &str) -> JsResult<RawSurface> {
+        let info = serde_json::from_str(info_json)
+            .map_err(|e| Error::invalid(format!("surface parts: the info is not valid: {e}")))?;
+        let parts = SurfaceParts { floats, ints, info };
+        Ok(RawSurface {
+            inner: Rc::new(Surface::from_parts(parts)?),
+        })
+    }
+
+    /// The built arrays, to send to another instance's `fromParts`.
+    #[wasm_bindgen(js_name = toParts)]
+    pub fn to_parts(&self) -> RawParts {
+        let parts = self.inner.to_parts();
+        RawParts {
+            floats: parts.floats,
+            ints: parts.ints,
+        }
     }
 
     #[wasm_bindgen(js_name = infoJson)]

@@ -181,3 +181,42 @@ pub(crate) fn build(vertex_count: usize, triangles: &[[u32; 3]]) -> Adjacency {
         non_manifold_edges,
     }
 }
+
+impl Csr {
+    /// The raw rows, for `Surface::to_parts`.
+    pub(crate) fn raw(&self) -> (&[u32], &[u32]) {
+        (&self.offsets, &self.items)
+    }
+
+    /// Rows from raw parts: offsets start at 0, never decrease and end at the item
+    /// count; every item is below `item_limit`. `what` names the rows in errors.
+    pub(crate) fn from_raw(
+        offsets: Vec<u32>,
+        items: Vec<u32>,
+        rows: usize,
+        item_limit: u32,
+        what: &str,
+    ) -> crate::error::Result<Csr> {
+        use crate::error::Error;
+        if offsets.len() != rows + 1 {
+            return Err(Error::invalid(format!(
+                "surface parts: {what} has {} offsets for {rows} rows",
+                offsets.len()
+            )));
+        }
+        let ordered = offsets.first() == Some(&0)
+            && offsets.windows(2).all(|w| matches!(w, [a, b] if a <= b))
+            && offsets.last().map(|&l| l as usize) == Some(items.len());
+        if !ordered {
+            return Err(Error::invalid(format!(
+                "surface parts: {what} offsets are not ordered from 0 to the item count"
+            )));
+        }
+        if let Some(bad) = items.iter().find(|&&i| i >= item_limit) {
+            return Err(Error::invalid(format!(
+                "surface parts: {what} names {bad}, out of range (below {item_limit})"
+            )));
+        }
+        Ok(Csr { offsets, items })
+    }
+}

@@ -219,3 +219,43 @@ fn box_distance_squared(p: DVec3, min: DVec3, max: DVec3) -> f64 {
     let d = super::upper(super::upper(min - p, DVec3::ZERO), p - max);
     d.length_squared()
 }
+
+impl Bvh {
+    /// The nodes and face order, for `Surface::to_parts`.
+    pub(crate) fn raw(&self) -> (&[Node], &[u32]) {
+        (&self.nodes, &self.order)
+    }
+
+    /// A hierarchy from raw parts, checked so that every query ends: an interior
+    /// node's children come after it (no cycles) and exist, a leaf's run lies in
+    /// `order`, and `order` names faces below `faces`.
+    pub(crate) fn from_raw(
+        nodes: Vec<Node>,
+        order: Vec<u32>,
+        faces: u32,
+    ) -> crate::error::Result<Bvh> {
+        use crate::error::Error;
+        if let Some(bad) = order.iter().find(|&&f| f >= faces) {
+            return Err(Error::invalid(format!(
+                "surface parts: the BVH names face {bad}, but there are {faces}"
+            )));
+        }
+        if nodes.is_empty() != (faces == 0) {
+            return Err(Error::invalid("surface parts: the BVH has no nodes"));
+        }
+        for (i, node) in nodes.iter().enumerate() {
+            let first = node.first as usize;
+            let fits = if node.count > 0 {
+                first + node.count as usize <= order.len()
+            } else {
+                first > i && first + 1 < nodes.len()
+            };
+            if !fits || !node.min.is_finite() || !node.max.is_finite() {
+                return Err(Error::invalid(format!(
+                    "surface parts: BVH node {i} is malformed (links out of order or range, or a non-finite box)"
+                )));
+            }
+        }
+        Ok(Bvh { nodes, order })
+    }
+}

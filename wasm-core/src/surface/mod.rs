@@ -10,6 +10,8 @@ mod bvh;
 mod chunks;
 pub(crate) use chunks::chunked;
 mod fasthash;
+mod parts;
+pub use parts::SurfaceParts;
 mod phase;
 mod point;
 mod ray;
@@ -55,14 +57,14 @@ pub struct Edge {
     pub non_manifold: bool,
 }
 
-#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct BoundingBox {
     pub min: [f64; 3],
     pub max: [f64; 3],
 }
 
 /// What `bloodstream info` prints (after welding).
-#[derive(Debug, Clone, Default, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "camelCase")]
 pub struct SurfaceInfo {
     pub triangles: u32,

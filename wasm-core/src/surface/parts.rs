@@ -1,0 +1,331 @@
+//! A built surface as flat arrays and back: a worker builds the surface, sends
+//! its parts, and the page adopts them with a copy and a check, not a rebuild.
+//!
+//! `floats`: positions (3 per vertex), face normals (3 per face), vertex normals
+//! (3 per vertex), BVH boxes (min xyz, max xyz per node).
+//! `ints`: a header (`HEADER` values: magic, vertices, faces, edges, vertex-face
+//! items, vertex-edge items, BVH nodes, BVH order), triangles (3 per face), edges
+//! (v0, v1, face0, face1, non-manifold 0/1), face edges (3 per face), vertex-face
+//! offsets + items, vertex-edge offsets + items, on-boundary 0/1 per vertex,
+//! BVH links (first, count per node), BVH face order.
+
+use super::adjacency::Csr;
+use super::bvh::{Bvh, Node};
+use super::{Edge, Surface, SurfaceInfo, NO_FACE};
+use crate::error::{Error, Result};
+use glam::DVec3;
+
+/// "BLS1": marks the layout above.
+const MAGIC: u32 = 0x424c_5331;
+const HEADER: usize = 8;
+
+/// The parts of a surface (see the module's note for the layout).
+pub struct SurfaceParts {
+    pub floats: Vec<f64>,
+    pub ints: Vec<u32>,
+    pub info: SurfaceInfo,
+}
+
+impl Surface {
+    /// The built arrays, flat, for `from_parts` elsewhere (another WASM instance).
+    pub fn to_parts(&self) -> SurfaceParts {
+        let (vf_offsets, vf_items) = self.vertex_faces.raw();
+        let (ve_offsets, ve_items) = self.vertex_edges.raw();
+        let (nodes, order) = self.bvh.raw();
+        let counts = [
+            MAGIC,
+            self.positions.len() as u32,
+            self.triangles.len() as u32,
+            self.edges.len() as u32,
+            vf_items.len() as u32,
+            ve_items.len() as u32,
+            nodes.len() as u32,
+            order.len() as u32,
+        ];
+        let mut floats = Vec::with_capacity(
+            6 * self.positions.len() + 3 * self.triangles.len() + 6 * nodes.len(),
+        );
+        let xyz = |v: &[DVec3], out: &mut Vec<f64>| v.iter().for_each(|p| out.extend(p.to_array()));
+        xyz(&self.positions, &mut floats);
+        xyz(&self.face_normals, &mut floats);
+        xyz(&self.vertex_normals, &mut floats);
+        for n in nodes {
+            floats.extend(n.min.to_array());
+            floats.extend(n.max.to_array());
+        }
+        let mut ints = counts.to_vec();
+        ints.extend(self.triangles.iter().flatten());
+        for e in &self.edges {
+            ints.extend(e.vertices);
+            ints.extend(e.faces);
+            ints.push(u32::from(e.non_manifold));
+        }
+        ints.extend(self.face_edges.iter().flatten());
+        for part in [vf_offsets, vf_items, ve_offsets, ve_items] {
+            ints.extend_from_slice(part);
+        }
+        ints.extend(self.on_boundary.iter().map(|&b| u32::from(b)));
+        for n in nodes {
+            ints.extend([n.first, n.count]);
+        }
+        ints.extend_from_slice(order);
+        SurfaceParts {
+            floats,
+            ints,
+            info: self.info.clone(),
+        }
+    }
+
+    /// A surface from `to_parts`' arrays, checked so that no id points outside
+    /// its array, no number is non-finite and every query ends; anything else is
+    /// an "invalid" error naming the part.
+    pub fn from_parts(parts: SurfaceParts) -> Result<Surface> {
+        let SurfaceParts { floats, ints, info } = parts;
+        let mut ints = Reader::new(&ints, "integer");
+        let header = ints.take(HEADER, "header")?;
+        let [magic, v, f, e, vf, ve, n, o] = <[u32; HEADER]>::try_from(header)
+            .map_err(|_| Error::invalid("surface parts: short header"))?;
+        if magic != MAGIC {
+            return Err(Error::invalid(
+                "surface parts: not surface parts (wrong magic number)",
+            ));
+        }
+        let [vs, fs, es, vfs, ves, ns, os] = [v, f, e, vf, ve, n, o].map(|c| c as usize);
+        if info.vertices != v || info.triangles != f {
+            return Err(Error::invalid(
+                "surface parts: the info's counts differ from the arrays'",
+            ));
+        }
+        let expected_floats = 6 * vs + 3 * fs + 6 * ns;
+        if floats.len() != expected_floats {
+            return Err(Error::invalid(format!(
+                "surface parts: {} floats, expected {expected_floats}",
+                floats.len()
+            )));
+        }
+        if let Some(i) = floats.iter().position(|x| !x.is_finite()) {
+            return Err(Error::invalid(format!(
+                "surface parts: float {i} is not finite"
+            )));
+        }
+        let mut floats = Reader::new(&floats, "float");
+        let positions = vectors(floats.take(3 * vs, "positions")?);
+        let face_normals = vectors(floats.take(3 * fs, "face normals")?);
+        let vertex_normals = vectors(floats.take(3 * vs, "vertex normals")?);
+        let boxes = floats.take(6 * ns, "BVH boxes")?;
+
+        let triangles = triples(within(ints.take(3 * fs, "triangles")?, v, "triangles")?);
+        let mut edges = Vec::with_capacity(es);
+        for (i, c) in ints.take(5 * es, "edges")?.chunks_exact(5).enumerate() {
+            let &[a, b, f0, f1, nm] = c else { continue };
+            let face_ok = |x: u32| x < f || x == NO_FACE;
+            if a >= v || b >= v || !face_ok(f0) || !face_ok(f1) || nm > 1 {
+                return Err(Error::invalid(format!(
+                    "surface parts: edge {i} names a vertex or face out of range"
+                )));
+            }
+            edges.push(Edge {
+                vertices: [a, b],
+                faces: [f0, f1],
+                non_manifold: nm == 1,
+            });
+        }
+        let face_edges = triples(within(ints.take(3 * fs, "face edges")?, e, "face edges")?);
+        let vertex_faces = Csr::from_raw(
+            ints.take(vs + 1, "vertex-face offsets")?.to_vec(),
+            ints.take(vfs, "vertex faces")?.to_vec(),
+            vs,
+            f,
+            "vertex faces",
+        )?;
+        let vertex_edges = Csr::from_raw(
+            ints.take(vs + 1, "vertex-edge offsets")?.to_vec(),
+            ints.take(ves, "vertex edges")?.to_vec(),
+            vs,
+            e,
+            "vertex edges",
+        )?;
+        let on_boundary = within(ints.take(vs, "boundary flags")?, 2, "boundary flags")?
+            .iter()
+            .map(|&b| b == 1)
+            .collect();
+        let links = ints.take(2 * ns, "BVH links")?;
+        let nodes = boxes
+            .chunks_exact(6)
+            .zip(links.chunks_exact(2))
+            .map(|(b, l)| match (b, l) {
+                (&[x0, y0, z0, x1, y1, z1], &[first, count]) => Node {
+                    min: DVec3::new(x0, y0, z0),
+                    max: DVec3::new(x1, y1, z1),
+                    first,
+                    count,
+                },
+                _ => Node {
+                    min: DVec3::ZERO,
+                    max: DVec3::ZERO,
+                    first: 0,
+                    count: 0,
+                },
+            })
+            .collect();
+        let bvh = Bvh::from_raw(nodes, ints.take(os, "BVH order")?.to_vec(), f)?;
+        ints.finish()?;
+        let [min, max] = [info.bbox.min, info.bbox.max].map(DVec3::from_array);
+        Ok(Surface {
+            positions,
+            triangles,
+            face_normals,
+            vertex_normals,
+            edges,
+            face_edges,
+            vertex_faces,
+            vertex_edges,
+            on_boundary,
+            bvh,
+            scale: (max - min).length(),
+            info,
+        })
+    }
+}
+
+/// Takes consecutive runs from a flat array, naming the run that is missing.
+struct Reader<'a, T> {
+    rest: &'a [T],
+    kind: &'static str,
+}
+
+impl<'a, T> Reader<'a, T> {
+    fn new(all: &'a [T], kind: &'static str) -> Self {
+        Self { rest: all, kind }
+    }
+
+    fn take(&mut self, count: usize, what: &str) -> Result<&'a [T]> {
+        if count > self.rest.len() {
+            return Err(Error::invalid(format!(
+                "surface parts: the {} array ends inside the {what}",
+                self.kind
+            )));
+        }
+        let (run, rest) = self.rest.split_at(count);
+        self.rest = rest;
+        Ok(run)
+    }
+
+    fn finish(&self) -> Result<()> {
+        if self.rest.is_empty() {
+            return Ok(());
+        }
+        Err(Error::invalid(format!(
+            "surface parts: {} values left over in the {} array",
+            self.rest.len(),
+            self.kind
+        )))
+    }
+}
+
+/// `values` if each is below `limit`, else an error naming `what`.
+fn within<'a>(values: &'a [u32], limit: u32, what: &str) -> Result<&'a [u32]> {
+    match values.iter().position(|&x| x >= limit) {
+        None => Ok(values),
+        Some(i) => Err(Error::invalid(format!(
+            "surface parts: {what} value {i} is out of range (below {limit})"
+        ))),
+    }
+}
+
+fn vectors(flat: &[f64]) -> Vec<DVec3> {
+    flat.chunks_exact(3)
+        .map(|c| match *c {
+            [x, y, z] => DVec3::new(x, y, z),
+            _ => DVec3::ZERO,
+        })
+        .collect()
+}
+
+fn triples(flat: &[u32]) -> Vec<[u32; 3]> {
+    flat.chunks_exact(3)
+        .map(|c| match *c {
+            [a, b, c] => [a, b, c],
+            _ => [0; 3],
+        })
+        .collect()
+}
+
+#[cfg(test)]
+#[allow(clippy::unwrap_used, clippy::expect_used, clippy::indexing_slicing)]
+mod tests {
+    use super::*;
+    use crate::load::from_arrays;
+    use crate::surface::SurfaceOptions;
+
+    /// A bumpy grid: enough faces for a BVH of several levels, with a boundary.
+    fn grid(n: u32) -> Surface {
+        let mut positions = Vec::new();
+        for j in 0..=n {
+            for i in 0..=n {
+                let (x, z) = (i as f32 / n as f32, j as f32 / n as f32);
+                positions.extend([x, 0.1 * (7.0 * x).sin() * (5.0 * z).cos(), z]);
+            }
+        }
+        let mut indices = Vec::new();
+        for j in 0..n {
+            for i in 0..n {
+                let a = j * (n + 1) + i;
+                indices.extend([a, a + n + 1, a + 1, a + 1, a + n + 1, a + n + 2]);
+            }
+        }
+        let soup = from_arrays(&positions, &indices).unwrap();
+        Surface::new(&soup, &SurfaceOptions::default()).unwrap()
+    }
+
+    #[test]
+    fn parts_round_trip_to_an_equal_surface() {
+        let built = grid(12);
+        let adopted = Surface::from_parts(built.to_parts()).unwrap();
+        let (a, b) = (built.to_parts(), adopted.to_parts());
+        assert_eq!(a.floats, b.floats);
+        assert_eq!(a.ints, b.ints);
+        assert_eq!(a.info, b.info);
+        assert_eq!(adopted.scale(), built.scale());
+        let p = DVec3::new(0.31, 0.5, 0.77);
+        assert_eq!(adopted.closest_point(p), built.closest_point(p));
+    }
+
+    fn refused(edit: impl FnOnce(&mut SurfaceParts)) -> String {
+        let mut parts = grid(6).to_parts();
+        edit(&mut parts);
+        let error = Surface::from_parts(parts)
+            .err()
+            .expect("corrupted parts were adopted");
+        assert_eq!(error.kind, crate::error::ErrorKind::Invalid);
+        error.message
+    }
+
+    #[test]
+    fn corrupted_parts_are_refused_naming_the_part() {
+        let faces = grid(6).face_count() as usize;
+        let triangle = HEADER; // the first triangle's first corner
+        assert!(refused(|p| p.ints[triangle] = 1_000_000).contains("triangles"));
+        assert!(refused(|p| p.ints[0] ^= 1).contains("magic"));
+        assert!(refused(|p| p.floats[4] = f64::NAN).contains("not finite"));
+        assert!(refused(|p| {
+            p.ints.pop();
+        })
+        .contains("BVH order"));
+        assert!(refused(|p| p.ints.push(0)).contains("left over"));
+        assert!(refused(|p| p.info.triangles += 1).contains("counts"));
+        // The root's first child pointing at the root itself: a query would never end.
+        let links = links_from_end(faces);
+        assert!(refused(|p| {
+            let at = p.ints.len() - links;
+            p.ints[at] = 0;
+        })
+        .contains("BVH node 0"));
+    }
+
+    /// Where the BVH links start, counted from the end of the ints: 2 per node + the order.
+    fn links_from_end(faces: usize) -> usize {
+        let parts = grid(6).to_parts();
+        2 * parts.ints[6] as usize + faces
+    }
+}
