@@ -14,6 +14,7 @@ export default defineConfig({
   appType: "mpa",
   server: { host: "127.0.0.1" },
   preview: { host: "127.0.0.1" },
+  worker: { format: "es" }, // the surface worker is a module worker
   build: {
     outDir: here("../dist/site"),
     emptyOutDir: true,

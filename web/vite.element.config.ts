@@ -12,6 +12,11 @@ export default defineConfig({
   base: "./",
   publicDir: false,
   logLevel: "warn",
+  // The surface worker (a module worker from a file, beside the element; its .wasm is the same file).
+  worker: {
+    format: "es",
+    rollupOptions: { output: { entryFileNames: "bloodstream-surface-worker.js", assetFileNames: "[name][extname]" } },
+  },
   build: {
     outDir: here("../dist"),
     emptyOutDir: false,

@@ -1,6 +1,10 @@
 import { Surface, type SurfaceOptions } from "./surface.js";
 import { bloodstreamError } from "./errors.js";
 import { raw } from "./wasm.js";
+import { loadInWorker } from "./worker/load.js";
+import type { LoadProgress } from "./worker/messages.js";
+
+export type { LoadPhase, LoadProgress } from "./worker/messages.js";
 
 /** Default `maxBytes`: a model file, and each of its buffers, may be this large. */
 export const DEFAULT_MAX_BYTES = 256 * 1024 * 1024;
@@ -9,6 +13,13 @@ export interface FetchOptions extends SurfaceOptions {
   /** Bytes a model file, or one external buffer, may have (default 256 MiB). */
   maxBytes?: number;
   signal?: AbortSignal;
+  /** Hears where the load is (phase and fraction), from the fetch's bytes to the built surface. */
+  onProgress?: (progress: LoadProgress) => void;
+  /**
+   * Build the surface in a module worker, keeping the page responsive (default true; used
+   * where the page has Worker and no `resolve` is given, else the load runs in place).
+   */
+  worker?: boolean;
 }
 
 /** An external buffer a glTF names: `path` is decoded once, by the core, and checked. */
@@ -30,12 +41,21 @@ export function externalBuffers(bytes: Uint8Array): ExternalBuffer[] {
  * hosts), each no larger than `maxBytes` and read only up to its `byteLength`.
  */
 export async function fetchSurface(url: string | URL, options: FetchOptions = {}): Promise<Surface> {
-  const { maxBytes = DEFAULT_MAX_BYTES, signal, ...surfaceOptions } = options;
+  const { maxBytes = DEFAULT_MAX_BYTES, signal, onProgress, worker = true, ...surfaceOptions } = options;
   const model = new URL(url, globalThis.location?.href);
-  const bytes = await fetchBytes(model, maxBytes, signal);
+  if (worker && !surfaceOptions.resolve) {
+    const { resolve: _, ...limits } = surfaceOptions;
+    const built = await loadInWorker(model, { limits, maxBytes, signal, onProgress });
+    if (built) return built;
+  }
+  const progress = onProgress ? (fraction: number) => onProgress({ phase: "fetch", fraction }) : undefined;
+  const bytes = await fetchBytes(model, maxBytes, signal, "refuse", progress);
   const buffers = await fetchExternalBuffers(bytes, model, maxBytes, signal);
   const resolve = (path: string, byteLength: number) => buffers.get(path) ?? options.resolve?.(path, byteLength);
-  return Surface.fromBytes(bytes, { ...surfaceOptions, resolve });
+  onProgress?.({ phase: "build", fraction: 0 });
+  const surface = Surface.fromBytes(bytes, { ...surfaceOptions, resolve });
+  onProgress?.({ phase: "build", fraction: 1 });
+  return surface;
 }
 
 /** The URL of `path` (decoded, relative) in the model's folder, encoded back segment by segment. */
@@ -79,6 +99,7 @@ async function fetchBytes(
   limit: number,
   signal?: AbortSignal,
   past: "refuse" | "cut" = "refuse",
+  onFraction?: (fraction: number) => void,
 ): Promise<Uint8Array> {
   const response = await fetch(url, { signal });
   if (!response.ok) throw bloodstreamError("io", `could not fetch ${url.href}: HTTP ${response.status}`);
@@ -100,7 +121,9 @@ async function fetchBytes(
     }
     total += value.byteLength;
     chunks.push(value);
+    onFraction?.(declared > 0 ? Math.min(1, total / declared) : NaN);
   }
+  onFraction?.(1);
   const out = new Uint8Array(total);
   let at = 0;
   for (const chunk of chunks) {

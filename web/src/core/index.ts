@@ -7,6 +7,7 @@ export type {
   SurfaceOptions,
   SurfaceLimits,
   SurfaceHit,
+  SurfaceParts,
   MeshArrays,
   BufferResolver,
   Unit,
@@ -26,7 +27,7 @@ export type {
   PoolShape,
 } from "./stream.js";
 export { fetchSurface, externalBuffers, bufferUrl, DEFAULT_MAX_BYTES } from "./fetch.js";
-export type { FetchOptions, ExternalBuffer } from "./fetch.js";
+export type { FetchOptions, ExternalBuffer, LoadProgress, LoadPhase } from "./fetch.js";
 export type { Vec3, StopReason, SpeedModel, SpeedOptions } from "./types.js";
 export { simulate, parseReplayScript } from "./simulate.js";
 export type { ReplayScript, ReplayAction, ReplayResult } from "./simulate.js";

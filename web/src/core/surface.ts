@@ -56,6 +56,13 @@ export interface MeshArrays {
   indices: Uint32Array;
 }
 
+/** A built surface as flat arrays (`Surface.toParts`); the layout is the core's (surface/parts.rs). */
+export interface SurfaceParts {
+  floats: Float64Array;
+  ints: Uint32Array;
+  info: SurfaceInfo;
+}
+
 export interface SurfaceHit {
   position: Vec3;
   normal: Vec3;
@@ -98,6 +105,24 @@ export class Surface {
     const p = Float32Array.from(positions);
     const i = indices ? Uint32Array.from(indices) : Uint32Array.from({ length: p.length / 3 }, (_, k) => k);
     return new Surface(raw.RawSurface.fromArrays(p, i, json));
+  }
+
+  /**
+   * A surface from another WASM instance's `toParts()` (a worker's): a copy and a check,
+   * not a rebuild. Malformed parts are an "invalid" error naming the part.
+   */
+  static fromParts(parts: SurfaceParts): Surface {
+    return new Surface(raw.RawSurface.fromParts(parts.floats, parts.ints, JSON.stringify(parts.info)));
+  }
+
+  /** The built arrays (welded mesh, normals, adjacency, BVH), to send to `fromParts` elsewhere; transferable. */
+  toParts(): SurfaceParts {
+    const parts = this.raw.toParts();
+    try {
+      return { floats: parts.takeFloats(), ints: parts.takeInts(), info: this.info() };
+    } finally {
+      parts.free();
+    }
   }
 
   info(): SurfaceInfo {

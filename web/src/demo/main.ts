@@ -1,6 +1,8 @@
 // The demo page: `npm start` serves it. Loads the WASM core and the default organ,
 // wires the GUI, the file picker / drop, and a small test hook (see below).
 import GUI from "lil-gui";
+import type { LoadProgress } from "../core/fetch.js";
+import { LoadProgressBar } from "../stage/progressBar.js";
 import { initCore } from "../core/wasm.js";
 import { fetchSurface } from "../core/fetch.js";
 import { Demo, DEFAULT_PARAMS } from "./Demo.js";
@@ -43,6 +45,7 @@ const statusEl = $("status");
 const errorEl = $("error");
 const eventEl = $("event");
 const fileInput = $<HTMLInputElement>("file");
+const progress = new LoadProgressBar($("view"));
 
 let hook: BloodstreamHook | undefined;
 let shownSource: ModelSource | null = null;
@@ -96,7 +99,10 @@ async function show(demo: Demo, source: ModelSource): Promise<boolean> {
   const units = demo.params.units;
   try {
     if ("url" in source) {
-      demo.setSurface(await fetchSurface(source.url, { units }), source.name);
+      // Load progress (the stage's bar): the surface is built in a worker, the page stays live.
+      const onProgress = (p: LoadProgress) => progress.show(p);
+      const surface = await fetchSurface(source.url, { units, onProgress }).finally(() => progress.hide());
+      demo.setSurface(surface, source.name);
     } else {
       const { surface, name } = await surfaceFromFiles(source.files, { units });
       demo.setSurface(surface, name);

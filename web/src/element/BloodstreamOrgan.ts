@@ -8,6 +8,8 @@
 // core's), loading ("lazy": load when first on screen, or "eager"). See README, "The element".
 // Removing the element frees everything it made: the organ's WASM memory, its geometries
 // and material in the shared renderer; a load still in flight is freed when it lands.
+import type { LoadProgress } from "../core/fetch.js";
+import { LoadProgressBar } from "../stage/progressBar.js";
 import { initCore } from "../core/wasm.js";
 import { errorMessage, isBloodstreamError, type ErrorKind } from "../core/errors.js";
 import type { SurfaceInfo } from "../core/surface.js";
@@ -60,6 +62,7 @@ export class BloodstreamOrgan extends HTMLElement {
   private readonly canvas: HTMLCanvasElement;
   private readonly statusEl: HTMLDivElement;
   private readonly errorEl: HTMLDivElement;
+  private readonly progress: LoadProgressBar;
   private readonly view: SharedView;
   private stage: OrganStage | null = null;
   private observers: { resize: ResizeObserver; visibility: IntersectionObserver } | null = null;
@@ -81,6 +84,7 @@ export class BloodstreamOrgan extends HTMLElement {
     this.errorEl.setAttribute("role", "alert");
     this.errorEl.hidden = true;
     root.append(this.canvas, this.statusEl, this.errorEl);
+    this.progress = new LoadProgressBar(root);
     this.view = this.sharedView();
   }
 
@@ -234,7 +238,10 @@ export class BloodstreamOrgan extends HTMLElement {
       await initCore();
       if (generation !== this.generation) return;
       const url = new URL(src, document.baseURI);
-      const info = await stage.load(url, options);
+      const onProgress = (p: LoadProgress) => generation === this.generation && this.progress.show(p);
+      const info = await stage.load(url, { ...options, onProgress }).finally(() => {
+        if (generation === this.generation) this.progress.hide();
+      });
       if (!info || generation !== this.generation) return;
       this.shownInfo = info;
       this.showStatus(null);

@@ -25,7 +25,7 @@ import { Layers, emptyStats, type LayerListener } from "./Layers.js";
 import { frameCamera, lightScene, type Look } from "./lights.js";
 import { pickAt } from "./screen.js";
 
-/** Load options: the model's `units` (default "auto"), `maxBytes` (default 256 MiB), an abort signal. */
+/** Load options: the model's `units` (default "auto"), `maxBytes` (default 256 MiB), an abort signal, `onProgress` (phase + fraction: the surface is built in a worker where the page has one; stage/progressBar.ts shows it). */
 export type StageLoadOptions = Omit<FetchOptions, "resolve">;
 
 /** Bleeding settings for new cuts (c1, c2, speed model, ball radius, …: the core's defaults). */

@@ -1,0 +1,57 @@
+// The page's side of a load in the surface worker: start it, relay its progress, adopt
+// the built surface. Resolves null where no worker can run it (no Worker, as in node; the
+// worker could not start or load its WASM): the caller then loads in place.
+import { bloodstreamError } from "../errors.js";
+import { Surface, type SurfaceLimits } from "../surface.js";
+import type { FromWorker, LoadProgress, ToWorker } from "./messages.js";
+
+export interface WorkerLoad {
+  limits: SurfaceLimits;
+  maxBytes: number;
+  signal?: AbortSignal;
+  onProgress?: (progress: LoadProgress) => void;
+}
+
+export function loadInWorker(url: URL, load: WorkerLoad): Promise<Surface | null> {
+  if (typeof Worker === "undefined") return Promise.resolve(null);
+  let worker: Worker;
+  try {
+    worker = new Worker(new URL("./surfaceWorker.js", import.meta.url), { type: "module" });
+  } catch {
+    return Promise.resolve(null);
+  }
+  const { signal, onProgress } = load;
+  return new Promise((resolve, reject) => {
+    const finish = () => {
+      worker.terminate();
+      signal?.removeEventListener("abort", abort);
+    };
+    const abort = () => {
+      finish();
+      reject(signal?.reason ?? new DOMException("the load was aborted", "AbortError"));
+    };
+    if (signal?.aborted) return abort();
+    signal?.addEventListener("abort", abort, { once: true });
+    worker.onerror = (event) => {
+      event.preventDefault();
+      finish();
+      resolve(null);
+    };
+    worker.onmessage = ({ data }: MessageEvent<FromWorker>) => {
+      if (data.type === "progress") return onProgress?.(data.progress);
+      finish();
+      if (data.type === "unavailable") return resolve(null);
+      if (data.type === "error") return reject(bloodstreamError(data.kind, data.message));
+      try {
+        onProgress?.({ phase: "adopt", fraction: 0 });
+        const surface = Surface.fromParts(data.parts);
+        onProgress?.({ phase: "adopt", fraction: 1 });
+        resolve(surface);
+      } catch (e) {
+        reject(e);
+      }
+    };
+    const message: ToWorker = { url: url.href, limits: load.limits, maxBytes: load.maxBytes };
+    worker.postMessage(message);
+  });
+}
