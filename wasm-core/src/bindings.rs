@@ -5,7 +5,7 @@ use crate::error::Error;
 use crate::load::{self, BufferRequest};
 use crate::options::{JsFlowOptions, JsOptions, JsSurfaceOptions};
 use crate::stream::{timed_trace, Ball, Bleeding, Droplet, StreamOptions, TimedTrack};
-use crate::surface::{Surface, SurfaceParts};
+use crate::surface::{Adoption, Surface, SurfaceParts};
 use crate::walk::Stop;
 use glam::DVec3;
 use std::rc::Rc;
@@ -85,6 +85,66 @@ impl RawParts {
     #[wasm_bindgen(js_name = takeInts)]
     pub fn take_ints(&mut self) -> Vec<u32> {
         std::mem::take(&mut self.ints)
+    }
+}
+
+/// `fromParts` in steps, so a page stays responsive: the arrays arrive in chunks
+/// (`pushFloats`, `pushInts`), then `start(info)`, then `step()` until it returns
+/// true, then `finish()`. Each call is short.
+#[wasm_bindgen]
+pub struct RawAdoption {
+    floats: Vec<f64>,
+    ints: Vec<u32>,
+    adoption: Option<Adoption>,
+}
+
+#[wasm_bindgen]
+impl RawAdoption {
+    #[wasm_bindgen(constructor)]
+    pub fn new(floats: usize, ints: usize) -> RawAdoption {
+        RawAdoption {
+            floats: Vec::with_capacity(floats),
+            ints: Vec::with_capacity(ints),
+            adoption: None,
+        }
+    }
+    #[wasm_bindgen(js_name = pushFloats)]
+    pub fn push_floats(&mut self, chunk: &[f64]) {
+        self.floats.extend_from_slice(chunk);
+    }
+    #[wasm_bindgen(js_name = pushInts)]
+    pub fn push_ints(&mut self, chunk: &[u32]) {
+        self.ints.extend_from_slice(chunk);
+    }
+    /// Checks the header and lengths; `info_json` is the built surface's `infoJson`.
+    pub fn start(&mut self, info_json: &str) -> JsResult<()> {
+        let info = serde_json::from_str(info_json)
+            .map_err(|e| Error::invalid(format!("surface parts: the info is not valid: {e}")))?;
+        let parts = SurfaceParts {
+            floats: std::mem::take(&mut self.floats),
+            ints: std::mem::take(&mut self.ints),
+            info,
+        };
+        self.adoption = Some(Adoption::new(parts)?);
+        Ok(())
+    }
+    /// Adopts the next part; true when all are in.
+    pub fn step(&mut self) -> JsResult<bool> {
+        match self.adoption.as_mut() {
+            Some(adoption) => Ok(adoption.step()?),
+            None => Err(Error::argument("surface parts: start() was not called").into()),
+        }
+    }
+    pub fn fraction(&self) -> f64 {
+        self.adoption.as_ref().map_or(0.0, Adoption::fraction)
+    }
+    pub fn finish(&mut self) -> JsResult<RawSurface> {
+        match self.adoption.take() {
+            Some(adoption) => Ok(RawSurface {
+                inner: Rc::new(adoption.finish()?),
+            }),
+            None => Err(Error::argument("surface parts: start() was not called").into()),
+        }
     }
 }
 

@@ -11,7 +11,7 @@ mod chunks;
 pub(crate) use chunks::chunked;
 mod fasthash;
 mod parts;
-pub use parts::SurfaceParts;
+pub use parts::{Adoption, SurfaceParts};
 mod phase;
 mod point;
 mod ray;

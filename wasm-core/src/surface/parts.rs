@@ -78,149 +78,246 @@ impl Surface {
 
     /// A surface from `to_parts`' arrays, checked so that no id points outside
     /// its array, no number is non-finite and every query ends; anything else is
-    /// an "invalid" error naming the part.
+    /// an "invalid" error naming the part. `Adoption` does the same in steps.
     pub fn from_parts(parts: SurfaceParts) -> Result<Surface> {
+        let mut adoption = Adoption::new(parts)?;
+        while !adoption.step()? {}
+        adoption.finish()
+    }
+}
+
+/// Parts adopted one part per `step` (none takes long, so a page can breathe between).
+pub struct Adoption {
+    counts: [usize; HEADER - 1],
+    floats: Vec<f64>,
+    ints: Vec<u32>,
+    info: SurfaceInfo,
+    float_at: usize,
+    int_at: usize,
+    stage: usize,
+    positions: Vec<DVec3>,
+    face_normals: Vec<DVec3>,
+    vertex_normals: Vec<DVec3>,
+    triangles: Vec<[u32; 3]>,
+    edges: Vec<Edge>,
+    face_edges: Vec<[u32; 3]>,
+    vertex_faces: Csr,
+    vertex_edges: Csr,
+    on_boundary: Vec<bool>,
+    bvh: Option<Bvh>,
+}
+
+/// What `Adoption::step` does, in order.
+const STAGES: usize = 10;
+
+impl Adoption {
+    /// Checks the header and the arrays' lengths (cheap); the parts are checked step by step.
+    pub fn new(parts: SurfaceParts) -> Result<Adoption> {
         let SurfaceParts { floats, ints, info } = parts;
-        let mut ints = Reader::new(&ints, "integer");
-        let header = ints.take(HEADER, "header")?;
-        let [magic, v, f, e, vf, ve, n, o] = <[u32; HEADER]>::try_from(header)
+        let header = ints
+            .get(..HEADER)
+            .ok_or_else(|| Error::invalid("surface parts: short header"))?;
+        let [magic, counts @ ..] = <[u32; HEADER]>::try_from(header)
             .map_err(|_| Error::invalid("surface parts: short header"))?;
         if magic != MAGIC {
             return Err(Error::invalid(
                 "surface parts: not surface parts (wrong magic number)",
             ));
         }
-        let [vs, fs, es, vfs, ves, ns, os] = [v, f, e, vf, ve, n, o].map(|c| c as usize);
-        if info.vertices != v || info.triangles != f {
+        let counts = counts.map(|c| c as usize);
+        let [v, f, _, _, _, n, _] = counts;
+        if info.vertices as usize != v || info.triangles as usize != f {
             return Err(Error::invalid(
                 "surface parts: the info's counts differ from the arrays'",
             ));
         }
-        let expected_floats = 6 * vs + 3 * fs + 6 * ns;
+        let expected_floats = 6 * v + 3 * f + 6 * n;
         if floats.len() != expected_floats {
             return Err(Error::invalid(format!(
                 "surface parts: {} floats, expected {expected_floats}",
                 floats.len()
             )));
         }
-        if let Some(i) = floats.iter().position(|x| !x.is_finite()) {
+        Ok(Adoption {
+            counts,
+            floats,
+            ints,
+            info,
+            float_at: 0,
+            int_at: HEADER,
+            stage: 0,
+            positions: Vec::new(),
+            face_normals: Vec::new(),
+            vertex_normals: Vec::new(),
+            triangles: Vec::new(),
+            edges: Vec::new(),
+            face_edges: Vec::new(),
+            vertex_faces: Csr::default(),
+            vertex_edges: Csr::default(),
+            on_boundary: Vec::new(),
+            bvh: None,
+        })
+    }
+
+    /// The fraction of the steps done.
+    pub fn fraction(&self) -> f64 {
+        self.stage as f64 / STAGES as f64
+    }
+
+    fn take_floats(&mut self, count: usize, what: &str) -> Result<Vec<DVec3>> {
+        let run = run(&self.floats, &mut self.float_at, count, "float", what)?;
+        if let Some(i) = run.iter().position(|x| !x.is_finite()) {
             return Err(Error::invalid(format!(
-                "surface parts: float {i} is not finite"
+                "surface parts: {what} value {i} is not finite"
             )));
         }
-        let mut floats = Reader::new(&floats, "float");
-        let positions = vectors(floats.take(3 * vs, "positions")?);
-        let face_normals = vectors(floats.take(3 * fs, "face normals")?);
-        let vertex_normals = vectors(floats.take(3 * vs, "vertex normals")?);
-        let boxes = floats.take(6 * ns, "BVH boxes")?;
+        Ok(vectors(run))
+    }
 
-        let triangles = triples(within(ints.take(3 * fs, "triangles")?, v, "triangles")?);
-        let mut edges = Vec::with_capacity(es);
-        for (i, c) in ints.take(5 * es, "edges")?.chunks_exact(5).enumerate() {
-            let &[a, b, f0, f1, nm] = c else { continue };
-            let face_ok = |x: u32| x < f || x == NO_FACE;
-            if a >= v || b >= v || !face_ok(f0) || !face_ok(f1) || nm > 1 {
-                return Err(Error::invalid(format!(
-                    "surface parts: edge {i} names a vertex or face out of range"
-                )));
+    fn take_ints(&mut self, count: usize, limit: u32, what: &str) -> Result<&[u32]> {
+        within(
+            run(&self.ints, &mut self.int_at, count, "integer", what)?,
+            limit,
+            what,
+        )
+    }
+
+    /// Adopts the next part; true when every part is in.
+    pub fn step(&mut self) -> Result<bool> {
+        let [v, f, e, vf, ve, n, o] = self.counts;
+        let [vs, fs, es] = [v, f, e].map(|c| c as u32);
+        match self.stage {
+            0 => self.positions = self.take_floats(3 * v, "positions")?,
+            1 => self.face_normals = self.take_floats(3 * f, "face normals")?,
+            2 => self.vertex_normals = self.take_floats(3 * v, "vertex normals")?,
+            3 => self.triangles = triples(self.take_ints(3 * f, vs, "triangles")?),
+            4 => {
+                let raw = run(&self.ints, &mut self.int_at, 5 * e, "integer", "edges")?;
+                self.edges = edges(raw, vs, fs)?;
             }
-            edges.push(Edge {
-                vertices: [a, b],
-                faces: [f0, f1],
-                non_manifold: nm == 1,
-            });
+            5 => self.face_edges = triples(self.take_ints(3 * f, es, "face edges")?),
+            6 => {
+                let offsets = self
+                    .take_ints(v + 1, u32::MAX, "vertex-face offsets")?
+                    .to_vec();
+                let items = self.take_ints(vf, u32::MAX, "vertex faces")?.to_vec();
+                self.vertex_faces = Csr::from_raw(offsets, items, v, fs, "vertex faces")?;
+            }
+            7 => {
+                let offsets = self
+                    .take_ints(v + 1, u32::MAX, "vertex-edge offsets")?
+                    .to_vec();
+                let items = self.take_ints(ve, u32::MAX, "vertex edges")?.to_vec();
+                self.vertex_edges = Csr::from_raw(offsets, items, v, es, "vertex edges")?;
+            }
+            8 => {
+                let flags = self.take_ints(v, 2, "boundary flags")?;
+                self.on_boundary = flags.iter().map(|&b| b == 1).collect();
+            }
+            _ => {
+                let boxes = run(
+                    &self.floats,
+                    &mut self.float_at,
+                    6 * n,
+                    "float",
+                    "BVH boxes",
+                )?;
+                let links = run(&self.ints, &mut self.int_at, 2 * n, "integer", "BVH links")?;
+                let nodes = nodes(boxes, links);
+                let order = run(&self.ints, &mut self.int_at, o, "integer", "BVH order")?;
+                self.bvh = Some(Bvh::from_raw(nodes, order.to_vec(), fs)?);
+                let left = self.ints.len() - self.int_at;
+                if left > 0 {
+                    return Err(Error::invalid(format!(
+                        "surface parts: {left} values left over in the integer array"
+                    )));
+                }
+            }
         }
-        let face_edges = triples(within(ints.take(3 * fs, "face edges")?, e, "face edges")?);
-        let vertex_faces = Csr::from_raw(
-            ints.take(vs + 1, "vertex-face offsets")?.to_vec(),
-            ints.take(vfs, "vertex faces")?.to_vec(),
-            vs,
-            f,
-            "vertex faces",
-        )?;
-        let vertex_edges = Csr::from_raw(
-            ints.take(vs + 1, "vertex-edge offsets")?.to_vec(),
-            ints.take(ves, "vertex edges")?.to_vec(),
-            vs,
-            e,
-            "vertex edges",
-        )?;
-        let on_boundary = within(ints.take(vs, "boundary flags")?, 2, "boundary flags")?
-            .iter()
-            .map(|&b| b == 1)
-            .collect();
-        let links = ints.take(2 * ns, "BVH links")?;
-        let nodes = boxes
-            .chunks_exact(6)
-            .zip(links.chunks_exact(2))
-            .map(|(b, l)| match (b, l) {
-                (&[x0, y0, z0, x1, y1, z1], &[first, count]) => Node {
-                    min: DVec3::new(x0, y0, z0),
-                    max: DVec3::new(x1, y1, z1),
-                    first,
-                    count,
-                },
-                _ => Node {
-                    min: DVec3::ZERO,
-                    max: DVec3::ZERO,
-                    first: 0,
-                    count: 0,
-                },
-            })
-            .collect();
-        let bvh = Bvh::from_raw(nodes, ints.take(os, "BVH order")?.to_vec(), f)?;
-        ints.finish()?;
-        let [min, max] = [info.bbox.min, info.bbox.max].map(DVec3::from_array);
+        self.stage += 1;
+        Ok(self.stage >= STAGES)
+    }
+
+    /// The surface, once `step` has returned true.
+    pub fn finish(self) -> Result<Surface> {
+        let Some(bvh) = self.bvh else {
+            return Err(Error::invalid("surface parts: adoption not finished"));
+        };
+        let [min, max] = [self.info.bbox.min, self.info.bbox.max].map(DVec3::from_array);
         Ok(Surface {
-            positions,
-            triangles,
-            face_normals,
-            vertex_normals,
-            edges,
-            face_edges,
-            vertex_faces,
-            vertex_edges,
-            on_boundary,
+            positions: self.positions,
+            triangles: self.triangles,
+            face_normals: self.face_normals,
+            vertex_normals: self.vertex_normals,
+            edges: self.edges,
+            face_edges: self.face_edges,
+            vertex_faces: self.vertex_faces,
+            vertex_edges: self.vertex_edges,
+            on_boundary: self.on_boundary,
             bvh,
             scale: (max - min).length(),
-            info,
+            info: self.info,
         })
     }
 }
 
-/// Takes consecutive runs from a flat array, naming the run that is missing.
-struct Reader<'a, T> {
-    rest: &'a [T],
-    kind: &'static str,
+/// The next `count` values of `all` from `*at`, naming the part that is cut short.
+fn run<'a, T>(
+    all: &'a [T],
+    at: &mut usize,
+    count: usize,
+    kind: &str,
+    what: &str,
+) -> Result<&'a [T]> {
+    let found = all.get(*at..*at + count).ok_or_else(|| {
+        Error::invalid(format!(
+            "surface parts: the {kind} array ends inside the {what}"
+        ))
+    })?;
+    *at += count;
+    Ok(found)
 }
 
-impl<'a, T> Reader<'a, T> {
-    fn new(all: &'a [T], kind: &'static str) -> Self {
-        Self { rest: all, kind }
-    }
+fn edges(raw: &[u32], vertices: u32, faces: u32) -> Result<Vec<Edge>> {
+    let face_ok = |x: u32| x < faces || x == NO_FACE;
+    raw.chunks_exact(5)
+        .enumerate()
+        .map(|(i, c)| match *c {
+            [a, b, f0, f1, nm]
+                if a < vertices && b < vertices && face_ok(f0) && face_ok(f1) && nm <= 1 =>
+            {
+                Ok(Edge {
+                    vertices: [a, b],
+                    faces: [f0, f1],
+                    non_manifold: nm == 1,
+                })
+            }
+            _ => Err(Error::invalid(format!(
+                "surface parts: edge {i} names a vertex or face out of range"
+            ))),
+        })
+        .collect()
+}
 
-    fn take(&mut self, count: usize, what: &str) -> Result<&'a [T]> {
-        if count > self.rest.len() {
-            return Err(Error::invalid(format!(
-                "surface parts: the {} array ends inside the {what}",
-                self.kind
-            )));
-        }
-        let (run, rest) = self.rest.split_at(count);
-        self.rest = rest;
-        Ok(run)
-    }
-
-    fn finish(&self) -> Result<()> {
-        if self.rest.is_empty() {
-            return Ok(());
-        }
-        Err(Error::invalid(format!(
-            "surface parts: {} values left over in the {} array",
-            self.rest.len(),
-            self.kind
-        )))
-    }
+fn nodes(boxes: &[f64], links: &[u32]) -> Vec<Node> {
+    boxes
+        .chunks_exact(6)
+        .zip(links.chunks_exact(2))
+        .map(|(b, l)| match (b, l) {
+            (&[x0, y0, z0, x1, y1, z1], &[first, count]) => Node {
+                min: DVec3::new(x0, y0, z0),
+                max: DVec3::new(x1, y1, z1),
+                first,
+                count,
+            },
+            _ => Node {
+                min: DVec3::ZERO,
+                max: DVec3::ZERO,
+                first: 0,
+                count: 0,
+            },
+        })
+        .collect()
 }
 
 /// `values` if each is below `limit`, else an error naming `what`.
@@ -307,7 +404,7 @@ mod tests {
         let triangle = HEADER; // the first triangle's first corner
         assert!(refused(|p| p.ints[triangle] = 1_000_000).contains("triangles"));
         assert!(refused(|p| p.ints[0] ^= 1).contains("magic"));
-        assert!(refused(|p| p.floats[4] = f64::NAN).contains("not finite"));
+        assert!(refused(|p| p.floats[4] = f64::NAN).contains("positions value 4 is not finite"));
         assert!(refused(|p| {
             p.ints.pop();
         })

@@ -82,6 +82,20 @@ function asBytes(bytes: unknown): Uint8Array {
   throw bloodstreamError("argument", `model bytes must be a Uint8Array, ArrayBuffer or typed array, got ${what}`);
 }
 
+/** Values a step copies into WASM memory at once (8 MB of floats). */
+const CHUNK = 1 << 20;
+
+function chunks<T extends Float64Array | Uint32Array>(values: T): T[] {
+  const out: T[] = [];
+  for (let at = 0; at < values.length; at += CHUNK) out.push(values.subarray(at, at + CHUNK) as T);
+  return out;
+}
+
+/** Resolves in a later task: the page paints and handles input in between. */
+function nextTask(): Promise<void> {
+  return new Promise((resolve) => setTimeout(resolve, 0));
+}
+
 /** A walkable surface held in WASM memory: call `free()` when done. */
 export class Surface {
   private constructor(readonly raw: raw.RawSurface) {}
@@ -113,6 +127,31 @@ export class Surface {
    */
   static fromParts(parts: SurfaceParts): Surface {
     return new Surface(raw.RawSurface.fromParts(parts.floats, parts.ints, JSON.stringify(parts.info)));
+  }
+
+  /**
+   * `fromParts` in short steps with the page's event loop running between them (a large
+   * organ's adoption would block it for longer than a frame). `onFraction` hears 0 → 1.
+   */
+  static async fromPartsInSteps(parts: SurfaceParts, onFraction?: (fraction: number) => void): Promise<Surface> {
+    const adoption = new raw.RawAdoption(parts.floats.length, parts.ints.length);
+    try {
+      const copies = [...chunks(parts.floats), ...chunks(parts.ints)];
+      for (const [i, chunk] of copies.entries()) {
+        if (chunk instanceof Float64Array) adoption.pushFloats(chunk);
+        else adoption.pushInts(chunk);
+        onFraction?.((0.5 * (i + 1)) / copies.length);
+        await nextTask();
+      }
+      adoption.start(JSON.stringify(parts.info));
+      while (!adoption.step()) {
+        onFraction?.(0.5 + 0.5 * adoption.fraction());
+        await nextTask();
+      }
+      return new Surface(adoption.finish());
+    } finally {
+      adoption.free();
+    }
   }
 
   /** The built arrays (welded mesh, normals, adjacency, BVH), to send to `fromParts` elsewhere; transferable. */

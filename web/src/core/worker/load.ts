@@ -42,14 +42,9 @@ export function loadInWorker(url: URL, load: WorkerLoad): Promise<Surface | null
       finish();
       if (data.type === "unavailable") return resolve(null);
       if (data.type === "error") return reject(bloodstreamError(data.kind, data.message));
-      try {
-        onProgress?.({ phase: "adopt", fraction: 0 });
-        const surface = Surface.fromParts(data.parts);
-        onProgress?.({ phase: "adopt", fraction: 1 });
-        resolve(surface);
-      } catch (e) {
-        reject(e);
-      }
+      onProgress?.({ phase: "adopt", fraction: 0 });
+      const onFraction = (fraction: number) => onProgress?.({ phase: "adopt", fraction });
+      Surface.fromPartsInSteps(data.parts, onFraction).then(resolve, reject);
     };
     const message: ToWorker = { url: url.href, limits: load.limits, maxBytes: load.maxBytes };
     worker.postMessage(message);
