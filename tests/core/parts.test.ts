@@ -47,7 +47,7 @@ describe("surface parts", () => {
     const corruptions: [string, (p: SurfaceParts) => void, RegExp][] = [
       ["a triangle corner out of range", (p) => (p.ints[TRIANGLES] = 1e9), /triangles value 0 is out of range/],
       ["a wrong magic number", (p) => (p.ints[0] = 7), /wrong magic number/],
-      ["a non-finite position", (p) => (p.floats[1] = NaN), /float 1 is not finite/],
+      ["a non-finite position", (p) => (p.floats[1] = NaN), /positions value 1 is not finite/],
       [
         "a truncated integer array",
         (p) => (p.ints = p.ints.subarray(0, p.ints.length - 1)),
