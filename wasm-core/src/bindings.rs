@@ -88,6 +88,14 @@ impl RawParts {
     }
 }
 
+/// Three floats per item, into a vector sized once (a flat_map collect grows it
+/// step by step: slow for a million-vertex mesh).
+fn flat_f32(count: u32, item: impl Fn(u32) -> [f32; 3]) -> Vec<f32> {
+    let mut out = Vec::with_capacity(3 * count as usize);
+    (0..count).for_each(|i| out.extend(item(i)));
+    out
+}
+
 /// `fromParts` in steps, so a page stays responsive: the arrays arrive in chunks
 /// (`pushFloats`, `pushInts`), then `start(info)`, then `step()` until it returns
 /// true, then `finish()`. Each call is short.
@@ -215,23 +223,23 @@ impl RawSurface {
     /// Welded vertex positions, xyz per vertex.
     pub fn positions(&self) -> Vec<f32> {
         let s = &self.inner;
-        (0..s.vertex_count())
-            .flat_map(|v| s.position(v).as_vec3().to_array())
-            .collect()
+        flat_f32(s.vertex_count(), |v| s.position(v).as_vec3().to_array())
     }
 
     /// Smooth vertex normals, xyz per vertex.
     pub fn normals(&self) -> Vec<f32> {
         let s = &self.inner;
-        (0..s.vertex_count())
-            .flat_map(|v| s.vertex_normal(v).as_vec3().to_array())
-            .collect()
+        flat_f32(s.vertex_count(), |v| {
+            s.vertex_normal(v).as_vec3().to_array()
+        })
     }
 
     /// Triangle vertex indices, three per face.
     pub fn indices(&self) -> Vec<u32> {
         let s = &self.inner;
-        (0..s.face_count()).flat_map(|f| s.triangle(f)).collect()
+        let mut out = Vec::with_capacity(3 * s.face_count() as usize);
+        (0..s.face_count()).for_each(|f| out.extend(s.triangle(f)));
+        out
     }
 
     /// `[x, y, z, nx, ny, nz]` of the surface point closest to (x, y, z).

@@ -6,11 +6,12 @@
 //   2. the native bench (cargo example) loads it, traces 2,000 starts, queries it;
 //   3. vitest's bench mode runs tests/bench/*.bench.ts (render: the "frame" section);
 //   4. tests/bench/*.figures.ts load it cold in WASM and with the three.js stack, compare
-//      queries with MeshBVH and the WASM walk with the native one.
+//      queries with MeshBVH and the WASM walk with the native one; browser.figures.ts runs
+//      the built site (dist/site) in headless Chromium (the "browser" section).
 import { existsSync, mkdirSync, readFileSync, writeFileSync } from "node:fs";
 import { join } from "node:path";
 import { spawnSync } from "node:child_process";
-import { CORE, ROOT, ensureBuilt, main, npmBin, run } from "./toolchain.mjs";
+import { CORE, ROOT, buildSite, ensureBuilt, main, npmBin, run } from "./toolchain.mjs";
 
 const OUT = join(ROOT, "tests", "output", "bench");
 const SPHERE = join(OUT, "sphere-1m.glb");
@@ -40,6 +41,7 @@ function printTable() {
 
 main("npm run bench", () => {
   ensureBuilt();
+  buildSite();
   mkdirSync(OUT, { recursive: true });
   if (!existsSync(SPHERE)) run(process.execPath, [join(ROOT, "web", "scripts", "bench-sphere.mjs"), SPHERE]);
   nativeBench();

@@ -109,6 +109,8 @@ pub struct Adoption {
 
 /// What `Adoption::step` does, in order.
 const STAGES: usize = 10;
+/// Edges adopted per step (the edges are the largest part: 1.5 per face).
+const EDGE_RUN: usize = 1 << 19;
 
 impl Adoption {
     /// Checks the header and the arrays' lengths (cheap); the parts are checked step by step.
@@ -192,8 +194,14 @@ impl Adoption {
             2 => self.vertex_normals = self.take_floats(3 * v, "vertex normals")?,
             3 => self.triangles = triples(self.take_ints(3 * f, vs, "triangles")?),
             4 => {
-                let raw = run(&self.ints, &mut self.int_at, 5 * e, "integer", "edges")?;
-                self.edges = edges(raw, vs, fs)?;
+                // The largest part: in runs of EDGE_RUN edges, one run per step.
+                let count = EDGE_RUN.min(e - self.edges.len());
+                let first = self.edges.len();
+                let raw = run(&self.ints, &mut self.int_at, 5 * count, "integer", "edges")?;
+                self.edges.extend(edges(raw, first, vs, fs)?);
+                if self.edges.len() < e {
+                    return Ok(false);
+                }
             }
             5 => self.face_edges = triples(self.take_ints(3 * f, es, "face edges")?),
             6 => {
@@ -278,7 +286,8 @@ fn run<'a, T>(
     Ok(found)
 }
 
-fn edges(raw: &[u32], vertices: u32, faces: u32) -> Result<Vec<Edge>> {
+/// Edges `first..` from their raw values.
+fn edges(raw: &[u32], first: usize, vertices: u32, faces: u32) -> Result<Vec<Edge>> {
     let face_ok = |x: u32| x < faces || x == NO_FACE;
     raw.chunks_exact(5)
         .enumerate()
@@ -293,7 +302,8 @@ fn edges(raw: &[u32], vertices: u32, faces: u32) -> Result<Vec<Edge>> {
                 })
             }
             _ => Err(Error::invalid(format!(
-                "surface parts: edge {i} names a vertex or face out of range"
+                "surface parts: edge {} names a vertex or face out of range",
+                first + i
             ))),
         })
         .collect()
