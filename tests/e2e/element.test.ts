@@ -166,14 +166,9 @@ describe("element page", () => {
 
   it("logged nothing but the bad src's 404", () => {
     const url = `${inject("baseUrl")}${BAD_SRC}`;
-    const expected: Problem[] = [
-      {
-        kind: "console error",
-        text: "Failed to load resource: the server responded with a status of 404 (Not Found)",
-        url,
-      },
-      { kind: "http error", text: "HTTP 404", url },
-    ];
+    // The model is fetched by the surface worker: Chromium's "Failed to load resource" line
+    // goes to the worker's console, not the page's; the response is the page's to see.
+    const expected: Problem[] = [{ kind: "http error", text: "HTTP 404", url }];
     const order = (p: Problem) => `${p.kind} ${p.url} ${p.text}`;
     expect([...browser.problems].sort((a, b) => order(a).localeCompare(order(b)))).toEqual(expected);
   });
