@@ -67,7 +67,12 @@ describe("a host's vite app, under a strict CSP", () => {
   it("bundles one three.js and one bloodstream core: the host's, shared by all three entry points", () => {
     const assets = join(inject("host"), "app", "dist", "assets");
     const files = readdirSync(assets);
-    const js = files.filter((f) => f.endsWith(".js")).map((f) => readFileSync(join(assets, f), "utf8"));
+    // The surface worker is its own realm with its own copy of the glue (and the same .wasm).
+    const worker = files.filter((f) => f.endsWith(".js") && f.startsWith("surfaceWorker"));
+    expect(worker).toHaveLength(1);
+    const js = files
+      .filter((f) => f.endsWith(".js") && !worker.includes(f))
+      .map((f) => readFileSync(join(assets, f), "utf8"));
     const count = (text: string) => js.reduce((n, source) => n + source.split(text).length - 1, 0);
     expect(count("Multiple instances of Three.js being imported")).toBe(1);
     expect(count('"./bloodstream_core_bg.js"')).toBe(1); // the glue's import object: one per copy
@@ -184,6 +189,8 @@ describe("a host's vite app, under a strict CSP", () => {
     const url = `${inject("hostUrl")}models/missing.glb`;
     const unexpected = browser.problems.filter((p) => p.url !== url);
     expect(unexpected).toEqual([]);
-    expect(browser.problems.map((p) => p.kind).sort()).toEqual(["console error", "http error"]);
+    // The surface worker fetches the model: Chromium's "Failed to load resource" line goes to
+    // the worker's console, not the page's; the 404 response is the page's to see.
+    expect(browser.problems.map((p) => p.kind).sort()).toEqual(["http error"]);
   });
 });
