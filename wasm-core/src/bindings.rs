@@ -6,7 +6,7 @@ use crate::flow::{FLOW_PRESETS, VIBE_NAMES, VIBE_THRESHOLDS};
 use crate::load::{self, BufferRequest};
 use crate::options::{JsFlowOptions, JsOptions, JsSurfaceOptions};
 use crate::stream::{timed_trace, Ball, Bleeding, Droplet, StreamOptions, TimedTrack};
-use crate::surface::Surface;
+use crate::surface::{Adoption, Surface, SurfaceParts};
 use crate::walk::Stop;
 use glam::DVec3;
 use std::rc::Rc;
@@ -70,6 +70,93 @@ fn thrown_message(thrown: &JsValue) -> String {
     }
 }
 
+/// A surface's parts (`RawSurface.toParts`): take each array once.
+#[wasm_bindgen]
+pub struct RawParts {
+    floats: Vec<f64>,
+    ints: Vec<u32>,
+}
+
+#[wasm_bindgen]
+impl RawParts {
+    #[wasm_bindgen(js_name = takeFloats)]
+    pub fn take_floats(&mut self) -> Vec<f64> {
+        std::mem::take(&mut self.floats)
+    }
+    #[wasm_bindgen(js_name = takeInts)]
+    pub fn take_ints(&mut self) -> Vec<u32> {
+        std::mem::take(&mut self.ints)
+    }
+}
+
+/// Three floats per item, into a vector sized once (a flat_map collect grows it
+/// step by step: slow for a million-vertex mesh).
+fn flat_f32(count: u32, item: impl Fn(u32) -> [f32; 3]) -> Vec<f32> {
+    let mut out = Vec::with_capacity(3 * count as usize);
+    (0..count).for_each(|i| out.extend(item(i)));
+    out
+}
+
+/// `fromParts` in steps, so a page stays responsive: the arrays arrive in chunks
+/// (`pushFloats`, `pushInts`), then `start(info)`, then `step()` until it returns
+/// true, then `finish()`. Each call is short.
+#[wasm_bindgen]
+pub struct RawAdoption {
+    floats: Vec<f64>,
+    ints: Vec<u32>,
+    adoption: Option<Adoption>,
+}
+
+#[wasm_bindgen]
+impl RawAdoption {
+    #[wasm_bindgen(constructor)]
+    pub fn new(floats: usize, ints: usize) -> RawAdoption {
+        RawAdoption {
+            floats: Vec::with_capacity(floats),
+            ints: Vec::with_capacity(ints),
+            adoption: None,
+        }
+    }
+    #[wasm_bindgen(js_name = pushFloats)]
+    pub fn push_floats(&mut self, chunk: &[f64]) {
+        self.floats.extend_from_slice(chunk);
+    }
+    #[wasm_bindgen(js_name = pushInts)]
+    pub fn push_ints(&mut self, chunk: &[u32]) {
+        self.ints.extend_from_slice(chunk);
+    }
+    /// Checks the header and lengths; `info_json` is the built surface's `infoJson`.
+    pub fn start(&mut self, info_json: &str) -> JsResult<()> {
+        let info = serde_json::from_str(info_json)
+            .map_err(|e| Error::invalid(format!("surface parts: the info is not valid: {e}")))?;
+        let parts = SurfaceParts {
+            floats: std::mem::take(&mut self.floats),
+            ints: std::mem::take(&mut self.ints),
+            info,
+        };
+        self.adoption = Some(Adoption::new(parts)?);
+        Ok(())
+    }
+    /// Adopts the next part; true when all are in.
+    pub fn step(&mut self) -> JsResult<bool> {
+        match self.adoption.as_mut() {
+            Some(adoption) => Ok(adoption.step()?),
+            None => Err(Error::argument("surface parts: start() was not called").into()),
+        }
+    }
+    pub fn fraction(&self) -> f64 {
+        self.adoption.as_ref().map_or(0.0, Adoption::fraction)
+    }
+    pub fn finish(&mut self) -> JsResult<RawSurface> {
+        match self.adoption.take() {
+            Some(adoption) => Ok(RawSurface {
+                inner: Rc::new(adoption.finish()?),
+            }),
+            None => Err(Error::argument("surface parts: start() was not called").into()),
+        }
+    }
+}
+
 #[wasm_bindgen]
 pub struct RawSurface {
     inner: Rc<Surface>,
@@ -107,6 +194,28 @@ impl RawSurface {
         })
     }
 
+    /// A surface from another instance's `toParts` (the info as `infoJson` gave it):
+    /// a copy and a check, not a rebuild; malformed parts are an "invalid" error.
+    #[wasm_bindgen(js_name = fromParts)]
+    pub fn from_parts(floats: Vec<f64>, ints: Vec<u32>, info_json: &str) -> JsResult<RawSurface> {
+        let info = serde_json::from_str(info_json)
+            .map_err(|e| Error::invalid(format!("surface parts: the info is not valid: {e}")))?;
+        let parts = SurfaceParts { floats, ints, info };
+        Ok(RawSurface {
+            inner: Rc::new(Surface::from_parts(parts)?),
+        })
+    }
+
+    /// The built arrays, to send to another instance's `fromParts`.
+    #[wasm_bindgen(js_name = toParts)]
+    pub fn to_parts(&self) -> RawParts {
+        let parts = self.inner.to_parts();
+        RawParts {
+            floats: parts.floats,
+            ints: parts.ints,
+        }
+    }
+
     #[wasm_bindgen(js_name = infoJson)]
     pub fn info_json(&self) -> String {
         serde_json::to_string(self.inner.info()).unwrap_or_default()
@@ -115,23 +224,23 @@ impl RawSurface {
     /// Welded vertex positions, xyz per vertex.
     pub fn positions(&self) -> Vec<f32> {
         let s = &self.inner;
-        (0..s.vertex_count())
-            .flat_map(|v| s.position(v).as_vec3().to_array())
-            .collect()
+        flat_f32(s.vertex_count(), |v| s.position(v).as_vec3().to_array())
     }
 
     /// Smooth vertex normals, xyz per vertex.
     pub fn normals(&self) -> Vec<f32> {
         let s = &self.inner;
-        (0..s.vertex_count())
-            .flat_map(|v| s.vertex_normal(v).as_vec3().to_array())
-            .collect()
+        flat_f32(s.vertex_count(), |v| {
+            s.vertex_normal(v).as_vec3().to_array()
+        })
     }
 
     /// Triangle vertex indices, three per face.
     pub fn indices(&self) -> Vec<u32> {
         let s = &self.inner;
-        (0..s.face_count()).flat_map(|f| s.triangle(f)).collect()
+        let mut out = Vec::with_capacity(3 * s.face_count() as usize);
+        (0..s.face_count()).for_each(|f| out.extend(s.triangle(f)));
+        out
     }
 
     /// `[x, y, z, nx, ny, nz]` of the surface point closest to (x, y, z).

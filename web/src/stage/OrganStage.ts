@@ -30,7 +30,7 @@ import { frameCamera, lightScene } from "./lights.js";
 import { pickAt } from "./screen.js";
 import { Drape } from "./setting.js";
 
-/** Load options: the model's `units` (default "auto"), `maxBytes` (default 256 MiB), an abort signal. */
+/** Load options: the model's `units` (default "auto"), `maxBytes` (default 256 MiB), an abort signal, `onProgress` (phase + fraction: the surface is built in a worker where the page has one; stage/progressBar.ts shows it). */
 export type StageLoadOptions = Omit<FetchOptions, "resolve">;
 
 /** Bleeding settings for new cuts (c1, c2, speed model, ball radius, …: the core's defaults). */

@@ -1,0 +1,438 @@
+//! A built surface as flat arrays and back: a worker builds the surface, sends
+//! its parts, and the page adopts them with a copy and a check, not a rebuild.
+//!
+//! `floats`: positions (3 per vertex), face normals (3 per face), vertex normals
+//! (3 per vertex), BVH boxes (min xyz, max xyz per node).
+//! `ints`: a header (`HEADER` values: magic, vertices, faces, edges, vertex-face
+//! items, vertex-edge items, BVH nodes, BVH order), triangles (3 per face), edges
+//! (v0, v1, face0, face1, non-manifold 0/1), face edges (3 per face), vertex-face
+//! offsets + items, vertex-edge offsets + items, on-boundary 0/1 per vertex,
+//! BVH links (first, count per node), BVH face order.
+
+use super::adjacency::Csr;
+use super::bvh::{Bvh, Node};
+use super::{Edge, Surface, SurfaceInfo, NO_FACE};
+use crate::error::{Error, Result};
+use glam::DVec3;
+
+/// "BLS1": marks the layout above.
+const MAGIC: u32 = 0x424c_5331;
+const HEADER: usize = 8;
+
+/// The parts of a surface (see the module's note for the layout).
+pub struct SurfaceParts {
+    pub floats: Vec<f64>,
+    pub ints: Vec<u32>,
+    pub info: SurfaceInfo,
+}
+
+impl Surface {
+    /// The built arrays, flat, for `from_parts` elsewhere (another WASM instance).
+    pub fn to_parts(&self) -> SurfaceParts {
+        let (vf_offsets, vf_items) = self.vertex_faces.raw();
+        let (ve_offsets, ve_items) = self.vertex_edges.raw();
+        let (nodes, order) = self.bvh.raw();
+        let counts = [
+            MAGIC,
+            self.positions.len() as u32,
+            self.triangles.len() as u32,
+            self.edges.len() as u32,
+            vf_items.len() as u32,
+            ve_items.len() as u32,
+            nodes.len() as u32,
+            order.len() as u32,
+        ];
+        let mut floats = Vec::with_capacity(
+            6 * self.positions.len() + 3 * self.triangles.len() + 6 * nodes.len(),
+        );
+        let xyz = |v: &[DVec3], out: &mut Vec<f64>| v.iter().for_each(|p| out.extend(p.to_array()));
+        xyz(&self.positions, &mut floats);
+        xyz(&self.face_normals, &mut floats);
+        xyz(&self.vertex_normals, &mut floats);
+        for n in nodes {
+            floats.extend(n.min.to_array());
+            floats.extend(n.max.to_array());
+        }
+        let mut ints = counts.to_vec();
+        ints.extend(self.triangles.iter().flatten());
+        for e in &self.edges {
+            ints.extend(e.vertices);
+            ints.extend(e.faces);
+            ints.push(u32::from(e.non_manifold));
+        }
+        ints.extend(self.face_edges.iter().flatten());
+        for part in [vf_offsets, vf_items, ve_offsets, ve_items] {
+            ints.extend_from_slice(part);
+        }
+        ints.extend(self.on_boundary.iter().map(|&b| u32::from(b)));
+        for n in nodes {
+            ints.extend([n.first, n.count]);
+        }
+        ints.extend_from_slice(order);
+        SurfaceParts {
+            floats,
+            ints,
+            info: self.info.clone(),
+        }
+    }
+
+    /// A surface from `to_parts`' arrays, checked so that no id points outside
+    /// its array, no number is non-finite and every query ends; anything else is
+    /// an "invalid" error naming the part. `Adoption` does the same in steps.
+    pub fn from_parts(parts: SurfaceParts) -> Result<Surface> {
+        let mut adoption = Adoption::new(parts)?;
+        while !adoption.step()? {}
+        adoption.finish()
+    }
+}
+
+/// Parts adopted one part per `step` (none takes long, so a page can breathe between).
+pub struct Adoption {
+    counts: [usize; HEADER - 1],
+    floats: Vec<f64>,
+    ints: Vec<u32>,
+    info: SurfaceInfo,
+    float_at: usize,
+    int_at: usize,
+    stage: usize,
+    positions: Vec<DVec3>,
+    face_normals: Vec<DVec3>,
+    vertex_normals: Vec<DVec3>,
+    triangles: Vec<[u32; 3]>,
+    edges: Vec<Edge>,
+    face_edges: Vec<[u32; 3]>,
+    vertex_faces: Csr,
+    vertex_edges: Csr,
+    on_boundary: Vec<bool>,
+    bvh: Option<Bvh>,
+}
+
+/// What `Adoption::step` does, in order.
+const STAGES: usize = 10;
+/// Edges adopted per step (the edges are the largest part: 1.5 per face).
+const EDGE_RUN: usize = 1 << 19;
+
+impl Adoption {
+    /// Checks the header and the arrays' lengths (cheap); the parts are checked step by step.
+    pub fn new(parts: SurfaceParts) -> Result<Adoption> {
+        let SurfaceParts { floats, ints, info } = parts;
+        let header = ints
+            .get(..HEADER)
+            .ok_or_else(|| Error::invalid("surface parts: short header"))?;
+        let [magic, counts @ ..] = <[u32; HEADER]>::try_from(header)
+            .map_err(|_| Error::invalid("surface parts: short header"))?;
+        if magic != MAGIC {
+            return Err(Error::invalid(
+                "surface parts: not surface parts (wrong magic number)",
+            ));
+        }
+        let counts = counts.map(|c| c as usize);
+        let [v, f, _, _, _, n, _] = counts;
+        if info.vertices as usize != v || info.triangles as usize != f {
+            return Err(Error::invalid(
+                "surface parts: the info's counts differ from the arrays'",
+            ));
+        }
+        let expected_floats = 6 * v + 3 * f + 6 * n;
+        if floats.len() != expected_floats {
+            return Err(Error::invalid(format!(
+                "surface parts: {} floats, expected {expected_floats}",
+                floats.len()
+            )));
+        }
+        Ok(Adoption {
+            counts,
+            floats,
+            ints,
+            info,
+            float_at: 0,
+            int_at: HEADER,
+            stage: 0,
+            positions: Vec::new(),
+            face_normals: Vec::new(),
+            vertex_normals: Vec::new(),
+            triangles: Vec::new(),
+            edges: Vec::new(),
+            face_edges: Vec::new(),
+            vertex_faces: Csr::default(),
+            vertex_edges: Csr::default(),
+            on_boundary: Vec::new(),
+            bvh: None,
+        })
+    }
+
+    /// The fraction of the steps done.
+    pub fn fraction(&self) -> f64 {
+        self.stage as f64 / STAGES as f64
+    }
+
+    fn take_floats(&mut self, count: usize, what: &str) -> Result<Vec<DVec3>> {
+        let run = run(&self.floats, &mut self.float_at, count, "float", what)?;
+        if let Some(i) = run.iter().position(|x| !x.is_finite()) {
+            return Err(Error::invalid(format!(
+                "surface parts: {what} value {i} is not finite"
+            )));
+        }
+        Ok(vectors(run))
+    }
+
+    fn take_ints(&mut self, count: usize, limit: u32, what: &str) -> Result<&[u32]> {
+        within(
+            run(&self.ints, &mut self.int_at, count, "integer", what)?,
+            limit,
+            what,
+        )
+    }
+
+    /// Adopts the next part; true when every part is in.
+    pub fn step(&mut self) -> Result<bool> {
+        let [v, f, e, vf, ve, n, o] = self.counts;
+        let [vs, fs, es] = [v, f, e].map(|c| c as u32);
+        match self.stage {
+            0 => self.positions = self.take_floats(3 * v, "positions")?,
+            1 => self.face_normals = self.take_floats(3 * f, "face normals")?,
+            2 => self.vertex_normals = self.take_floats(3 * v, "vertex normals")?,
+            3 => self.triangles = triples(self.take_ints(3 * f, vs, "triangles")?),
+            4 => {
+                // The largest part: in runs of EDGE_RUN edges, one run per step.
+                let count = EDGE_RUN.min(e - self.edges.len());
+                let first = self.edges.len();
+                let raw = run(&self.ints, &mut self.int_at, 5 * count, "integer", "edges")?;
+                self.edges.extend(edges(raw, first, vs, fs)?);
+                if self.edges.len() < e {
+                    return Ok(false);
+                }
+            }
+            5 => self.face_edges = triples(self.take_ints(3 * f, es, "face edges")?),
+            6 => {
+                let offsets = self
+                    .take_ints(v + 1, u32::MAX, "vertex-face offsets")?
+                    .to_vec();
+                let items = self.take_ints(vf, u32::MAX, "vertex faces")?.to_vec();
+                self.vertex_faces = Csr::from_raw(offsets, items, v, fs, "vertex faces")?;
+            }
+            7 => {
+                let offsets = self
+                    .take_ints(v + 1, u32::MAX, "vertex-edge offsets")?
+                    .to_vec();
+                let items = self.take_ints(ve, u32::MAX, "vertex edges")?.to_vec();
+                self.vertex_edges = Csr::from_raw(offsets, items, v, es, "vertex edges")?;
+            }
+            8 => {
+                let flags = self.take_ints(v, 2, "boundary flags")?;
+                self.on_boundary = flags.iter().map(|&b| b == 1).collect();
+            }
+            _ => {
+                let boxes = run(
+                    &self.floats,
+                    &mut self.float_at,
+                    6 * n,
+                    "float",
+                    "BVH boxes",
+                )?;
+                let links = run(&self.ints, &mut self.int_at, 2 * n, "integer", "BVH links")?;
+                let nodes = nodes(boxes, links);
+                let order = run(&self.ints, &mut self.int_at, o, "integer", "BVH order")?;
+                self.bvh = Some(Bvh::from_raw(nodes, order.to_vec(), fs)?);
+                let left = self.ints.len() - self.int_at;
+                if left > 0 {
+                    return Err(Error::invalid(format!(
+                        "surface parts: {left} values left over in the integer array"
+                    )));
+                }
+            }
+        }
+        self.stage += 1;
+        Ok(self.stage >= STAGES)
+    }
+
+    /// The surface, once `step` has returned true.
+    pub fn finish(self) -> Result<Surface> {
+        let Some(bvh) = self.bvh else {
+            return Err(Error::invalid("surface parts: adoption not finished"));
+        };
+        let [min, max] = [self.info.bbox.min, self.info.bbox.max].map(DVec3::from_array);
+        Ok(Surface {
+            positions: self.positions,
+            triangles: self.triangles,
+            face_normals: self.face_normals,
+            vertex_normals: self.vertex_normals,
+            edges: self.edges,
+            face_edges: self.face_edges,
+            vertex_faces: self.vertex_faces,
+            vertex_edges: self.vertex_edges,
+            on_boundary: self.on_boundary,
+            bvh,
+            scale: (max - min).length(),
+            info: self.info,
+        })
+    }
+}
+
+/// The next `count` values of `all` from `*at`, naming the part that is cut short.
+fn run<'a, T>(
+    all: &'a [T],
+    at: &mut usize,
+    count: usize,
+    kind: &str,
+    what: &str,
+) -> Result<&'a [T]> {
+    let found = all.get(*at..*at + count).ok_or_else(|| {
+        Error::invalid(format!(
+            "surface parts: the {kind} array ends inside the {what}"
+        ))
+    })?;
+    *at += count;
+    Ok(found)
+}
+
+/// Edges `first..` from their raw values.
+fn edges(raw: &[u32], first: usize, vertices: u32, faces: u32) -> Result<Vec<Edge>> {
+    let face_ok = |x: u32| x < faces || x == NO_FACE;
+    raw.chunks_exact(5)
+        .enumerate()
+        .map(|(i, c)| match *c {
+            [a, b, f0, f1, nm]
+                if a < vertices && b < vertices && face_ok(f0) && face_ok(f1) && nm <= 1 =>
+            {
+                Ok(Edge {
+                    vertices: [a, b],
+                    faces: [f0, f1],
+                    non_manifold: nm == 1,
+                })
+            }
+            _ => Err(Error::invalid(format!(
+                "surface parts: edge {} names a vertex or face out of range",
+                first + i
+            ))),
+        })
+        .collect()
+}
+
+fn nodes(boxes: &[f64], links: &[u32]) -> Vec<Node> {
+    boxes
+        .chunks_exact(6)
+        .zip(links.chunks_exact(2))
+        .map(|(b, l)| match (b, l) {
+            (&[x0, y0, z0, x1, y1, z1], &[first, count]) => Node {
+                min: DVec3::new(x0, y0, z0),
+                max: DVec3::new(x1, y1, z1),
+                first,
+                count,
+            },
+            _ => Node {
+                min: DVec3::ZERO,
+                max: DVec3::ZERO,
+                first: 0,
+                count: 0,
+            },
+        })
+        .collect()
+}
+
+/// `values` if each is below `limit`, else an error naming `what`.
+fn within<'a>(values: &'a [u32], limit: u32, what: &str) -> Result<&'a [u32]> {
+    match values.iter().position(|&x| x >= limit) {
+        None => Ok(values),
+        Some(i) => Err(Error::invalid(format!(
+            "surface parts: {what} value {i} is out of range (below {limit})"
+        ))),
+    }
+}
+
+fn vectors(flat: &[f64]) -> Vec<DVec3> {
+    flat.chunks_exact(3)
+        .map(|c| match *c {
+            [x, y, z] => DVec3::new(x, y, z),
+            _ => DVec3::ZERO,
+        })
+        .collect()
+}
+
+fn triples(flat: &[u32]) -> Vec<[u32; 3]> {
+    flat.chunks_exact(3)
+        .map(|c| match *c {
+            [a, b, c] => [a, b, c],
+            _ => [0; 3],
+        })
+        .collect()
+}
+
+#[cfg(test)]
+#[allow(clippy::unwrap_used, clippy::expect_used, clippy::indexing_slicing)]
+mod tests {
+    use super::*;
+    use crate::load::from_arrays;
+    use crate::surface::SurfaceOptions;
+
+    /// A bumpy grid: enough faces for a BVH of several levels, with a boundary.
+    fn grid(n: u32) -> Surface {
+        let mut positions = Vec::new();
+        for j in 0..=n {
+            for i in 0..=n {
+                let (x, z) = (i as f32 / n as f32, j as f32 / n as f32);
+                positions.extend([x, 0.1 * (7.0 * x).sin() * (5.0 * z).cos(), z]);
+            }
+        }
+        let mut indices = Vec::new();
+        for j in 0..n {
+            for i in 0..n {
+                let a = j * (n + 1) + i;
+                indices.extend([a, a + n + 1, a + 1, a + 1, a + n + 1, a + n + 2]);
+            }
+        }
+        let soup = from_arrays(&positions, &indices).unwrap();
+        Surface::new(&soup, &SurfaceOptions::default()).unwrap()
+    }
+
+    #[test]
+    fn parts_round_trip_to_an_equal_surface() {
+        let built = grid(12);
+        let adopted = Surface::from_parts(built.to_parts()).unwrap();
+        let (a, b) = (built.to_parts(), adopted.to_parts());
+        assert_eq!(a.floats, b.floats);
+        assert_eq!(a.ints, b.ints);
+        assert_eq!(a.info, b.info);
+        assert_eq!(adopted.scale(), built.scale());
+        let p = DVec3::new(0.31, 0.5, 0.77);
+        assert_eq!(adopted.closest_point(p), built.closest_point(p));
+    }
+
+    fn refused(edit: impl FnOnce(&mut SurfaceParts)) -> String {
+        let mut parts = grid(6).to_parts();
+        edit(&mut parts);
+        let error = Surface::from_parts(parts)
+            .err()
+            .expect("corrupted parts were adopted");
+        assert_eq!(error.kind, crate::error::ErrorKind::Invalid);
+        error.message
+    }
+
+    #[test]
+    fn corrupted_parts_are_refused_naming_the_part() {
+        let faces = grid(6).face_count() as usize;
+        let triangle = HEADER; // the first triangle's first corner
+        assert!(refused(|p| p.ints[triangle] = 1_000_000).contains("triangles"));
+        assert!(refused(|p| p.ints[0] ^= 1).contains("magic"));
+        assert!(refused(|p| p.floats[4] = f64::NAN).contains("positions value 4 is not finite"));
+        assert!(refused(|p| {
+            p.ints.pop();
+        })
+        .contains("BVH order"));
+        assert!(refused(|p| p.ints.push(0)).contains("left over"));
+        assert!(refused(|p| p.info.triangles += 1).contains("counts"));
+        // The root's first child pointing at the root itself: a query would never end.
+        let links = links_from_end(faces);
+        assert!(refused(|p| {
+            let at = p.ints.len() - links;
+            p.ints[at] = 0;
+        })
+        .contains("BVH node 0"));
+    }
+
+    /// Where the BVH links start, counted from the end of the ints: 2 per node + the order.
+    fn links_from_end(faces: usize) -> usize {
+        let parts = grid(6).to_parts();
+        2 * parts.ints[6] as usize + faces
+    }
+}
