@@ -84,7 +84,17 @@ describe("exercise: pulsing arterial bleed", () => {
     await page.waitForFunction(() => window.bloodstreamDemo!.trackScreen(1).length >= 25, null, { timeout: 240_000 });
     const track = await page.evaluate(() => window.bloodstreamDemo!.trackScreen(1));
     const wound = (await page.evaluate(() => window.bloodstreamDemo!.woundScreen(1)))!;
-    const before = await bloodPixels(page, await shot("exercise-2-before-suction"), [wound]);
+    // Blood on the organ along the rivulet; what dripped onto the drape below keeps growing and is not counted.
+    const xs = track.map((p) => p.x).concat(wound.x);
+    const ys = track.map((p) => p.y).concat(wound.y);
+    const margin = 25;
+    const region = {
+      x: Math.min(...xs) - margin,
+      y: Math.min(...ys) - margin,
+      width: Math.max(...xs) - Math.min(...xs) + 2 * margin,
+      height: Math.max(...ys) - Math.min(...ys) + 2 * margin,
+    };
+    const before = await bloodPixels(page, await shot("exercise-2-before-suction"), [wound], { region });
     await page.keyboard.press("s");
     expect((await state()).tool).toBe("suction");
     await page.evaluate(() => window.bloodstreamDemo!.settings({ suctionRate: 5, suctionRadius: 0.008 }));
@@ -98,7 +108,7 @@ describe("exercise: pulsing arterial bleed", () => {
       await waitExercise(0.15);
     }
     await waitExercise(0.5);
-    const after = await bloodPixels(page, await shot("exercise-3-suction-at-the-cut"), [wound]);
+    const after = await bloodPixels(page, await shot("exercise-3-suction-at-the-cut"), [wound], { region });
     await page.mouse.up();
     const s = await state();
     console.log(
@@ -112,6 +122,7 @@ describe("exercise: pulsing arterial bleed", () => {
     expect(s.totals!.suctionSeconds).toBeGreaterThan(1);
     expect(s.totals!.actions.suction).toBe(1);
     // The bleed went on meanwhile (a longer rivulet, a hanging drop): still, clearly less blood.
+    expect(before.count).toBeGreaterThan(100);
     expect(after.count).toBeLessThan(before.count * 0.75);
   });
 

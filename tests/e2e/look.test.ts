@@ -65,6 +65,8 @@ beforeAll(async () => {
   await page.goto(inject("baseUrl"));
   await page.waitForFunction(() => window.bloodstream?.ready === true, null, { timeout: 180_000 });
   await page.evaluate((n) => window.bloodstream!.look.fastForward(n), FAST_FORWARD);
+  // The shots are of the organ and its blood: the exercise's HUD (it appears with the first cut) stays out of them.
+  await page.evaluate(() => document.getElementById("hud")?.style.setProperty("visibility", "hidden"));
 });
 
 afterAll(async () => {
@@ -105,6 +107,8 @@ describe("the look of blood on the liver", () => {
     );
     expect(found).not.toBeNull();
     cut = found!;
+    // A venous bleed (8 mL/min): a rivulet wide enough on screen (about 2.5 mm) to judge its colour inside the edge.
+    await page.evaluate(() => window.bloodstream!.look.bleed("venous"));
     await page.mouse.click(cut.x, cut.y);
     await page.waitForFunction(() => window.bloodstream!.sourceCount() === 1, null, { timeout: 30_000 });
     await bleedUntil(5);

@@ -3,7 +3,7 @@
 // exactly as a brute-force search would.
 import { describe, expect, it } from "vitest";
 import { PlaneGeometry } from "three";
-import { TissueStain } from "../../web/src/render/stain.js";
+import { STAIN_MARGIN, TissueStain } from "../../web/src/render/stain.js";
 import { GROOVE_SUPPORT, type FieldBall } from "../../web/src/render/field.js";
 import { STAIN_ATTRIBUTE } from "../../web/src/render/tissueMaterial.js";
 
@@ -46,14 +46,14 @@ describe("TissueStain", () => {
     stain.paintBalls(balls);
     const s = g.getAttribute(STAIN_ATTRIBUTE);
     const p = g.getAttribute("position");
-    const reach = (2.2 * GROOVE_SUPPORT * r) / GROOVE_SUPPORT;
+    const reach = (STAIN_MARGIN * GROOVE_SUPPORT * r) / GROOVE_SUPPORT;
     let inside = 0;
     for (let v = 0; v < p.count; v++) {
       const near = balls.some((b) => Math.hypot(p.getX(v) - b.x, p.getZ(v) - b.z) < reach * 0.999);
       if (near) inside++;
       expect(s.getX(v) > 0, `vertex ${v}`).toBe(near);
     }
-    expect(inside).toBeGreaterThan(100);
+    expect(inside).toBeGreaterThan(30);
   });
 
   it("keeps the darkest stain: more blood never lightens it; a splash is a ragged blot", () => {

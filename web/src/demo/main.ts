@@ -47,6 +47,8 @@ export interface BloodstreamHook {
     ageScale(scale: number): void;
     fastForward(updates: number): void;
     bleedingTime(): number;
+    /** The preset of the next cut (capillary, venous, arterial-pulsatile). */
+    bleed(type: BleedType): void;
     floorBlood(): number;
   };
 }
@@ -108,6 +110,7 @@ async function main(): Promise<void> {
       ageScale: (scale) => (demo.stage.bloodAgeScale = scale),
       fastForward: (updates) => (demo.stage.fastForward = updates),
       bleedingTime: () => demo.stage.bleedingTime,
+      bleed: (type) => demo.setBleedType(type),
       floorBlood: () => demo.stage.floorPools.volume,
     },
   };

@@ -19,7 +19,7 @@ export interface StainSink {
 }
 
 /** The stain reaches this far beyond the film's half-width (a wet margin). */
-const MARGIN = 2.2;
+export const STAIN_MARGIN = 1.3;
 /** A landed drop's splash radius per cube root of its volume in mL, meters. */
 const SPLASH_PER_CBRT_ML = 0.018;
 
@@ -62,7 +62,7 @@ export class TissueStain {
 
   /** Stains around each ball: the film's half-width is its support over GROOVE_SUPPORT. */
   paintBalls(balls: readonly FieldBall[]): void {
-    for (const b of balls) this.paint([b.x, b.y, b.z], (MARGIN * b.radius) / GROOVE_SUPPORT, 1, 0);
+    for (const b of balls) this.paint([b.x, b.y, b.z], (STAIN_MARGIN * b.radius) / GROOVE_SUPPORT, 1, 0);
   }
 
   /** A splash of a landed drop of `volume` mL at `at`: a blot with a ragged edge. */
