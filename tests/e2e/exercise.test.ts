@@ -84,10 +84,12 @@ describe("exercise: pulsing arterial bleed", () => {
     await page.waitForFunction(() => window.bloodstreamDemo!.trackScreen(1).length >= 25, null, { timeout: 240_000 });
     const track = await page.evaluate(() => window.bloodstreamDemo!.trackScreen(1));
     const wound = (await page.evaluate(() => window.bloodstreamDemo!.woundScreen(1)))!;
-    // Blood on the organ along the rivulet; what dripped onto the drape below keeps growing and is not counted.
-    const xs = track.map((p) => p.x).concat(wound.x);
-    const ys = track.map((p) => p.y).concat(wound.y);
-    const margin = 25;
+    // Blood on the organ along the upper four fifths of the rivulet (the track runs from the cut down):
+    // its lowest part hangs over the drape, whose puddle keeps growing, and is not counted.
+    const upper = track.slice(0, Math.max(2, Math.ceil(track.length * 0.8)));
+    const xs = upper.map((p) => p.x).concat(wound.x);
+    const ys = upper.map((p) => p.y).concat(wound.y);
+    const margin = 15;
     const region = {
       x: Math.min(...xs) - margin,
       y: Math.min(...ys) - margin,
