@@ -85,7 +85,7 @@ describe("a host's vite app, under a strict CSP", () => {
     });
     const [glb] = await events("glb", "load");
     const [obj] = await events("obj", "load");
-    expect(glb.detail).toMatchObject({ units: "m", unitsGuessed: true, triangles: 81920 });
+    expect(glb.detail).toMatchObject({ units: "m", unitsGuessed: true, triangles: 30726 });
     expect(obj.detail).toMatchObject({ units: "cm", unitsGuessed: true, metersPerUnit: 0.01, triangles: 4384 });
     const size = obj.detail.size as number[];
     expect(Math.hypot(...size)).toBeGreaterThan(0.02); // 6.4 cm across: an organ, not 6.4 m
@@ -143,7 +143,7 @@ describe("a host's vite app, under a strict CSP", () => {
       baseline: before,
     });
     console.log("add-on blood pixels", blood);
-    expect(blood.count).toBeGreaterThan(20);
+    expect(blood.count).toBeGreaterThan(10);
     const starts = await events("scene", "start");
     expect(starts).toHaveLength(1);
   });

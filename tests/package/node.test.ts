@@ -60,7 +60,7 @@ describe("the npm package", () => {
 
   it("runs its CLI from the install (npx bloodstream)", () => {
     const info = JSON.parse(sh("npx", ["--no-install", "bloodstream", "info", "models/organ.glb"], inject("host")));
-    expect(info).toMatchObject({ triangles: 81920, units: "m", boundaryEdges: 0 });
+    expect(info).toMatchObject({ triangles: 30726, units: "m", boundaryEdges: 0 });
   });
 
   it("type-checks a host's browser code and node code against its declarations", () => {
