@@ -170,7 +170,7 @@ describe("a host's vite app, under a strict CSP", () => {
     // The others keep working: a second cut bleeds.
     const before = await balls("glb");
     const at = (await organPoint(page, "glb"))!;
-    await page.mouse.click(at.x + 30, at.y);
+    await page.mouse.click(at.x, at.y); // where the first cut bled: beside it the CT liver may hang
     await page.waitForFunction(() => window.host.organ("glb").sourceCount === 2, null, { timeout: 30_000 });
     await page.waitForFunction((n) => (window.host.organ("glb").stats()?.balls ?? 0) > n + 3, before, {
       timeout: 60_000,
