@@ -126,7 +126,7 @@ describe("exercise: pulsing arterial bleed", () => {
     // The bleed went on meanwhile (a longer rivulet, a hanging drop): still, clearly less blood.
     expect(before.count).toBeGreaterThan(100);
     expect(after.count).toBeLessThan(before.count * 0.75);
-  });
+  }, 720_000); // software WebGL runs the exercise at about 1 frame per second
 
   it("a clip on the bleeding point stops it: haemostasis, and the summary shows the logged totals", async () => {
     await page.evaluate(() => window.bloodstreamDemo!.showCursor(true));
