@@ -10,6 +10,7 @@ mod pools;
 mod tools;
 mod width;
 
+use bloodstream_core::flow::{SourceFlow, ML_PER_MIN};
 use bloodstream_core::stream::{Bleeding, Event, EventKind, StreamOptions};
 use bloodstream_core::surface::Surface;
 
@@ -32,4 +33,17 @@ pub fn count(events: &[Event], kind: EventKind) -> usize {
 
 pub fn bleeding() -> Bleeding {
     Bleeding::new(StreamOptions::default()).expect("defaults are valid")
+}
+
+/// A steady bleed of `rate` mL/min that never clots.
+pub fn steady(rate: f64) -> Bleeding {
+    Bleeding::new(StreamOptions {
+        flow: SourceFlow {
+            rate: rate * ML_PER_MIN,
+            clot_half_life: f64::INFINITY,
+            ..SourceFlow::default()
+        },
+        ..StreamOptions::default()
+    })
+    .unwrap()
 }

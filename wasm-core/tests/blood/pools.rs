@@ -2,29 +2,17 @@
 //! spills at its lowest rim point; turning the organ drains a pool.
 
 use super::meshes::bowl;
-use super::{count, run_balanced};
+use super::{count, run_balanced, steady};
 use bloodstream_core::flow::{SourceFlow, ML_PER_MIN};
 use bloodstream_core::stream::{Bleeding, EventKind, StreamOptions};
 use bloodstream_core::walk::Stop;
 use glam::DVec3;
 
-fn bleeding(rate: f64) -> Bleeding {
-    Bleeding::new(StreamOptions {
-        flow: SourceFlow {
-            rate: rate * ML_PER_MIN,
-            clot_half_life: f64::INFINITY,
-            ..SourceFlow::default()
-        },
-        ..StreamOptions::default()
-    })
-    .unwrap()
-}
-
 #[test]
 fn a_pool_at_the_bottom_of_a_bowl_has_the_level_of_its_volume() {
     let a = 20.0;
     let s = bowl(a, 0.05, 60);
-    let mut b = bleeding(30.0);
+    let mut b = steady(30.0);
     let id = b.add_source(&s, DVec3::new(0.03, 1.0, 0.01)).unwrap();
     let events = run_balanced(&mut b, &s, 60.0, 1.0 / 30.0);
     assert_eq!(b.droplet(id).unwrap().stop, Some(Stop::Minimum));
@@ -83,7 +71,7 @@ fn a_full_tilted_bowl_spills_at_its_lowest_rim_point_and_a_front_runs_on() {
 #[test]
 fn turning_a_bowl_with_a_pool_by_90_degrees_drains_it_as_a_moving_front() {
     let s = bowl(20.0, 0.05, 40);
-    let mut b = bleeding(30.0);
+    let mut b = steady(30.0);
     let id = b.add_source(&s, DVec3::new(0.03, 1.0, 0.01)).unwrap();
     run_balanced(&mut b, &s, 20.0, 1.0 / 30.0);
     let before = b.ledger();

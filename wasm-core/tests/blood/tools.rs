@@ -4,7 +4,7 @@
 //! a removed cut takes its blood with it; bad arguments are refused by name.
 
 use super::meshes::bowl;
-use super::{count, run_balanced};
+use super::{count, run_balanced, steady};
 use bloodstream_core::error::ErrorKind;
 use bloodstream_core::flow::{SourceFlow, ML_PER_MIN};
 use bloodstream_core::load::TriangleSoup;
@@ -41,19 +41,6 @@ fn slope() -> Surface {
 }
 
 const CUT: DVec3 = DVec3::new(0.013, 0.04, -0.08);
-
-/// A steady bleed of `rate` mL/min that never clots.
-fn steady(rate: f64) -> Bleeding {
-    Bleeding::new(StreamOptions {
-        flow: SourceFlow {
-            rate: rate * ML_PER_MIN,
-            clot_half_life: f64::INFINITY,
-            ..SourceFlow::default()
-        },
-        ..StreamOptions::default()
-    })
-    .unwrap()
-}
 
 /// Every stream's balls now, with their stream.
 fn all_balls(b: &Bleeding) -> Vec<(u32, Ball)> {
