@@ -28,13 +28,15 @@ const originsOf = (tile: Tile) => new Set(tile.balls.map((b) => String(b.origin?
 describe("suction drawn", () => {
   it("redraws only the frozen tiles that held the balls the core's suction took", () => {
     bleeding = new Bleeding(surface, { rate: 6, clotHalfLife: 0 });
-    view = new BleedingView(bleeding, { surface });
+    // No frame budget: a loaded machine must not leave balls queued for tiles counted as done.
+    view = new BleedingView(bleeding, { surface, frameBudget: 1e6 });
     const id = view.addSource([0, 1, -0.09]);
     for (let i = 0; i < 180; i++) view.update(1 / 60);
     // Clipped, the wound lays nothing more and its sucked groove stays clear (no re-forming).
     bleeding.clip(id);
     for (let i = 0; i < 30; i++) view.update(1 / 60);
 
+    expect(view.backlog().queued).toBe(0);
     const frozen = [...view.grid.tiles.values()].filter((t) => t.frozen);
     expect(frozen.length).toBeGreaterThan(4);
     // The tip over a ball in the middle of the frozen groove.
