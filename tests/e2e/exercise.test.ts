@@ -58,6 +58,8 @@ describe("exercise: pulsing arterial bleed", () => {
     expect(await page.locator("#intro h2").textContent()).toBe("Pulsing arterial bleed");
     await shot("exercise-0-brief");
     expect((await state()).running).toBe(false);
+    // Four logged steps a frame: software WebGL draws about one frame a second.
+    await page.evaluate(() => window.bloodstream!.look.fastForward(4));
     await page.locator("#intro button").click();
     const s = await state();
     expect(s.running).toBe(true);
@@ -126,7 +128,7 @@ describe("exercise: pulsing arterial bleed", () => {
     // The bleed went on meanwhile (a longer rivulet, a hanging drop): still, clearly less blood.
     expect(before.count).toBeGreaterThan(100);
     expect(after.count).toBeLessThan(before.count * 0.75);
-  }, 720_000); // software WebGL runs the exercise at about 1 frame per second
+  }, 360_000);
 
   it("a clip on the bleeding point stops it: haemostasis, and the summary shows the logged totals", async () => {
     await page.evaluate(() => window.bloodstreamDemo!.showCursor(true));

@@ -228,9 +228,12 @@ export class Demo {
     const dt = Math.min(this.timer.getDelta(), 0.25);
     const step = this.params.paused ? 0 : Math.min(dt, MAX_STEP);
     try {
-      this.training.beforeStep(step);
-      this.stage.update(step);
-      this.training.afterStep();
+      // Fast-forward as whole logged steps, so the tools act and the log records every one.
+      for (let i = 0; i < this.stage.updatesPerFrame; i++) {
+        this.training.beforeStep(step);
+        this.stage.update(step, 1);
+        this.training.afterStep();
+      }
       this.renderer.render(this.stage.scene, this.stage.camera);
     } catch (e) {
       this.renderer.setAnimationLoop(null);

@@ -232,12 +232,19 @@ export class OrganStage {
     this.dirty = true;
   }
 
-  /** Advances the blood by `dt` seconds; returns whether the picture changed (draw it then). */
-  update(dt: number): boolean {
+  /** Bleeding updates a frame asks for: `fastForward`, rounded, at least 1. */
+  get updatesPerFrame(): number {
+    return Math.max(1, Math.round(this.fastForward));
+  }
+
+  /**
+   * Advances the blood by `updates` steps of `dt` seconds (a host that acts between steps,
+   * like the exercise, passes 1); returns whether the picture changed (draw it then).
+   */
+  update(dt: number, updates = this.updatesPerFrame): boolean {
     if (this.controls?.update(dt)) this.dirty = true;
     const layers = this.shown?.layers;
     if (layers) layers.ageScale = this.bloodAgeScale;
-    const updates = Math.max(1, Math.round(this.fastForward));
     for (let i = 0; i < updates; i++) layers?.update(dt);
     setBloodTime(this.floorBlood, layers?.time ?? 0);
     setBloodAgeScale(this.floorBlood, this.bloodAgeScale);
