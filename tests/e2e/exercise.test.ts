@@ -86,11 +86,12 @@ describe("exercise: pulsing arterial bleed", () => {
     await page.waitForFunction(() => window.bloodstreamDemo!.trackScreen(1).length >= 25, null, { timeout: 240_000 });
     const track = await page.evaluate(() => window.bloodstreamDemo!.trackScreen(1));
     const wound = (await page.evaluate(() => window.bloodstreamDemo!.woundScreen(1)))!;
-    // Blood on the organ along the upper four fifths of the rivulet (the track runs from the cut down):
-    // its lowest part hangs over the drape, whose puddle keeps growing, and is not counted.
-    const upper = track.slice(0, Math.max(2, Math.ceil(track.length * 0.8)));
-    const xs = upper.map((p) => p.x).concat(wound.x);
-    const ys = upper.map((p) => p.y).concat(wound.y);
+    // Blood on the organ along the middle of the rivulet (the track runs from the cut down): the
+    // wound keeps bleeding while the tip works up to it, so its first stretch re-forms, and the
+    // lowest part hangs over the drape, whose puddle keeps growing; neither is counted.
+    const middle = track.slice(Math.floor(track.length * 0.35), Math.max(2, Math.ceil(track.length * 0.8)));
+    const xs = middle.map((p) => p.x);
+    const ys = middle.map((p) => p.y);
     const margin = 15;
     const region = {
       x: Math.min(...xs) - margin,
@@ -99,17 +100,23 @@ describe("exercise: pulsing arterial bleed", () => {
       height: Math.max(...ys) - Math.min(...ys) + 2 * margin,
     };
     const before = await bloodPixels(page, await shot("exercise-2-before-suction"), [wound], { region });
+    await page.evaluate(() => window.bloodstream!.look.fastForward(1)); // the tip's walk up: as little re-forms as may
     await page.keyboard.press("s");
     expect((await state()).tool).toBe("suction");
     await page.evaluate(() => window.bloodstreamDemo!.settings({ suctionRate: 5, suctionRadius: 0.008 }));
-    // Up the rivulet from its front to the cut, a moment at each point, then held at the
-    // cut: what the wound gives is taken there, so the cleared groove does not re-form.
-    const path = [...track].reverse().filter((_, i) => i % 3 === 0);
+    // Up the rivulet from its front to the cut, a moment at each point, then held at the cut,
+    // where what the wound gives is taken at once.
+    // Eight stops, each a few frames (a page round trip costs seconds under software WebGL).
+    const stops = 8;
+    const path = Array.from(
+      { length: stops },
+      (_, i) => track[Math.round(((track.length - 1) * (stops - 1 - i)) / (stops - 1))],
+    );
     await page.mouse.move(path[0].x, path[0].y);
     await page.mouse.down();
     for (const p of path.concat(wound)) {
-      await page.mouse.move(p.x, p.y, { steps: 2 });
-      await waitExercise(0.15);
+      await page.mouse.move(p.x, p.y, { steps: 3 });
+      await waitExercise(0.1);
     }
     await waitExercise(0.5);
     const after = await bloodPixels(page, await shot("exercise-3-suction-at-the-cut"), [wound], { region });
@@ -131,6 +138,7 @@ describe("exercise: pulsing arterial bleed", () => {
   }, 360_000);
 
   it("a clip on the bleeding point stops it: haemostasis, and the summary shows the logged totals", async () => {
+    await page.evaluate(() => window.bloodstream!.look.fastForward(4));
     await page.evaluate(() => window.bloodstreamDemo!.showCursor(true));
     await page.keyboard.press("k");
     expect((await state()).tool).toBe("clip");
