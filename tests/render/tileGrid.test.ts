@@ -168,6 +168,36 @@ describe("TileGrid", () => {
     }
   });
 
+  it("draws the same triangles indexed (vertices written once, arrays grown mid-pass) as three's one vertex per corner", () => {
+    const grid = new TileGrid({ cellSize, tileCells: 24 });
+    const mid = 0.5 * grid.tileSize;
+    // Three wavy grooves across the whole tile: more vertices than MeshBuffers starts with (1024).
+    for (const dz of [-0.0035, 0, 0.0035]) {
+      for (let k = 0; k < 60; k++) grid.addBall(grooveBall(k * (r / 4), mid + 0.003 * Math.sin(k / 7), mid + dz));
+    }
+    const tile = grid.tiles.get("0,0,0")!;
+    const last = grid.size - 3;
+    const cells = [1, last, 1, last, 1, last] as const;
+    const flat = new MeshBuffers();
+    const indexed = new MeshBuffers();
+    const a = polygonize(grid.fieldOf(tile), { iso: ISOLATION, cellSize, cells }, flat);
+    const b = polygonize(grid.fieldOf(tile), { iso: ISOLATION, cellSize, cells, indexed: true }, indexed);
+    expect(indexed.count).toBeGreaterThan(1024);
+    expect(b).toBe(a);
+    expect(indexed.indexCount).toBe(flat.count);
+    let checked = 0;
+    for (let n = 0; n < flat.count; n++) {
+      const v = indexed.indices[n];
+      for (const key of ["positions", "normals", "colors"] as const) {
+        expect(Array.from(indexed[key].subarray(3 * v, 3 * v + 3))).toEqual(
+          Array.from(flat[key].subarray(3 * n, 3 * n + 3)),
+        );
+      }
+      checked++;
+    }
+    expect(checked).toBeGreaterThan(3000);
+  });
+
   it("freezes tiles behind the track and never polygonizes them again", () => {
     const grid = new TileGrid({ cellSize, tileCells: 24 });
     simulate(grid, 600, 2);

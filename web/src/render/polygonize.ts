@@ -87,9 +87,10 @@ const EDGES = Int8Array.from([0, 1, 1, 2, 3, 2, 0, 3, 4, 5, 5, 6, 7, 6, 4, 7, 0,
 /** The axis each edge runs along (0 x, 1 y, 2 z). */
 const EDGE_AXIS = Int8Array.from([0, 1, 0, 1, 0, 1, 0, 1, 2, 2, 2, 2]);
 
-// Scratch kept between calls: the cell's corners and edge vertex slots, the edge cache, the vertex store (9 floats a vertex).
-const cornerIndex = new Int32Array(8);
+// Scratch kept between calls: corner and edge offsets, the cell's edge vertex slots, the edge cache, the vertex store (9 floats a vertex; not indexed only).
 const cornerOffsets = new Int32Array(8);
+const edgeStart = new Int32Array(12);
+const edgeStep = new Int32Array(12);
 const edgeSlot = new Int32Array(12);
 let stamps = new Uint32Array(0);
 let slots = new Int32Array(0);
@@ -113,6 +114,13 @@ export function polygonize(block: FieldBlock, o: PolygonizeOptions, out: MeshBuf
   if (i0 > i1 || j0 > j1 || k0 > k1) return 0;
   const offsets = cornerOffsets;
   for (let n = 0; n < 8; n++) offsets[n] = CORNER_XYZ[3 * n] + CORNER_XYZ[3 * n + 1] * yd + CORNER_XYZ[3 * n + 2] * zd;
+  // Each edge's lower corner as an offset from the cell's sample, and its step along its axis.
+  for (let e = 0; e < 12; e++) {
+    edgeStart[e] = offsets[EDGES[2 * e]];
+    edgeStep[e] = EDGE_AXIS[e] === 0 ? 1 : EDGE_AXIS[e] === 1 ? yd : zd;
+  }
+  // Where to look in each sample row: the caller's ranges, else the block's own extent (zero outside it).
+  const rows = o.rows ?? block.extent;
   // Per sample row (j, k): the first and last i with a sample inside (and, with a mask, a
   // masked one). A cell emits only with an inside corner (and a masked one): a cell row
   // walks only from one before the first to the last of its four sample rows.
@@ -129,8 +137,8 @@ export function polygonize(block: FieldBlock, o: PolygonizeOptions, out: MeshBuf
       let mLo = mask ? NONE : -1;
       let mHi = mask ? -1 : NONE;
       const rowAt = 2 * (k * dims[1] + j);
-      const lo = o.rows ? Math.max(i0, o.rows[rowAt]) : i0;
-      const hi = o.rows ? Math.min(i1 + 1, o.rows[rowAt + 1]) : i1 + 1;
+      const lo = rows ? Math.max(i0, rows[rowAt]) : i0;
+      const hi = rows ? Math.min(i1 + 1, rows[rowAt + 1]) : i1 + 1;
       for (let i = lo; i <= hi; i++) {
         if (field[row + i] >= iso) {
           inLo = i;
@@ -182,10 +190,15 @@ export function polygonize(block: FieldBlock, o: PolygonizeOptions, out: MeshBuf
   const edges = EDGES;
   const edgeAxis = EDGE_AXIS;
   const cornerXyz = CORNER_XYZ;
-  const corner = cornerIndex;
+  const starts = edgeStart;
+  const steps = edgeStep;
   const slotOf = edgeSlot;
   const indexed = o.indexed === true;
   const firstVertex = out.count;
+  // Indexed: each vertex goes straight to `out` (no store, no second copy).
+  let positions = out.positions;
+  let normals = out.normals;
+  let colors = out.colors;
   let vertices = 0;
   let triangles = 0;
   for (let k = k0; k <= k1; k++) {
@@ -233,50 +246,72 @@ export function polygonize(block: FieldBlock, o: PolygonizeOptions, out: MeshBuf
         f7 = f6;
         if (bits === 0) continue;
         if (mask && !cellMasked(mask, q, offsets)) continue;
-        for (let n = 0; n < 8; n++) corner[n] = q + offsets[n];
         for (let e = 0; e < 12; e++) {
           if (!(bits & (1 << e))) continue;
           // An edge is shared by up to four cells: its vertex is made once per call (and so
           // comes out bit-identical in each of them). All edges run from corner a toward +axis.
-          const qa = corner[edges[2 * e]];
-          const key = 3 * qa + edgeAxis[e];
+          const qa = q + starts[e];
+          const axis = edgeAxis[e];
+          const key = 3 * qa + axis;
           if (stampL[key] === gen) {
             slotOf[e] = slotL[key];
             continue;
           }
           const slot = vertices++;
-          if (9 * vertices > st.length) st = grown(st, 9 * vertices);
           stampL[key] = gen;
           slotL[key] = slot;
           slotOf[e] = slot;
-          const axis = edgeAxis[e];
-          const step = axis === 0 ? 1 : axis === 1 ? yd : zd;
-          const qb = qa + step;
+          const qb = qa + steps[e];
           const fa = field[qa];
           const fb = field[qb];
           const mu = (iso - fa) / (fb - fa);
           const ca = 3 * edges[2 * e];
-          const v = 9 * slot;
-          st[v] = (first[0] + i + cornerXyz[ca] + (axis === 0 ? mu : 0)) * c;
-          st[v + 1] = (first[1] + j + cornerXyz[ca + 1] + (axis === 1 ? mu : 0)) * c;
-          st[v + 2] = (first[2] + k + cornerXyz[ca + 2] + (axis === 2 ? mu : 0)) * c;
+          const px = (first[0] + i + cornerXyz[ca] + (axis === 0 ? mu : 0)) * c;
+          const py = (first[1] + j + cornerXyz[ca + 1] + (axis === 1 ? mu : 0)) * c;
+          const pz = (first[2] + k + cornerXyz[ca + 2] + (axis === 2 ? mu : 0)) * c;
           // Outward normal: minus the gradient (central differences), as MarchingCubes.
           const nxv = (1 - mu) * (field[qa - 1] - field[qa + 1]) + mu * (field[qb - 1] - field[qb + 1]);
           const nyv = (1 - mu) * (field[qa - yd] - field[qa + yd]) + mu * (field[qb - yd] - field[qb + yd]);
           const nzv = (1 - mu) * (field[qa - zd] - field[qa + zd]) + mu * (field[qb - zd] - field[qb + zd]);
           const l = Math.sqrt(nxv * nxv + nyv * nyv + nzv * nzv) || 1;
-          st[v + 3] = nxv / l;
-          st[v + 4] = nyv / l;
-          st[v + 5] = nzv / l;
           // Weighted means at both ends (a corner out of every ball's reach takes the other's).
           const wa = fa > 0 ? 1 / fa : 0;
           const wb = fb > 0 ? 1 / fb : 0;
           const ta = fa > 0 ? 1 - mu : 0;
           const tb = fb > 0 ? (fa > 0 ? mu : 1) : 0;
           const t = ta + tb || 1;
-          st[v + 6] = (ta * born[qa] * wa + tb * born[qb] * wb) / t;
-          st[v + 7] = (ta * depth[qa] * wa + tb * depth[qb] * wb) / t;
-          st[v + 8] = groove ? (ta * groove[qa] * wa + tb * groove[qb] * wb) / t : 1;
+          const r = (ta * born[qa] * wa + tb * born[qb] * wb) / t;
+          const g = (ta * depth[qa] * wa + tb * depth[qb] * wb) / t;
+          const b = groove ? (ta * groove[qa] * wa + tb * groove[qb] * wb) / t : 1;
+          if (indexed) {
+            if (3 * (firstVertex + vertices) > positions.length) {
+              out.count = firstVertex + slot; // what reserve keeps
+              out.reserve(vertices - slot + 64);
+              ({ positions, normals, colors } = out);
+            }
+            const w = 3 * (firstVertex + slot);
+            positions[w] = px;
+            positions[w + 1] = py;
+            positions[w + 2] = pz;
+            normals[w] = nxv / l;
+            normals[w + 1] = nyv / l;
+            normals[w + 2] = nzv / l;
+            colors[w] = r;
+            colors[w + 1] = g;
+            colors[w + 2] = b;
+          } else {
+            if (9 * vertices > st.length) st = grown(st, 9 * vertices);
+            const v = 9 * slot;
+            st[v] = px;
+            st[v + 1] = py;
+            st[v + 2] = pz;
+            st[v + 3] = nxv / l;
+            st[v + 4] = nyv / l;
+            st[v + 5] = nzv / l;
+            st[v + 6] = r;
+            st[v + 7] = g;
+            st[v + 8] = b;
+          }
         }
         const table = cube << 4;
         if (indexed) {
@@ -289,8 +324,10 @@ export function polygonize(block: FieldBlock, o: PolygonizeOptions, out: MeshBuf
           triangles += t / 3;
           continue;
         }
-        if (3 * (out.count + 15) > out.positions.length) out.reserve(15);
-        const { positions, normals, colors } = out;
+        if (3 * (out.count + 15) > out.positions.length) {
+          out.reserve(15);
+          ({ positions, normals, colors } = out);
+        }
         let w = 3 * out.count;
         let t = 0;
         for (; triT[table + t] !== -1; t++, w += 3) {
@@ -310,25 +347,7 @@ export function polygonize(block: FieldBlock, o: PolygonizeOptions, out: MeshBuf
       }
     }
   }
-  if (indexed) {
-    // The vertices once each, after those already in `out`.
-    out.reserve(vertices);
-    const { positions, normals, colors } = out;
-    for (let n = 0; n < vertices; n++) {
-      const v = 9 * n;
-      const w = 3 * (firstVertex + n);
-      positions[w] = st[v];
-      positions[w + 1] = st[v + 1];
-      positions[w + 2] = st[v + 2];
-      normals[w] = st[v + 3];
-      normals[w + 1] = st[v + 4];
-      normals[w + 2] = st[v + 5];
-      colors[w] = st[v + 6];
-      colors[w + 1] = st[v + 7];
-      colors[w + 2] = st[v + 8];
-    }
-    out.count += vertices;
-  }
+  if (indexed) out.count = firstVertex + vertices; // the vertices once each, after those already in `out`
   store = st;
   return triangles;
 }
