@@ -437,31 +437,45 @@ function setStatic(grid: TileGrid, block: FieldBlock, groove: Float32Array, need
         const lx = gx - (tx * s - 1);
         const len = Math.min(to + 1 - i, s - lx);
         const f = fields[((tz - t0[2]) * span[1] + (ty - t0[1])) * span[0] + (tx - t0[0])];
-        // Zeroed by hand: a few samples a segment, where fill's call costs more than the stores.
-        for (let q = row + i, end = row + i + len; q < end; q++) {
+        const start = row + i;
+        const end = start + len;
+        // Only the tile row's samples some ball reached are copied (a groove fills little of
+        // a tile); the rest are zeroed, each sample written once. By hand: a few samples a
+        // segment, where fill's call costs more than the stores.
+        let copyFrom = end;
+        let copyTo = end;
+        if (f) {
+          const ext = f.extent;
+          const r = 2 * (lz * n + ly);
+          const lo = ext ? Math.max(lx, ext[r]) : lx;
+          const hi = ext ? Math.min(lx + len - 1, ext[r + 1]) : lx + len - 1;
+          if (lo <= hi) {
+            copyFrom = start + (lo - lx);
+            copyTo = start + (hi - lx) + 1;
+            const off = (lz * n + ly) * n - (start - lx);
+            const tf = f.field;
+            const tb = f.born;
+            const td = f.depth;
+            for (let q = copyFrom; q < copyTo; q++) {
+              const v = tf[q + off];
+              field[q] = v;
+              groove[q] = v;
+              born[q] = tb[q + off];
+              depth[q] = td[q + off];
+            }
+          }
+        }
+        for (let q = start; q < copyFrom; q++) {
           field[q] = 0;
           groove[q] = 0;
           born[q] = 0;
           depth[q] = 0;
         }
-        if (f) {
-          // Only the tile row's samples some ball reached (a groove fills little of a tile).
-          const at = (lz * n + ly) * n;
-          const ext = f.extent;
-          const lo = ext ? Math.max(lx, ext[2 * (lz * n + ly)]) : lx;
-          const hi = ext ? Math.min(lx + len - 1, ext[2 * (lz * n + ly) + 1]) : lx + len - 1;
-          const off = at - (row + i - lx);
-          const tf = f.field;
-          const tb = f.born;
-          const td = f.depth;
-          for (let q = row + i + (lo - lx), end = row + i + (hi - lx); q <= end; q++) {
-            const v = tf[q + off];
-            if (v === 0) continue;
-            field[q] = v;
-            groove[q] = v;
-            born[q] = tb[q + off];
-            depth[q] = td[q + off];
-          }
+        for (let q = copyTo; q < end; q++) {
+          field[q] = 0;
+          groove[q] = 0;
+          born[q] = 0;
+          depth[q] = 0;
         }
         i += len;
       }
