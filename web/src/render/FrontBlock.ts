@@ -308,11 +308,12 @@ function emptyRanges(which: number, rows: number): Int16Array {
 }
 
 /**
- * Where the block's cells read the field: per sample row (j, k), the i range of the corners
- * of every cell with a masked corner (the masked samples dilated by one sample along each
- * axis at once) and of the neighbours their normals read (one more along one axis at a
- * time); rows needing none get an empty range. Two entries a row: lo, hi. `masked` holds
- * each row's masked lo and hi.
+ * Where the block's cells read the field: per sample row (j, k), an i range covering the
+ * corners of every cell with a masked corner (the masked samples dilated by one sample along
+ * each axis at once) and the neighbours their normals read (one more along one axis at a
+ * time). Both fit in the masked ranges of the rows within two along j and k, two samples
+ * wider: that union (a little more than needed, and two short passes). Rows needing none
+ * get an empty range. Two entries a row: lo, hi. `masked` holds each row's masked lo and hi.
  */
 function neededRanges(block: FieldBlock, masked: Int16Array): Int16Array {
   const [nx, ny, nz] = block.dims;
@@ -327,61 +328,47 @@ function neededRanges(block: FieldBlock, masked: Int16Array): Int16Array {
     for (let j = 0; j < ny; j++) {
       const r = 2 * (k * ny + j);
       if (masked[r] > masked[r + 1]) continue;
-      j0 = Math.min(j0, j);
-      j1 = Math.max(j1, j);
-      k0 = Math.min(k0, k);
-      k1 = Math.max(k1, k);
+      if (j < j0) j0 = j;
+      if (j > j1) j1 = j;
+      if (k < k0) k0 = k;
+      if (k > k1) k1 = k;
     }
   }
   if (j1 < 0) return need;
-  const rect: Rect = [Math.max(0, j0 - 2), Math.min(ny - 1, j1 + 2), Math.max(0, k0 - 2), Math.min(nz - 1, k1 + 2)];
-  const alongJ = dilateRows(masked, scratchRanges(1, 2 * rows), ny, rect, 1, 0);
-  const corners = dilateRows(alongJ, scratchRanges(2, 2 * rows), ny, rect, 0, 1);
-  let lo = NONE;
-  let hi = -1;
-  const beside = (m: number) => {
-    if (corners[m] === NONE) return;
-    if (corners[m] - 1 < lo) lo = corners[m] - 1;
-    if (corners[m + 1] + 1 > hi) hi = corners[m + 1] + 1;
-  };
-  for (let k = rect[2]; k <= rect[3]; k++) {
-    for (let j = rect[0]; j <= rect[1]; j++) {
-      const r = 2 * (k * ny + j);
-      // The cells' corners one sample wider along i, and the rows beside along j and k.
-      lo = corners[r] === NONE ? NONE : corners[r] - 2;
-      hi = corners[r + 1] < 0 ? -1 : corners[r + 1] + 2;
-      if (j > rect[0]) beside(r - 2);
-      if (j < rect[1]) beside(r + 2);
-      if (k > rect[2]) beside(r - 2 * ny);
-      if (k < rect[3]) beside(r + 2 * ny);
-      need[r] = lo === NONE ? NONE : Math.max(0, lo);
-      need[r + 1] = hi < 0 ? -1 : Math.min(nx - 1, hi);
+  const ja = Math.max(0, j0 - 2);
+  const jb = Math.min(ny - 1, j1 + 2);
+  const ka = Math.max(0, k0 - 2);
+  const kb = Math.min(nz - 1, k1 + 2);
+  // Along j: the union of the masked ranges of rows j − 2 … j + 2 (rows outside hold none).
+  const alongJ = scratchRanges(1, 2 * rows);
+  for (let k = ka; k <= kb; k++) {
+    for (let j = ja; j <= jb; j++) {
+      let lo = NONE;
+      let hi = -1;
+      for (let m = 2 * (k * ny + Math.max(0, j - 2)), end = 2 * (k * ny + Math.min(ny - 1, j + 2)); m <= end; m += 2) {
+        if (masked[m] < lo) lo = masked[m];
+        if (masked[m + 1] > hi) hi = masked[m + 1];
+      }
+      alongJ[2 * (k * ny + j)] = lo;
+      alongJ[2 * (k * ny + j) + 1] = hi;
+    }
+  }
+  // Along k, then two samples wider along i.
+  const step = 2 * ny;
+  for (let k = ka; k <= kb; k++) {
+    for (let j = ja; j <= jb; j++) {
+      let lo = NONE;
+      let hi = -1;
+      for (let m = 2 * (Math.max(ka, k - 2) * ny + j), end = 2 * (Math.min(kb, k + 2) * ny + j); m <= end; m += step) {
+        if (alongJ[m] < lo) lo = alongJ[m];
+        if (alongJ[m + 1] > hi) hi = alongJ[m + 1];
+      }
+      if (lo > hi) continue;
+      need[2 * (k * ny + j)] = Math.max(0, lo - 2);
+      need[2 * (k * ny + j) + 1] = Math.min(nx - 1, hi + 2);
     }
   }
   return need;
-}
-
-/** Rows j0 … j1, k0 … k1 of a block. */
-type Rect = [number, number, number, number];
-
-/** Within `rect`, each row's range widened to the union of the rows `dj` along j and `dk` along k of it (in `rect`). */
-function dilateRows(from: Int16Array, into: Int16Array, ny: number, rect: Rect, dj: number, dk: number): Int16Array {
-  for (let k = rect[2]; k <= rect[3]; k++) {
-    for (let j = rect[0]; j <= rect[1]; j++) {
-      let lo = NONE;
-      let hi = -1;
-      for (let kk = Math.max(rect[2], k - dk); kk <= Math.min(rect[3], k + dk); kk++) {
-        for (let jj = Math.max(rect[0], j - dj); jj <= Math.min(rect[1], j + dj); jj++) {
-          const m = 2 * (kk * ny + jj);
-          if (from[m] < lo) lo = from[m];
-          if (from[m + 1] > hi) hi = from[m + 1];
-        }
-      }
-      into[2 * (k * ny + j)] = lo;
-      into[2 * (k * ny + j) + 1] = hi;
-    }
-  }
-  return into;
 }
 
 const NONE = 0x7fff;
