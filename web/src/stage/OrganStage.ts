@@ -16,6 +16,7 @@ import { Group, Mesh, PerspectiveCamera, Raycaster, Scene, Vector3, type Box3 } 
 import { OrbitControls } from "three/examples/jsm/controls/OrbitControls.js";
 import { errorMessage, isBloodstreamError } from "../core/errors.js";
 import { fetchSurface, type FetchOptions } from "../core/fetch.js";
+import { takeWorkerMesh } from "../core/worker/load.js";
 import type { BleedingOptions, FlowOptions } from "../core/stream.js";
 import type { Surface, SurfaceInfo } from "../core/surface.js";
 import type { Vec3 } from "../core/types.js";
@@ -135,8 +136,9 @@ export class OrganStage {
   }
 
   /**
-   * Fetches a model and shows it (the old organ is freed first). Resolves with its info,
-   * or null when another load or a clear came first; rejects with the core's error.
+   * Fetches a model and shows it (the old organ is freed first), in steps (`showInSteps`).
+   * Resolves with its info, or null when another load or a clear came first; rejects with
+   * the core's error.
    */
   async load(url: string | URL, options: StageLoadOptions = {}): Promise<SurfaceInfo | null> {
     this.clear();
@@ -146,28 +148,67 @@ export class OrganStage {
       surface.free();
       return null;
     }
-    return this.show(surface, String(url).split("/").pop() ?? String(url));
+    return this.showInSteps(surface, String(url).split("/").pop() ?? String(url));
   }
 
-  /** Shows `surface` (taking ownership: it is freed with the organ, or here if this throws). */
+  /** Shows `surface` (taking ownership: it is freed with the organ, or here if this throws), in one go. */
   show(surface: Surface, name: string): SurfaceInfo {
     this.clear();
+    const steps = this.showSteps(surface, name);
+    for (;;) {
+      const step = steps.next();
+      if (step.done) return step.value;
+    }
+  }
+
+  /**
+   * Shows `surface` as `show` does, one step a task (the drawn mesh, the tissue stain's
+   * index, laying the drape), so a million-triangle organ never blocks the page for long.
+   * Resolves null (the surface freed) when another load or a clear came first.
+   */
+  async showInSteps(surface: Surface, name: string): Promise<SurfaceInfo | null> {
+    this.clear();
+    const generation = this.generation;
+    const steps = this.showSteps(surface, name);
+    try {
+      for (;;) {
+        const step = steps.next();
+        if (step.done) return step.value;
+        await nextTask();
+        if (generation !== this.generation) return null;
+      }
+    } finally {
+      // Ends the steps where they are: one left undone frees what the earlier ones made (no value comes back).
+      steps.return(undefined as never);
+    }
+  }
+
+  /** What showing takes, step by step; the organ appears at the last one. */
+  private *showSteps(surface: Surface, name: string): Generator<void, SurfaceInfo, void> {
     let tissue: Mesh | null = null;
+    let shown = false;
     try {
       const info = surface.info();
-      tissue = new Mesh(geometryFromMesh(surface.mesh()), this.tissueMaterial);
+      // The worker sends the mesh it drew from (else it is copied out of WASM memory here).
+      const mesh = takeWorkerMesh(surface) ?? surface.mesh();
+      yield;
+      tissue = new Mesh(geometryFromMesh(mesh, info.bbox), this.tissueMaterial);
       tissue.name = "tissue";
+      yield;
       const stain = new TissueStain(tissue.geometry);
+      yield;
       const layers = new Layers(this.model, surface, this.listener, this.stainSink(stain));
       this.shown = { surface, info, name, tissue, layers, stain };
-    } catch (e) {
-      tissue?.geometry.dispose();
-      surface.free();
-      throw e;
+      shown = true;
+      this.model.add(tissue);
+      this.frame();
+      return info;
+    } finally {
+      if (!shown) {
+        tissue?.geometry.dispose();
+        surface.free();
+      }
     }
-    this.model.add(tissue);
-    this.frame();
-    return this.shown.info;
   }
 
   /** Frees the organ and its blood (GPU and WASM memory); a load in flight is dropped. */
@@ -321,4 +362,9 @@ export class OrganStage {
       },
     };
   }
+}
+
+/** Resolves in a later task: the page paints and handles input in between. */
+function nextTask(): Promise<void> {
+  return new Promise((resolve) => setTimeout(resolve, 0));
 }

@@ -68,21 +68,37 @@ export class Drape extends Mesh<PlaneGeometry, MeshStandardMaterial> {
    */
   rest(organ: Object3D, radius: number): void {
     organ.updateWorldMatrix(true, true);
-    const points: Vector3[] = [];
+    // Every fifth tissue vertex in the world, xyz, flat (a large organ has hundreds of thousands).
+    const parts: Float64Array[] = [];
+    const q = new Vector3();
     organ.traverse((o) => {
       const mesh = o as Mesh;
       if (!mesh.isMesh || o.name !== "tissue") return;
       const position = mesh.geometry.getAttribute("position");
-      for (let i = 0; i < position.count; i += 5) {
-        points.push(new Vector3().fromBufferAttribute(position, i).applyMatrix4(mesh.matrixWorld));
+      const world = new Float64Array(3 * Math.ceil(position.count / 5));
+      for (let i = 0, w = 0; i < position.count; i += 5, w += 3) {
+        q.fromBufferAttribute(position, i).applyMatrix4(mesh.matrixWorld);
+        world[w] = q.x;
+        world[w + 1] = q.y;
+        world[w + 2] = q.z;
       }
+      parts.push(world);
     });
+    const points = parts.length === 1 ? parts[0] : Float64Array.from(parts.flatMap((p) => Array.from(p)));
     if (points.length === 0) return;
-    const minY = points.reduce((m, q) => Math.min(m, q.y), Infinity);
+    let minY = Infinity;
+    for (let w = 1; w < points.length; w += 3) minY = Math.min(minY, points[w]);
     this.scale.setScalar(Math.max(radius, 1e-4) / REFERENCE_RADIUS);
     this.position.set(0, minY - 0.002 * this.scale.y, 0);
     this.updateMatrixWorld(true);
-    this.bakeShadow(points.map((q) => this.worldToLocal(q)));
+    const toLocal = this.matrixWorld.clone().invert(); // worldToLocal's, made once (not per point)
+    for (let w = 0; w < points.length; w += 3) {
+      q.set(points[w], points[w + 1], points[w + 2]).applyMatrix4(toLocal);
+      points[w] = q.x;
+      points[w + 1] = q.y;
+      points[w + 2] = q.z;
+    }
+    this.bakeShadow(points);
   }
 
   /** A drop of `volume` mL landed at world point `at`: the cotton soaks it up. */
@@ -116,19 +132,36 @@ export class Drape extends Mesh<PlaneGeometry, MeshStandardMaterial> {
   }
 
   /** Darkens the cotton under and around the organ (what the room's light cannot reach). */
-  private bakeShadow(points: Vector3[]): void {
-    const minY = points.reduce((m, q) => Math.min(m, q.y), Infinity);
+  /** `points`: the organ's sampled vertices in the drape's frame, xyz flat. */
+  private bakeShadow(points: Float64Array): void {
+    let minY = Infinity;
+    for (let w = 1; w < points.length; w += 3) minY = Math.min(minY, points[w]);
     const position = this.geometry.getAttribute("position");
     const cell = 0.01;
     const half = this.halfSize;
     const n = Math.ceil((2 * half) / cell);
     const cover = new Float32Array(n * n);
-    for (const q of points) {
-      const i = Math.floor((q.x + half) / cell);
-      const j = Math.floor((q.z + half) / cell);
+    for (let w = 0; w < points.length; w += 3) {
+      const i = Math.floor((points[w] + half) / cell);
+      const j = Math.floor((points[w + 2] + half) / cell);
       if (i < 0 || j < 0 || i >= n || j >= n) continue;
       // Lower parts of the organ shade more: they are closer to the cloth.
-      cover[j * n + i] = Math.max(cover[j * n + i], Math.exp(-(q.y - minY) / 0.03));
+      cover[j * n + i] = Math.max(cover[j * n + i], Math.exp(-(points[w + 1] - minY) / 0.03));
+    }
+    // The 9 × 9 blur e^(−(di² + dj²)/8) is separable: first along i for every row j and
+    // column ci (a vertex's cell, up to 4 cells outside the grid), then along j per vertex.
+    const pad = 4;
+    const cols = n + 2 * pad;
+    const alongI = new Float64Array(n * cols);
+    const weightI = new Float64Array(cols);
+    for (let c = 0; c < cols; c++) {
+      const ci = c - pad;
+      for (let di = -4; di <= 4; di++) {
+        const i = ci + di;
+        if (i < 0 || i >= n) continue;
+        weightI[c] += SHADOW_BLUR_1D[di + 4];
+        for (let j = 0; j < n; j++) alongI[j * cols + c] += SHADOW_BLUR_1D[di + 4] * cover[j * n + i];
+      }
     }
     for (let v = 0; v < position.count; v++) {
       const x = position.getX(v);
@@ -137,15 +170,16 @@ export class Drape extends Mesh<PlaneGeometry, MeshStandardMaterial> {
       let weight = 0;
       const ci = Math.floor((x + half) / cell);
       const cj = Math.floor((z + half) / cell);
-      for (let dj = -4; dj <= 4; dj++) {
-        for (let di = -4; di <= 4; di++) {
-          const i = ci + di;
+      if (ci >= -pad && ci < n + pad) {
+        const c = ci + pad;
+        let weightJ = 0;
+        for (let dj = -4; dj <= 4; dj++) {
           const j = cj + dj;
-          if (i < 0 || j < 0 || i >= n || j >= n) continue;
-          const w = Math.exp(-(di * di + dj * dj) / 8);
-          sum += w * cover[j * n + i];
-          weight += w;
+          if (j < 0 || j >= n) continue;
+          sum += SHADOW_BLUR_1D[dj + 4] * alongI[j * cols + c];
+          weightJ += SHADOW_BLUR_1D[dj + 4];
         }
+        weight = weightI[c] * weightJ;
       }
       this.shade[v] = 1 - 0.75 * Math.min(1, (2.2 * sum) / Math.max(weight, 1e-9));
     }
@@ -163,6 +197,9 @@ export class Drape extends Mesh<PlaneGeometry, MeshStandardMaterial> {
     this.colors.needsUpdate = true;
   }
 }
+
+/** The shadow's blur weights along one axis of its 9 × 9 cells, e^(−d²/8) (the 2-D weight is their product). */
+const SHADOW_BLUR_1D = Float64Array.from({ length: 9 }, (_, k) => Math.exp(-((k - 4) ** 2) / 8));
 
 /** Soft folds in the cloth beyond `flatRadius` of the centre (where the organ lies flat). */
 function foldOutside(geometry: PlaneGeometry, flatRadius: number, size: number): void {

@@ -1,8 +1,8 @@
 // The page's side of a load in the surface worker: start it, relay its progress, adopt
-// the built surface. Resolves null where no worker can run it (no Worker, as in node; the
+// the built surface, and keep the mesh the worker made for drawing it (`takeWorkerMesh`). Resolves null where no worker can run it (no Worker, as in node; the
 // worker could not start or load its WASM): the caller then loads in place.
 import { bloodstreamError } from "../errors.js";
-import { Surface, type SurfaceLimits } from "../surface.js";
+import { Surface, type MeshArrays, type SurfaceLimits } from "../surface.js";
 import type { FromWorker, LoadProgress, ToWorker } from "./messages.js";
 
 export interface WorkerLoad {
@@ -10,6 +10,16 @@ export interface WorkerLoad {
   maxBytes: number;
   signal?: AbortSignal;
   onProgress?: (progress: LoadProgress) => void;
+}
+
+/** The drawn mesh the worker sent with each surface it built (taken once). */
+const workerMeshes = new WeakMap<Surface, MeshArrays>();
+
+/** `surface.mesh()` as the worker made it, if `surface` came from the worker (once; null after, or for others). */
+export function takeWorkerMesh(surface: Surface): MeshArrays | null {
+  const mesh = workerMeshes.get(surface) ?? null;
+  workerMeshes.delete(surface);
+  return mesh;
 }
 
 export function loadInWorker(url: URL, load: WorkerLoad): Promise<Surface | null> {
@@ -44,7 +54,11 @@ export function loadInWorker(url: URL, load: WorkerLoad): Promise<Surface | null
       if (data.type === "error") return reject(bloodstreamError(data.kind, data.message));
       onProgress?.({ phase: "adopt", fraction: 0 });
       const onFraction = (fraction: number) => onProgress?.({ phase: "adopt", fraction });
-      Surface.fromPartsInSteps(data.parts, onFraction).then(resolve, reject);
+      const { mesh } = data;
+      Surface.fromPartsInSteps(data.parts, onFraction).then((surface) => {
+        workerMeshes.set(surface, mesh);
+        resolve(surface);
+      }, reject);
     };
     const message: ToWorker = { url: url.href, limits: load.limits, maxBytes: load.maxBytes };
     worker.postMessage(message);

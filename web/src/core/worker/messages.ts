@@ -1,6 +1,6 @@
 // What the page and the surface worker say to each other.
 import type { ErrorKind } from "../errors.js";
-import type { SurfaceLimits, SurfaceParts } from "../surface.js";
+import type { MeshArrays, SurfaceLimits, SurfaceParts } from "../surface.js";
 
 /** Where a load is: fetching the bytes, building the surface (in the worker), adopting it (the page). */
 export type LoadPhase = "fetch" | "build" | "adopt";
@@ -20,8 +20,8 @@ export interface ToWorker {
 
 export type FromWorker =
   | { type: "progress"; progress: LoadProgress }
-  /** Built: the parts travel as transferred buffers. */
-  | { type: "built"; parts: SurfaceParts }
+  /** Built: the parts and the drawn mesh (what `surface.mesh()` gives) travel as transferred buffers. */
+  | { type: "built"; parts: SurfaceParts; mesh: MeshArrays }
   /** The model could not be loaded: the core's error, to throw on the page. */
   | { type: "error"; kind: ErrorKind; message: string }
   /** The worker has no core (its WASM could not start): the page loads in place. */

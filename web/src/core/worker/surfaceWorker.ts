@@ -1,6 +1,7 @@
 // The surface worker: fetches a model, builds its Surface in this worker's own WASM
 // instance (the part of a load that cannot be cut short) and sends the built arrays to
-// the page, which adopts them with a copy. A module worker from a file: no blob or data
+// the page, which adopts them with a copy, with the mesh to draw (so the page does not
+// copy it out of its own WASM memory in one long task). A module worker from a file: no blob or data
 // URL, so a strict CSP (worker-src 'self') holds.
 import { errorMessage, isBloodstreamError } from "../errors.js";
 import { fetchSurface } from "../fetch.js";
@@ -32,8 +33,16 @@ async function load({ url, limits, maxBytes }: ToWorker): Promise<void> {
       onProgress: (progress) => onProgress({ type: "progress", progress }),
     });
     const parts = surface.toParts();
+    const mesh = surface.mesh();
     surface.free();
-    scope.postMessage({ type: "built", parts }, [parts.floats.buffer, parts.ints.buffer]);
+    const transfer = [
+      parts.floats.buffer,
+      parts.ints.buffer,
+      mesh.positions.buffer,
+      mesh.normals.buffer,
+      mesh.indices.buffer,
+    ];
+    scope.postMessage({ type: "built", parts, mesh }, transfer);
   } catch (e) {
     const kind = isBloodstreamError(e) ? e.kind : "io";
     scope.postMessage({ type: "error", kind, message: errorMessage(e) });
