@@ -6,8 +6,11 @@
 //   longestTaskMs: the longest main-thread task (PerformanceObserver "longtask", over 50 ms;
 //     0 when there is none) while <bloodstream-organ> loads the 1M-triangle bench organ
 //     through the surface worker (longestLoadTaskMs: from setting src to its load event), and
-//     while 5 cuts bleed (longestBleedTaskMs); longestTaskMs is the larger. The software
-//     renderer's own frames are long tasks too (longestFirstDrawTaskMs: drawing the 1M organ).
+//     while 5 cuts bleed (longestBleedTaskMs); longestTaskMs is the larger. Each is split into
+//     frame tasks (holding an animation frame: drawing, which under SwiftShader includes the
+//     software GPU work) and script tasks (ours: load steps, messages): ...FrameTaskMs and
+//     ...ScriptTaskMs. The software renderer's first frames of the 1M organ are long tasks
+//     too (longestFirstDrawTaskMs).
 // Nothing here asserts a time: it records what it measured.
 import { createReadStream, existsSync, statSync } from "node:fs";
 import { createServer, type Server } from "node:http";
@@ -54,22 +57,56 @@ function serve(): Promise<{ server: Server; base: string }> {
   );
 }
 
-/** Starts recording long tasks in the page (window.longTasks: durations, ms). */
+/**
+ * Starts recording long tasks in the page (window.longTasks: start, duration, ms) and the
+ * start of every animation frame callback (window.frameTimes): a long task holding one is
+ * a frame (drawing: three.js and, under SwiftShader, the software GPU work it waits on);
+ * one without is script (a load step, a message, the simulation's own work).
+ */
 async function watchLongTasks(page: Page): Promise<void> {
   await page.evaluate(() => {
-    const w = window as unknown as { longTasks: [number, number][] };
+    const w = window as unknown as { longTasks: [number, number][]; frameTimes: number[] };
     w.longTasks = [];
+    w.frameTimes = [];
     new PerformanceObserver((list) => {
       for (const e of list.getEntries()) w.longTasks.push([e.startTime, e.duration]);
     }).observe({ type: "longtask" });
+    // The frame's own start time (rAF's argument: before any of its callbacks ran).
+    const tick = (frameStart: number) => {
+      w.frameTimes.push(frameStart);
+      requestAnimationFrame(tick);
+    };
+    requestAnimationFrame(tick);
   });
 }
 
-/** The longest task recorded that started in [from, to) (page clock, ms); 0 when none. */
-async function longestTask(page: Page, from = 0, to = Infinity): Promise<number> {
+interface LongTasks {
+  /** The longest task of all; 0 when none. */
+  all: number;
+  /** The longest that held an animation frame (drawing). */
+  frame: number;
+  /** The longest that held none (script: loading steps, messages). */
+  script: number;
+  count: number;
+}
+
+/** The long tasks recorded that started in [from, to) (page clock, ms), frames and script apart. */
+async function longTasks(page: Page, from = 0, to = Infinity): Promise<LongTasks> {
   await page.evaluate(() => new Promise((r) => setTimeout(r, 300)));
-  const tasks = await page.evaluate(() => (window as unknown as { longTasks: [number, number][] }).longTasks);
-  return Math.max(0, ...tasks.filter(([start]) => start >= from && start < to).map(([, duration]) => duration));
+  const { tasks, frames } = await page.evaluate(() => {
+    const w = window as unknown as { longTasks: [number, number][]; frameTimes: number[] };
+    return { tasks: w.longTasks, frames: w.frameTimes };
+  });
+  const within = tasks.filter(([start]) => start >= from && start < to);
+  // Long task times are coarse (whole ms): a frame that started up to 2 ms before the task counts.
+  const isFrame = ([start, duration]: [number, number]) => frames.some((t) => t >= start - 2 && t <= start + duration);
+  const longest = (list: [number, number][]) => Math.max(0, ...list.map(([, duration]) => duration));
+  return {
+    all: longest(within),
+    frame: longest(within.filter(isFrame)),
+    script: longest(within.filter((t) => !isFrame(t))),
+    count: within.length,
+  };
 }
 
 /** Frames per second over `ms` of wall time, counted with requestAnimationFrame. */
@@ -150,7 +187,8 @@ describe("browser figures", () => {
     sources = await page.evaluate(() => window.bloodstream!.sourceCount());
     await watchLongTasks(page);
     const fpsFiveBleeds = await fps(page, FPS_WINDOW_MS);
-    const longestBleedTaskMs = await longestTask(page);
+    const bleedTasks = await longTasks(page);
+    const longestBleedTaskMs = bleedTasks.all;
     const moving = await page.evaluate(() => window.bloodstream!.stats().moving);
 
     // The 1M-triangle organ through <bloodstream-organ> (the surface worker), long tasks meanwhile.
@@ -172,8 +210,9 @@ describe("browser figures", () => {
     );
     await page.waitForTimeout(3000);
     const loadMs = load.end - load.start;
-    const longestLoadTaskMs = await longestTask(page, load.start, load.end);
-    const longestFirstDrawTaskMs = await longestTask(page, load.end);
+    const loadTasks = await longTasks(page, load.start, load.end);
+    const longestLoadTaskMs = loadTasks.all;
+    const longestFirstDrawTaskMs = (await longTasks(page, load.end)).all;
     const triangles = await page.evaluate(() => (document.getElementById("organ") as BloodstreamOrgan).info?.triangles);
 
     const figures = {
@@ -184,8 +223,13 @@ describe("browser figures", () => {
       movingFronts: moving,
       longestTaskMs: round(Math.max(longestLoadTaskMs, longestBleedTaskMs)),
       longestLoadTaskMs: round(longestLoadTaskMs),
+      longestLoadScriptTaskMs: round(loadTasks.script),
+      longestLoadFrameTaskMs: round(loadTasks.frame),
+      loadLongTasks: loadTasks.count,
       longestFirstDrawTaskMs: round(longestFirstDrawTaskMs),
       longestBleedTaskMs: round(longestBleedTaskMs),
+      longestBleedScriptTaskMs: round(bleedTasks.script),
+      longestBleedFrameTaskMs: round(bleedTasks.frame),
       loadTriangles: triangles,
       loadMs: round(loadMs),
       timeToFirstBloodMs: round(timeToFirstBloodMs),

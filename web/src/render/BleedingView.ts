@@ -72,6 +72,22 @@ interface Incoming {
   source: number;
 }
 
+/**
+ * A source's static blood in the order it came: groove records as the core gave them
+ * (SOURCE_BALL_STRIDE floats each, made into balls as the budget allows), or balls made
+ * already (a resting droplet, a pool's sheet) that wait behind them.
+ */
+interface RawGroove {
+  source: BleedSource;
+  records: Float32Array;
+  /** The first record not made into a ball yet (float index). */
+  next: number;
+  balls?: FieldBall[];
+}
+
+/** Groove records made into balls at a time (between looks at the clock). */
+const GROOVE_RUN = 64;
+
 /** Estimated bytes of one FieldBall object (the floats, the axis, the origin) plus its place in a tile's list. */
 const BYTES_PER_BALL_OBJECT = 160;
 
@@ -107,6 +123,8 @@ export class BleedingView extends Object3D<BleedingViewEventMap> {
   private readonly blocks = new Map<number, FrontBlock>();
   private incoming: Incoming[] = [];
   private incomingHead = 0;
+  /** The core's new groove records, oldest first, not yet made into balls (a flood of them, catching up, waits for the budget). */
+  private rawGrooves: RawGroove[] = [];
   /** Tiles blood was taken out of: redone first, whatever a front holds. */
   private readonly urgent = new Set<Tile>();
   /** A front hands its undrawn balls to the tiles once it holds this many (half a tile's length of groove: each tile is redone about twice as a front crosses it). */
@@ -204,7 +222,8 @@ export class BleedingView extends Object3D<BleedingViewEventMap> {
   get busy(): boolean {
     if (this.failed) return false;
     if (this.polygonizedLast > 0 || this.drops.count > 0 || this.blocks.size > 0) return true;
-    if (this.incomingHead < this.incoming.length || this.grid.pending.size > 0) return true;
+    if (this.incomingHead < this.incoming.length || this.rawGrooves.length > 0 || this.grid.pending.size > 0)
+      return true;
     return this.sources.some((s) => s.stop === null || (s.pools && s.poolGrew));
   }
 
@@ -236,6 +255,7 @@ export class BleedingView extends Object3D<BleedingViewEventMap> {
       keys.add(originKey(flat[i + 1], flat[i + 2], flat[i + 3]));
     }
     if (keys.size === 0) return 0;
+    this.makeGrooveBalls(Infinity); // removal is rare: every record a ball first, so it can be found
     const removed = new Set<FieldBall>();
     const named = (b: FieldBall) => {
       const hit = b.origin !== undefined && keys.has(originKey(b.origin[0], b.origin[1], b.origin[2]));
@@ -276,7 +296,9 @@ export class BleedingView extends Object3D<BleedingViewEventMap> {
 
   /** Work left for later updates (the frame budget ran out): static balls not yet in the tiles, tiles not yet polygonized. */
   backlog(): { queued: number; pendingTiles: number } {
-    return { queued: this.incoming.length - this.incomingHead, pendingTiles: this.grid.pending.size };
+    let raw = 0;
+    for (const g of this.rawGrooves) raw += (g.records.length - g.next) / SOURCE_BALL_STRIDE;
+    return { queued: this.incoming.length - this.incomingHead + raw, pendingTiles: this.grid.pending.size };
   }
 
   /** Frees what the view made: meshes, geometries, its material, and (on a Mesh) the Bleeding and Surface. */
@@ -323,20 +345,49 @@ export class BleedingView extends Object3D<BleedingViewEventMap> {
 
   /** Takes queued static balls into the tiles, oldest first, until `deadline` (ms); a front's own go to its block as undrawn. */
   private takeIncoming(deadline: number): void {
-    const queue = this.incoming;
-    let i = this.incomingHead;
-    while (i < queue.length) {
-      if ((i - this.incomingHead) % 16 === 15 && performance.now() > deadline) break;
-      const { ball, source } = queue[i++];
-      const tiles = this.grid.addBall(ball);
-      this.maxReach = Math.max(this.maxReach, reach(ball));
-      this.blocks.get(source)?.undrawn.push({ ball, tiles });
-      this.ballCount++;
+    let made = false;
+    for (;;) {
+      const queue = this.incoming;
+      let i = this.incomingHead;
+      while (i < queue.length) {
+        if ((i - this.incomingHead) % 16 === 15 && performance.now() > deadline) break;
+        const { ball, source } = queue[i++];
+        const tiles = this.grid.addBall(ball);
+        this.maxReach = Math.max(this.maxReach, reach(ball));
+        this.blocks.get(source)?.undrawn.push({ ball, tiles });
+        this.ballCount++;
+      }
+      const done = i === queue.length;
+      if (done) {
+        this.incoming = [];
+        this.incomingHead = 0;
+      } else this.incomingHead = i;
+      // The queue is empty: the next run of the core's records while the budget lasts (one
+      // run an update whatever the budget, so a starved one still makes progress).
+      if (!done || this.rawGrooves.length === 0 || (made && performance.now() > deadline)) return;
+      this.makeGrooveBalls(GROOVE_RUN);
+      made = true;
     }
-    if (i === queue.length) {
-      this.incoming = [];
-      this.incomingHead = 0;
-    } else this.incomingHead = i;
+  }
+
+  /** Makes up to `count` of the oldest waiting groove records into balls (queued as static). */
+  private makeGrooveBalls(count: number): void {
+    let left = count;
+    while (left > 0 && this.rawGrooves.length > 0) {
+      const raw = this.rawGrooves[0];
+      if (raw.balls) {
+        this.rawGrooves.shift();
+        this.addStatic(raw.source.id, raw.balls);
+        left -= raw.balls.length;
+        continue;
+      }
+      const end = Math.min(raw.records.length, raw.next + Math.min(left, 1 << 30) * SOURCE_BALL_STRIDE);
+      const run = raw.records.subarray(raw.next, end);
+      left -= run.length / SOURCE_BALL_STRIDE;
+      raw.next = end;
+      if (raw.next >= raw.records.length) this.rawGrooves.shift();
+      this.addStatic(raw.source.id, raw.source.grooveBalls(run, SOURCE_BALL_STRIDE));
+    }
   }
 
   /**
@@ -401,6 +452,7 @@ export class BleedingView extends Object3D<BleedingViewEventMap> {
     this.blocks.clear();
     this.incoming = [];
     this.incomingHead = 0;
+    this.rawGrooves = [];
     this.urgent.clear();
     this.grid.clear();
     this.wounds.clear();
@@ -421,7 +473,7 @@ export class BleedingView extends Object3D<BleedingViewEventMap> {
     }
   }
 
-  /** Every source's new groove balls, taken from the core in one call. */
+  /** Every source's new groove records, taken from the core in one call; made into balls within the budget (`takeIncoming`). */
   private layGrooves(): void {
     const all = this.bleeding.takeAllNewBalls();
     let i = 0;
@@ -430,7 +482,7 @@ export class BleedingView extends Object3D<BleedingViewEventMap> {
       let end = i;
       while (end < all.length && all[end] === id) end += SOURCE_BALL_STRIDE;
       const source = this.sources[id];
-      if (source) this.addStatic(source.id, source.grooveBalls(all.subarray(i, end), SOURCE_BALL_STRIDE));
+      if (source) this.rawGrooves.push({ source, records: all.subarray(i, end), next: 0 });
       i = end;
     }
   }
@@ -455,7 +507,7 @@ export class BleedingView extends Object3D<BleedingViewEventMap> {
     const radius = dropletRadius(d, this.options.dropletRadius);
     // A droplet come to rest becomes a static ball, so its tiles can freeze.
     if (d.stop !== null && source.stop === null) {
-      this.addStatic(source.id, [source.rest(d, radius, this.bloodTime)]);
+      this.addAfterGrooves(source, [source.rest(d, radius, this.bloodTime)]);
       const { id } = source;
       this.emit("stop", {
         source: id,
@@ -468,7 +520,7 @@ export class BleedingView extends Object3D<BleedingViewEventMap> {
     if (source.pools && this.time - source.polled >= POOL_POLL) {
       source.polled = this.time;
       const pool = this.bleeding.pool(source.id);
-      if (pool) this.addStatic(source.id, source.poolBalls(pool, this.surface, this.bloodTime));
+      if (pool) this.addAfterGrooves(source, source.poolBalls(pool, this.surface, this.bloodTime));
     }
     const block = this.blocks.get(source.id);
     if (d.stop !== null) {
@@ -497,6 +549,12 @@ export class BleedingView extends Object3D<BleedingViewEventMap> {
       this.fronts.add(block.mesh);
     }
     return block;
+  }
+
+  /** Queues static balls behind the groove records still waiting (else at once): the tiles take them in the order they came. */
+  private addAfterGrooves(source: BleedSource, balls: FieldBall[]): void {
+    if (this.rawGrooves.length === 0) this.addStatic(source.id, balls);
+    else this.rawGrooves.push({ source, records: new Float32Array(0), next: 0, balls });
   }
 
   private addStatic(source: number, balls: FieldBall[]): void {
