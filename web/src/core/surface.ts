@@ -82,8 +82,8 @@ function asBytes(bytes: unknown): Uint8Array {
   throw bloodstreamError("argument", `model bytes must be a Uint8Array, ArrayBuffer or typed array, got ${what}`);
 }
 
-/** Values a step copies into WASM memory at once (8 MB of floats). */
-const CHUNK = 1 << 20;
+/** Values a step copies into WASM memory at once (2 MB of floats: 8 MB took a long task of its own on a busy page). */
+const CHUNK = 1 << 18;
 
 function chunks<T extends Float64Array | Uint32Array>(values: T): T[] {
   const out: T[] = [];

@@ -116,12 +116,16 @@ export class Demo {
     this.renderer.setAnimationLoop((t) => this.frame(t));
   }
 
-  /** Shows a new organ; the old one (and all blood) is freed. Takes ownership of `surface`. */
-  setSurface(surface: Surface, name: string, sha256: string | null = null): void {
-    this.stage.show(surface, name);
+  /**
+   * Shows a new organ (in steps, so a large one never blocks the page long); the old one
+   * (and all blood) is freed. Takes ownership of `surface`. False: another organ came first.
+   */
+  async setSurface(surface: Surface, name: string, sha256: string | null = null): Promise<boolean> {
+    if (!(await this.stage.showInSteps(surface, name))) return false;
     this.modelSha256 = sha256;
     this.bleedingOptionsChanged();
     this.training.restart();
+    return true;
   }
 
   /** Turns the organ (degrees); gravity stays world-down. */

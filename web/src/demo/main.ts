@@ -142,11 +142,11 @@ async function show(demo: Demo, source: ModelSource): Promise<boolean> {
       // Load progress (the stage's bar): the surface is built in a worker, the page stays live.
       const onProgress = (p: LoadProgress) => progress.show(p);
       const surface = await fetchSurface(source.url, { units, onProgress }).finally(() => progress.hide());
-      demo.setSurface(surface, source.name, await hashOf(fetch(source.url).then((r) => r.arrayBuffer())));
+      await demo.setSurface(surface, source.name, await hashOf(fetch(source.url).then((r) => r.arrayBuffer())));
     } else {
       const { surface, name } = await surfaceFromFiles(source.files, { units });
       const file = source.files.find((f) => f.name === name);
-      demo.setSurface(surface, name, file ? await hashOf(file.arrayBuffer()) : null);
+      await demo.setSurface(surface, name, file ? await hashOf(file.arrayBuffer()) : null);
     }
     shownSource = source;
     showError(null);
