@@ -143,9 +143,13 @@ class ScriptedBleeding {
   }
 }
 
+/**
+ * A view on a scripted bleeding. No frame budget (1e6 ms): what an update draws, and so
+ * every count of polygonizations, does not depend on how busy the machine is.
+ */
 function makeView(length: number, stop: StopReason) {
   const bleeding = new ScriptedBleeding(length, stop);
-  const view = new BleedingView(bleeding as unknown as Bleeding);
+  const view = new BleedingView(bleeding as unknown as Bleeding, { frameBudget: 1e6 });
   return { bleeding, view };
 }
 
@@ -271,7 +275,7 @@ describe("BleedingView", () => {
   it("gives every groove vertex its blood's data in the color attribute: born s, depth mm, groove 1 / droplet 0", () => {
     const bleeding = new ScriptedBleeding(0.05, "max-length");
     bleeding.sections[0] = [0.003, 0.0006];
-    const view = new BleedingView(bleeding as unknown as Bleeding);
+    const view = new BleedingView(bleeding as unknown as Bleeding, { frameBudget: 1e6 });
     view.addSource([0, 0, 0]);
     for (let i = 0; i < 45; i++) view.update(1 / 60);
     const front = meshesNamed(view, "front")[0];
@@ -301,7 +305,7 @@ describe("BleedingView", () => {
     bleeding.options.widthModel = "thin-film";
     bleeding.sections[0] = [0.0024, 0.0005];
     bleeding.sections[1] = [0.0048, 0.0009];
-    const view = new BleedingView(bleeding as unknown as Bleeding, { woundMarks: false });
+    const view = new BleedingView(bleeding as unknown as Bleeding, { woundMarks: false, frameBudget: 1e6 });
     view.addSource([0, 0, 0]);
     view.addSource([0.03, 0, 0]);
     for (let i = 0; i < 60 * 3; i++) view.update(1 / 60);
@@ -320,7 +324,7 @@ describe("BleedingView", () => {
     const fixed = new ScriptedBleeding(0.05, "max-length");
     fixed.options.widthModel = "fixed";
     fixed.sections[0] = [0.0024, 0.0005];
-    const paper = new BleedingView(fixed as unknown as Bleeding, { woundMarks: false });
+    const paper = new BleedingView(fixed as unknown as Bleeding, { woundMarks: false, frameBudget: 1e6 });
     paper.addSource([0, 0, 0]);
     for (let i = 0; i < 60 * 3; i++) paper.update(1 / 60);
     const tube = section(paper, 0);
