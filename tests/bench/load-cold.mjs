@@ -1,5 +1,5 @@
-// One cold load in this (fresh) node process, printed as JSON: `ours` is Surface.fromBytes
-// (WASM, the built package in dist/), `three` is what a three.js user builds instead:
+// One cold load in this (fresh) node process, printed as JSON: `ours` is initCore (compile and
+// instantiate the module) + Surface.fromBytes (WASM, the built package in dist/), `three` is what a three.js user builds instead:
 // GLTFLoader.parse + mergeVertices (normal and uv dropped) + three-mesh-bvh's MeshBVH.
 //
 //   node tests/bench/load-cold.mjs ours|three MODEL.glb
@@ -17,8 +17,9 @@ async function ours() {
   const surface = Surface.fromBytes(bytes);
   const t2 = performance.now();
   const { triangles } = surface.info();
+  // Cold means the module too: compiling and instantiating it counts (initMs shows how much).
   // WASM memory never shrinks: its size after the load is the load's peak.
-  return { triangles, initMs: t1 - t0, loadMs: t2 - t1, peakBytes: wasmMemoryBytes() };
+  return { triangles, initMs: t1 - t0, loadMs: t2 - t0, peakBytes: wasmMemoryBytes() };
 }
 
 async function three() {

@@ -5,6 +5,7 @@ import { execFileSync } from "node:child_process";
 import { fileURLToPath } from "node:url";
 import * as THREE from "three";
 import { beforeAll, describe, expect, it } from "vitest";
+import type { MeshBVH } from "three-mesh-bvh";
 import { initNode, Surface } from "../../web/src/core/node.js";
 import { native, SPHERE_PATH, sphereBytes, threeStack, timeMs } from "./core-fixture.js";
 import { recordResults } from "./results.js";
@@ -16,15 +17,57 @@ const ROUNDS = 3;
 /** The least disturbed of `ROUNDS` runs. */
 const bestMs = (run: () => void) => Math.min(...Array.from({ length: ROUNDS }, () => timeMs(run)));
 
-function cold(which: "ours" | "three"): { triangles: number; loadMs: number; peakBytes?: number } {
+function cold(which: "ours" | "three"): { triangles: number; loadMs: number; initMs?: number; peakBytes?: number } {
   return JSON.parse(execFileSync(process.execPath, [COLD, which, SPHERE_PATH], { encoding: "utf8" }));
 }
 
-/** Deterministic points in a box (exact integer LCG). */
-function pointsIn(min: number[], max: number[], count: number, seed = 11): Float64Array {
+/** A deterministic generator in [0, 1) (exact integer LCG). */
+function lcg(seed: number): () => number {
   let s = seed;
-  const next = () => (s = (Math.imul(s, 1103515245) + 12345) >>> 1) / 2 ** 31;
+  return () => (s = (Math.imul(s, 1103515245) + 12345) >>> 1) / 2 ** 31;
+}
+
+/** Deterministic points in a box. */
+function pointsIn(min: number[], max: number[], count: number, seed = 11): Float64Array {
+  const next = lcg(seed);
   return Float64Array.from({ length: 3 * count }, (_, i) => min[i % 3] + next() * (max[i % 3] - min[i % 3]));
+}
+
+/**
+ * Deterministic points on the surface: a uniformly random face (of the welded geometry, the
+ * same faces as ours), a uniformly random point of it, each coordinate moved by up to ±`spread`.
+ */
+function pointsNear(geometry: THREE.BufferGeometry, count: number, spread: number, seed = 5): Float64Array {
+  const next = lcg(seed);
+  const index = geometry.index!.array;
+  const position = geometry.getAttribute("position");
+  const faces = index.length / 3;
+  const out = new Float64Array(3 * count);
+  const corner = new THREE.Vector3();
+  for (let i = 0; i < count; i++) {
+    const f = Math.min(faces - 1, Math.floor(next() * faces));
+    let [u, v] = [next(), next()];
+    if (u + v > 1) [u, v] = [1 - u, 1 - v];
+    const weights = [1 - u - v, u, v];
+    for (let c = 0; c < 3; c++) {
+      corner.fromBufferAttribute(position, index[3 * f + c]);
+      for (let k = 0; k < 3; k++) out[3 * i + k] += weights[c] * corner.getComponent(k);
+    }
+    for (let k = 0; k < 3; k++) out[3 * i + k] += (2 * next() - 1) * spread;
+  }
+  return out;
+}
+
+/** Closest-point queries per second, ours and MeshBVH's, on the same points. */
+function closestQps(surface: Surface, bvh: MeshBVH, points: Float64Array): { ours: number; bvh: number } {
+  const count = points.length / 3;
+  const oursMs = bestMs(() => surface.closestPoints(points));
+  const target = { point: new THREE.Vector3(), distance: 0, faceIndex: 0 };
+  const p = new THREE.Vector3();
+  const bvhMs = bestMs(() => {
+    for (let i = 0; i < count; i++) bvh.closestPointToPoint(p.fromArray(points, 3 * i), target);
+  });
+  return { ours: Math.round(count / (oursMs / 1000)), bvh: Math.round(count / (bvhMs / 1000)) };
 }
 
 beforeAll(initNode);
@@ -41,21 +84,24 @@ describe("surface figures", () => {
 
     const surface = Surface.fromBytes(sphereBytes());
     const { bbox } = surface.info();
-    const { bvh } = await threeStack(sphereBytes());
-    const points = pointsIn(bbox.min, bbox.max, QUERIES);
-    const closestOursMs = bestMs(() => surface.closestPoints(points));
-    const target = { point: new THREE.Vector3(), distance: 0, faceIndex: 0 };
-    const p = new THREE.Vector3();
-    const closestBvhMs = bestMs(() => {
-      for (let i = 0; i < QUERIES; i++) bvh.closestPointToPoint(p.fromArray(points, 3 * i), target);
-    });
-    // Rays from each point through the centre: every one hits.
+    const { geometry, bvh } = await threeStack(sphereBytes());
+    const diagonal = Math.hypot(...bbox.max.map((m, k) => m - bbox.min[k]));
+    // Closest points where they are asked for (a cut, a tool tip, a drop): near the surface,
+    // within ±2% of the model's size. Points spread through the box are kept as a second
+    // figure: inside a closed organ they are far from every face at once, the worst case.
+    const near = closestQps(surface, bvh, pointsNear(geometry, QUERIES, 0.02 * diagonal));
+    const spread = closestQps(surface, bvh, pointsIn(bbox.min, bbox.max, QUERIES));
+    // Picking rays: from one model size outside, along the outward direction from the
+    // centre, aimed at a point on the surface (so every ray hits).
     const centre = bbox.min.map((m, k) => (m + bbox.max[k]) / 2);
+    const targets = pointsNear(geometry, QUERIES, 0, 9);
     const rays = new Float64Array(6 * QUERIES);
     for (let i = 0; i < QUERIES; i++) {
+      const out = [0, 1, 2].map((k) => targets[3 * i + k] - centre[k]);
+      const length = Math.hypot(...out) || 1;
       for (let k = 0; k < 3; k++) {
-        rays[6 * i + k] = points[3 * i + k];
-        rays[6 * i + 3 + k] = centre[k] - points[3 * i + k];
+        rays[6 * i + k] = targets[3 * i + k] + (out[k] / length) * diagonal;
+        rays[6 * i + 3 + k] = targets[3 * i + k] - rays[6 * i + k];
       }
     }
     let hitsOurs = 0;
@@ -87,9 +133,16 @@ describe("surface figures", () => {
       nativeMs: Math.round(figures.nativeMs),
       nativeSpeedup: +(three.loadMs / figures.nativeMs).toFixed(2),
       bytesPerTriangle: Math.round((ours.peakBytes ?? 0) / ours.triangles),
-      closestOursQps: qps(closestOursMs),
-      closestBvhQps: qps(closestBvhMs),
-      closestSpeedup: +(closestBvhMs / closestOursMs).toFixed(2),
+      oursInitMs: Math.round(ours.initMs ?? 0),
+      closestOursQps: near.ours,
+      closestBvhQps: near.bvh,
+      closestSpeedup: +(near.ours / near.bvh).toFixed(2),
+      closestPoints:
+        "near the surface: a random point of a random face, each coordinate moved by up to ±2% of the model size",
+      closestInBoxOursQps: spread.ours,
+      closestInBoxBvhQps: spread.bvh,
+      closestInBoxSpeedup: +(spread.ours / spread.bvh).toFixed(2),
+      raycastRays: "picking: from one model size outside, toward a random point of a random face",
       raycastOursQps: qps(raycastOursMs),
       raycastBvhQps: qps(raycastBvhMs),
       raycastSpeedup: +(raycastBvhMs / raycastOursMs).toFixed(2),

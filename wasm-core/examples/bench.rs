@@ -28,6 +28,29 @@ pub fn random_points(count: usize, min: [f64; 3], max: [f64; 3]) -> Vec<f64> {
         .collect()
 }
 
+/// Points on the surface (a random face, a random point of it), each coordinate
+/// moved by up to ±`spread`.
+fn points_near(surface: &Surface, count: usize, spread: f64, seed: u64) -> Vec<DVec3> {
+    let mut s = seed;
+    let mut next = || {
+        s = (s * 1103515245 + 12345) % 2147483648;
+        s as f64 / 2147483648.0
+    };
+    let faces = surface.face_count();
+    (0..count)
+        .map(|_| {
+            let face = ((next() * f64::from(faces)) as u32).min(faces.saturating_sub(1));
+            let (mut u, mut v) = (next(), next());
+            if u + v > 1.0 {
+                (u, v) = (1.0 - u, 1.0 - v);
+            }
+            let [a, b, c] = surface.corners(face);
+            let jitter = DVec3::new(next(), next(), next()) * 2.0 - 1.0;
+            a * (1.0 - u - v) + b * u + c * v + jitter * spread
+        })
+        .collect()
+}
+
 const ROUNDS: usize = 3;
 const WALK_ROUNDS: usize = 2;
 
@@ -74,11 +97,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         std::fs::write(format!("{dir}/tracks.f64"), bytes(&flat))?;
     }
 
-    let queries = random_points(20_000, info.bbox.min, info.bbox.max);
-    let points: Vec<DVec3> = queries
-        .chunks_exact(3)
-        .map(|c| DVec3::new(c[0], c[1], c[2]))
-        .collect();
+    // Queries as tests/bench/load.figures.ts asks them: closest points near the surface
+    // (a random point of a random face, moved by up to ±2% of the model size per axis),
+    // picking rays from one model size outside toward a random point of a random face.
+    let points = points_near(&surface, 20_000, 0.02 * surface.scale(), 5);
     let t = Instant::now();
     let mut sink = 0.0;
     for &p in &points {
@@ -86,14 +108,20 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     }
     let closest_qps = points.len() as f64 / (ms(t) / 1e3);
     let centre = (DVec3::from(info.bbox.min) + DVec3::from(info.bbox.max)) * 0.5;
+    let rays: Vec<(DVec3, DVec3)> = points_near(&surface, 20_000, 0.0, 9)
+        .into_iter()
+        .map(|target| {
+            let origin = target + (target - centre).normalize_or_zero() * surface.scale();
+            (origin, target - origin)
+        })
+        .collect();
     let t = Instant::now();
-    for &p in &points {
-        // From each point toward the centre: every ray hits.
-        if let Some(hit) = surface.ray_cast(p, centre - p, f64::INFINITY) {
+    for &(origin, direction) in &rays {
+        if let Some(hit) = surface.ray_cast(origin, direction, f64::INFINITY) {
             sink += hit.distance;
         }
     }
-    let ray_qps = points.len() as f64 / (ms(t) / 1e3);
+    let ray_qps = rays.len() as f64 / (ms(t) / 1e3);
     println!(
         "{{\"triangles\":{},\"parseMs\":{parse_ms:.1},\"buildMs\":{build_ms:.1},\"nativeMs\":{:.1},\
          \"traces\":{traces},\"crossings\":{crossings},\"nativeCrossingsPerSec\":{:.0},\

@@ -10,10 +10,12 @@ pub(crate) struct Csr {
 }
 
 impl Csr {
-    /// Rows from (row, item) pairs, items kept in the order given.
-    fn from_pairs(rows: usize, pairs: &[(u32, u32)]) -> Csr {
+    /// Rows from (row, item) pairs, items kept in the order given. `pairs` makes
+    /// the pairs afresh: once to count the rows, once to fill them (no list of
+    /// pairs is stored).
+    fn from_pairs<I: Iterator<Item = (u32, u32)>>(rows: usize, pairs: impl Fn() -> I) -> Csr {
         let mut offsets = vec![0u32; rows + 1];
-        for &(row, _) in pairs {
+        for (row, _) in pairs() {
             if let Some(o) = offsets.get_mut(row as usize + 1) {
                 *o += 1;
             }
@@ -24,8 +26,8 @@ impl Csr {
             *o = total;
         }
         let mut fill = offsets.clone();
-        let mut items = vec![0u32; pairs.len()];
-        for &(row, item) in pairs {
+        let mut items = vec![0u32; total as usize];
+        for (row, item) in pairs() {
             if let Some(slot) = fill.get_mut(row as usize) {
                 if let Some(target) = items.get_mut(*slot as usize) {
                     *target = item;
@@ -161,19 +163,21 @@ pub(crate) fn build(vertex_count: usize, triangles: &[[u32; 3]]) -> Adjacency {
         }
     }
 
-    let face_pairs: Vec<(u32, u32)> = triangles
-        .iter()
-        .enumerate()
-        .flat_map(|(f, t)| t.iter().map(move |&v| (v, f as u32)))
-        .collect();
-    let edge_pairs: Vec<(u32, u32)> = edges
-        .iter()
-        .enumerate()
-        .flat_map(|(e, edge)| edge.vertices.iter().map(move |&v| (v, e as u32)))
-        .collect();
+    let face_pairs = || {
+        triangles
+            .iter()
+            .enumerate()
+            .flat_map(|(f, t)| t.iter().map(move |&v| (v, f as u32)))
+    };
+    let edge_pairs = || {
+        edges
+            .iter()
+            .enumerate()
+            .flat_map(|(e, edge)| edge.vertices.iter().map(move |&v| (v, e as u32)))
+    };
     Adjacency {
-        vertex_faces: Csr::from_pairs(vertex_count, &face_pairs),
-        vertex_edges: Csr::from_pairs(vertex_count, &edge_pairs),
+        vertex_faces: Csr::from_pairs(vertex_count, face_pairs),
+        vertex_edges: Csr::from_pairs(vertex_count, edge_pairs),
         edges,
         face_edges,
         on_boundary,

@@ -53,21 +53,37 @@ pub(crate) fn weld_and_clean(soup: &TriangleSoup, options: &SurfaceOptions) -> R
     })?;
     let mut laps = super::phase::Laps::start();
     let diagonal = (max - min).length();
-    let mut welder = Welder::new(min, options.weld_tolerance * diagonal, count);
+    // The soup vertices in order of first use by a triangle: the order they weld in.
     let mut welded_id = vec![u32::MAX; count];
+    let mut used: Vec<DVec3> = Vec::with_capacity(count);
+    let mut used_ids: Vec<u32> = Vec::with_capacity(count);
+    chunked(soup.triangles.len(), |range| {
+        for t in soup.triangles.get(range).unwrap_or_default() {
+            for &v in t {
+                if let Some(slot) = welded_id.get_mut(v as usize) {
+                    if *slot == u32::MAX {
+                        *slot = 0;
+                        used.push(soup.positions.get(v as usize).copied().unwrap_or_default());
+                        used_ids.push(v);
+                    }
+                }
+            }
+        }
+    });
+    let mut welder = Welder::new(&used, min, options.weld_tolerance * diagonal);
+    chunked(used_ids.len(), |range| {
+        for i in range {
+            let id = welder.insert(i);
+            if let Some(slot) = used_ids.get(i).and_then(|&v| welded_id.get_mut(v as usize)) {
+                *slot = id;
+            }
+        }
+    });
     let mut kept = Vec::with_capacity(soup.triangles.len());
     let mut dropped = 0;
     chunked(soup.triangles.len(), |range| {
         for t in soup.triangles.get(range).unwrap_or_default() {
-            let ids = t.map(|v| {
-                let mut spare = u32::MAX;
-                let slot = welded_id.get_mut(v as usize).unwrap_or(&mut spare);
-                if *slot == u32::MAX {
-                    let p = soup.positions.get(v as usize).copied().unwrap_or_default();
-                    *slot = welder.insert(p);
-                }
-                *slot
-            });
+            let ids = t.map(|v| welded_id.get(v as usize).copied().unwrap_or(0));
             let corners = ids.map(|v| {
                 welder
                     .positions
@@ -123,55 +139,69 @@ pub(crate) fn weld_and_clean(soup: &TriangleSoup, options: &SurfaceOptions) -> R
 
 /// The triangles less any repeat of an earlier one (the same three vertices, either
 /// winding): a duplicate adds nothing the walk can use and would make its edges
-/// look non-manifold. Sorting packed keys, not hashing: a 64-bit key when the ids
-/// fit 21 bits each (2M vertices), else 128 bits.
+/// look non-manifold. Hash-free: a counting sort groups the faces by their lowest
+/// vertex, and only each (small) group is sorted by the other two.
 fn without_duplicates(triangles: Vec<[u32; 3]>, vertices: usize) -> Vec<[u32; 3]> {
     let sorted = |t: &[u32; 3]| {
         let mut k = *t;
         k.sort_unstable();
         k
     };
-    if vertices <= 1 << 21 {
-        remove_repeats(triangles, |t| {
-            let [a, b, c] = sorted(t).map(u64::from);
-            (a << 42) | (b << 21) | c
-        })
-    } else {
-        remove_repeats(triangles, |t| {
-            let [a, b, c] = sorted(t).map(u128::from);
-            (a << 64) | (b << 32) | c
-        })
+    let mut offsets = vec![0u32; vertices + 1];
+    for t in &triangles {
+        if let Some(o) = offsets.get_mut(sorted(t)[0] as usize + 1) {
+            *o += 1;
+        }
     }
-}
-
-/// Keeps the first triangle of each key. Sorts the keys once to find those that
-/// repeat (usually none: then nothing else is done).
-fn remove_repeats<K: Ord + Copy>(
-    triangles: Vec<[u32; 3]>,
-    key: impl Fn(&[u32; 3]) -> K,
-) -> Vec<[u32; 3]> {
-    let mut keys: Vec<K> = triangles.iter().map(&key).collect();
-    keys.sort_unstable();
-    let mut repeated: Vec<K> = keys
-        .windows(2)
-        .filter_map(|w| match *w {
-            [a, b] if a == b => Some(a),
-            _ => None,
-        })
-        .collect();
-    if repeated.is_empty() {
+    let mut total = 0;
+    for o in offsets.iter_mut() {
+        total += *o;
+        *o = total;
+    }
+    // Per group: (the two upper vertices, packed; the face), filled in face order.
+    let mut groups = vec![(0u64, 0u32); triangles.len()];
+    let mut fill = offsets.clone();
+    for (i, t) in triangles.iter().enumerate() {
+        let [a, b, c] = sorted(t);
+        if let Some(at) = fill.get_mut(a as usize) {
+            if let Some(slot) = groups.get_mut(*at as usize) {
+                *slot = ((u64::from(b) << 32) | u64::from(c), i as u32);
+            }
+            *at += 1;
+        }
+    }
+    let mut repeats = Vec::new();
+    for bounds in offsets.windows(2) {
+        let &[start, end] = bounds else { continue };
+        let Some(group) = groups.get_mut(start as usize..end as usize) else {
+            continue;
+        };
+        if group.len() < 2 {
+            continue;
+        }
+        // By key, then face: the first of each key is the earliest face.
+        group.sort_unstable();
+        for pair in group.windows(2) {
+            if let &[(k0, _), (k1, later)] = pair {
+                if k0 == k1 {
+                    repeats.push(later);
+                }
+            }
+        }
+    }
+    if repeats.is_empty() {
         return triangles;
     }
-    repeated.dedup();
-    let mut taken = vec![false; repeated.len()];
+    let mut repeated = vec![false; triangles.len()];
+    for f in repeats {
+        if let Some(r) = repeated.get_mut(f as usize) {
+            *r = true;
+        }
+    }
     triangles
         .into_iter()
-        .filter(|t| match repeated.binary_search(&key(t)) {
-            Ok(i) => taken
-                .get_mut(i)
-                .is_some_and(|seen| !std::mem::replace(seen, true)),
-            Err(_) => true,
-        })
+        .zip(repeated)
+        .filter_map(|(t, r)| (!r).then_some(t))
         .collect()
 }
 

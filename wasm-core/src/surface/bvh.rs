@@ -128,64 +128,80 @@ impl Bvh {
     }
 
     /// Closest face to `p`; `None` only when there are no faces or `p` is not finite.
+    /// Near child first; each box's squared distance is computed once, kept on the
+    /// stack with it, and compared again when popped (the best may have shrunk).
     pub(crate) fn closest(
         &self,
         p: DVec3,
         positions: &[DVec3],
         triangles: &[[u32; 3]],
     ) -> Option<Hit> {
-        if self.nodes.is_empty() || !p.is_finite() {
+        let root = self.nodes.first()?;
+        if !p.is_finite() {
             return None;
         }
-        let mut best: Option<Hit> = None;
-        let mut stack = vec![0usize];
-        while let Some(index) = stack.pop() {
-            let Some(node) = self.nodes.get(index) else {
-                continue;
-            };
-            let limit = best.as_ref().map_or(f64::INFINITY, |h| h.distance_squared);
-            if box_distance_squared(p, node.min, node.max) >= limit {
+        let mut best = Hit {
+            face: u32::MAX,
+            bary: DVec3::ZERO,
+            distance_squared: f64::INFINITY,
+        };
+        let reach = |index: u32| {
+            self.nodes
+                .get(index as usize)
+                .map_or(f64::INFINITY, |n| box_distance_squared(p, n.min, n.max))
+        };
+        let mut stack: Vec<(u32, f64)> = Vec::with_capacity(64);
+        stack.push((0, box_distance_squared(p, root.min, root.max)));
+        while let Some((index, distance)) = stack.pop() {
+            if distance >= best.distance_squared {
                 continue;
             }
+            let Some(node) = self.nodes.get(index as usize) else {
+                continue;
+            };
             if node.count == 0 {
-                // Visit the nearer child first (pushed last).
-                let (a, b) = (node.first as usize, node.first as usize + 1);
-                let da = self
-                    .nodes
-                    .get(a)
-                    .map_or(f64::INFINITY, |n| box_distance_squared(p, n.min, n.max));
-                let db = self
-                    .nodes
-                    .get(b)
-                    .map_or(f64::INFINITY, |n| box_distance_squared(p, n.min, n.max));
-                if da < db {
-                    stack.extend([b, a]);
+                let (a, b) = (node.first, node.first + 1);
+                let (da, db) = (reach(a), reach(b));
+                // The nearer is pushed last, popped first; the farther only if it can still win.
+                let (near, far) = if da < db {
+                    ((a, da), (b, db))
                 } else {
-                    stack.extend([a, b]);
+                    ((b, db), (a, da))
+                };
+                if far.1 < best.distance_squared {
+                    stack.push(far);
+                }
+                if near.1 < best.distance_squared {
+                    stack.push(near);
                 }
                 continue;
             }
-            let start = node.first as usize;
-            let end = start + node.count as usize;
-            for &face in self.order.get(start..end).unwrap_or(&[]) {
+            for &face in self.leaf(node) {
                 let Some(t) = triangles.get(face as usize) else {
                     continue;
                 };
                 let [a, b, c] =
                     t.map(|v| positions.get(v as usize).copied().unwrap_or(DVec3::ZERO));
+                // No point of the face is nearer than its plane: most faces a query
+                // reaches are rejected here, before the exact test.
+                let n = (b - a).cross(c - a);
+                let (height, nn) = (n.dot(p - a), n.length_squared());
+                if nn > 0.0 && height * height >= best.distance_squared * nn {
+                    continue;
+                }
                 let bary = closest_barycentric(p, a, b, c);
                 let q = a * bary.x + b * bary.y + c * bary.z;
                 let d = p.distance_squared(q);
-                if best.as_ref().is_none_or(|h| d < h.distance_squared) {
-                    best = Some(Hit {
+                if d < best.distance_squared {
+                    best = Hit {
                         face,
                         bary,
                         distance_squared: d,
-                    });
+                    };
                 }
             }
         }
-        best
+        (best.face != u32::MAX).then_some(best)
     }
 }
 

@@ -14,6 +14,7 @@ mod parts;
 pub use parts::{Adoption, SurfaceParts};
 mod phase;
 mod point;
+mod radix;
 mod ray;
 pub mod tolerance;
 mod triangle;

@@ -115,6 +115,8 @@ fn slab_entry(origin: DVec3, inverse: DVec3, min: DVec3, max: DVec3, limit: f64)
 }
 
 /// Möller–Trumbore: t > 0 and the barycentrics of the hit, either side of the face.
+/// Rejects as soon as one coordinate falls outside, before computing the rest; the
+/// parallel test compares squares (no square roots per face).
 fn intersect(
     origin: DVec3,
     direction: DVec3,
@@ -125,14 +127,21 @@ fn intersect(
     let (e1, e2) = (b - a, c - a);
     let p = direction.cross(e2);
     let det = e1.dot(p);
-    if det.abs() <= f64::EPSILON * e1.length() * e2.length() * direction.length() {
+    let scale = e1.length_squared() * e2.length_squared() * direction.length_squared();
+    // |det| ≤ ε·|e1|·|e2|·|d|, squared; NaN falls through to the NaN checks below.
+    if det * det <= f64::EPSILON * f64::EPSILON * scale {
         return None;
     }
     let s = origin - a;
     let u = s.dot(p) / det;
+    if !(0.0..=1.0).contains(&u) {
+        return None;
+    }
     let q = s.cross(e1);
     let v = direction.dot(q) / det;
+    if !(v >= 0.0 && u + v <= 1.0) {
+        return None;
+    }
     let t = e2.dot(q) / det;
-    let inside = (0.0..=1.0).contains(&u) && v >= 0.0 && u + v <= 1.0;
-    (inside && t > 0.0 && t.is_finite()).then(|| (t, DVec3::new(1.0 - u - v, u, v)))
+    (t > 0.0 && t.is_finite()).then(|| (t, DVec3::new(1.0 - u - v, u, v)))
 }

@@ -1,0 +1,64 @@
+//! LSD radix sort of (key, value) pairs by key: the build's large sorts (weld
+//! cells, duplicate faces, Morton codes) in a few sequential passes instead of a
+//! comparison sort's random accesses. Stable: equal keys keep their order.
+
+const DIGIT: u32 = 11;
+const BUCKETS: usize = 1 << DIGIT;
+
+/// Sorts `pairs` by their keys, of which only the low `key_bits` bits may be set.
+pub(crate) fn sort_by_key(pairs: &mut Vec<(u64, u32)>, key_bits: u32) {
+    let mut scratch = vec![(0u64, 0u32); pairs.len()];
+    let mut shift = 0;
+    while shift < key_bits.min(64) {
+        let digit = |k: u64| ((k >> shift) as usize) & (BUCKETS - 1);
+        let mut starts = [0usize; BUCKETS];
+        for &(k, _) in pairs.iter() {
+            if let Some(count) = starts.get_mut(digit(k)) {
+                *count += 1;
+            }
+        }
+        // A digit every key shares moves nothing: skip the pass.
+        if starts.iter().any(|&c| c == pairs.len()) {
+            shift += DIGIT;
+            continue;
+        }
+        let mut total = 0;
+        for start in starts.iter_mut() {
+            let count = *start;
+            *start = total;
+            total += count;
+        }
+        for &pair in pairs.iter() {
+            if let Some(at) = starts.get_mut(digit(pair.0)) {
+                if let Some(slot) = scratch.get_mut(*at) {
+                    *slot = pair;
+                }
+                *at += 1;
+            }
+        }
+        std::mem::swap(pairs, &mut scratch);
+        shift += DIGIT;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::sort_by_key;
+
+    #[test]
+    fn sorts_like_a_stable_comparison_sort() {
+        let mut s: u64 = 5;
+        let mut pairs: Vec<(u64, u32)> = (0..5000u32)
+            .map(|i| {
+                s = s
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
+                ((s >> 20) % 977, i)
+            })
+            .collect();
+        let mut expected = pairs.clone();
+        expected.sort_by_key(|p| p.0);
+        sort_by_key(&mut pairs, 10);
+        assert_eq!(pairs, expected);
+    }
+}
