@@ -18,7 +18,7 @@ pub(crate) fn sort_by_key(pairs: &mut Vec<(u64, u32)>, key_bits: u32) {
             }
         }
         // A digit every key shares moves nothing: skip the pass.
-        if starts.iter().any(|&c| c == pairs.len()) {
+        if starts.contains(&pairs.len()) {
             shift += DIGIT;
             continue;
         }
