@@ -9,7 +9,7 @@
 use bloodstream_core::load::{self, no_files, LoadLimits};
 use bloodstream_core::options::JsOptions;
 use bloodstream_core::surface::{Surface, SurfaceOptions};
-use bloodstream_core::traces::flat_traces;
+use bloodstream_core::traces::{flat_traces, walk_order};
 use glam::DVec3;
 use std::time::Instant;
 
@@ -67,6 +67,21 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         walk_s = walk_s.min(ms(t) / 1e3);
     }
     let crossings = crossings(&flat);
+    // The closest points alone (the same starts, the same order as the traces walk
+    // them): what of the traces' time is finding where to start, not walking.
+    let start_points: Vec<DVec3> = starts
+        .chunks_exact(3)
+        .map(|c| DVec3::new(c[0], c[1], c[2]))
+        .collect();
+    let order = walk_order(&surface, &start_points);
+    let (mut closest_s, mut sink) = (f64::INFINITY, 0.0);
+    for _ in 0..WALK_ROUNDS {
+        let t = Instant::now();
+        for p in order.iter().filter_map(|&i| start_points.get(i)) {
+            sink += surface.point_position(&surface.closest_point(*p)).x;
+        }
+        closest_s = closest_s.min(ms(t) / 1e3);
+    }
     if let Some(dir) = args.get(3) {
         let bytes =
             |values: &[f64]| -> Vec<u8> { values.iter().flat_map(|v| v.to_le_bytes()).collect() };
@@ -80,7 +95,6 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .map(|c| DVec3::new(c[0], c[1], c[2]))
         .collect();
     let t = Instant::now();
-    let mut sink = 0.0;
     for &p in &points {
         sink += surface.point_position(&surface.closest_point(p)).x;
     }
@@ -97,10 +111,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     println!(
         "{{\"triangles\":{},\"parseMs\":{parse_ms:.1},\"buildMs\":{build_ms:.1},\"nativeMs\":{:.1},\
          \"traces\":{traces},\"crossings\":{crossings},\"nativeCrossingsPerSec\":{:.0},\
+         \"nativeClosestMs\":{:.1},\"nativeWalkOnlyCrossingsPerSec\":{:.0},\
          \"closestQps\":{closest_qps:.0},\"raycastQps\":{ray_qps:.0},\"sink\":{sink:.3}}}",
         info.triangles,
         parse_ms + build_ms,
         crossings as f64 / walk_s,
+        closest_s * 1e3,
+        crossings as f64 / (walk_s - closest_s).max(f64::MIN_POSITIVE),
     );
     Ok(())
 }

@@ -27,28 +27,67 @@ pub fn flat_traces(
             starts.len()
         )));
     }
-    let mut out = Vec::with_capacity(starts.len() / 3 * 64);
+    let mut at = Vec::with_capacity(starts.len() / 3);
     for (i, xyz) in starts.chunks_exact(3).enumerate() {
-        let at = match *xyz {
+        let p = match *xyz {
             [x, y, z] => DVec3::new(x, y, z),
             _ => continue,
         };
-        if !at.is_finite() {
+        if !p.is_finite() {
             return Err(Error::argument(format!(
                 "start {i} must be finite, got ({}, {}, {})",
-                at.x, at.y, at.z
+                p.x, p.y, p.z
             )));
         }
-        let track = timed_trace(surface, at, walk, law, max_time)?;
-        out.extend([
+        at.push(p);
+    }
+    let mut tracks: Vec<Vec<f64>> = vec![Vec::new(); at.len()];
+    for i in walk_order(surface, &at) {
+        let (Some(&p), Some(slot)) = (at.get(i), tracks.get_mut(i)) else {
+            continue;
+        };
+        let track = timed_trace(surface, p, walk, law, max_time)?;
+        slot.reserve_exact(TRACK_HEADER + 4 * track.points.len());
+        slot.extend([
             track.points.len() as f64,
             stop_code(Some(track.stop)),
             f64::from(track.steps),
             track.length,
             track.time,
         ]);
-        out.extend(track.points.iter().flat_map(|p| p.to_array()));
-        out.extend(&track.speeds);
+        slot.extend(track.points.iter().flat_map(|p| p.to_array()));
+        slot.extend(&track.speeds);
     }
-    Ok(out)
+    Ok(tracks.concat())
+}
+
+/// The order `flat_traces` walks its starts in: along a space-filling curve, so that
+/// one walk finds in cache the faces the walk before it read (on a large mesh each
+/// step is otherwise a run of cache misses). Tracks are written in the callers' order.
+pub fn walk_order(surface: &Surface, starts: &[DVec3]) -> Vec<usize> {
+    let mut keyed: Vec<(u64, usize)> = starts
+        .iter()
+        .enumerate()
+        .map(|(i, &p)| (morton_key(surface, p), i))
+        .collect();
+    keyed.sort_unstable();
+    keyed.into_iter().map(|(_, i)| i).collect()
+}
+
+/// Position along a Z-order curve through the model's bounding box (21 bits an axis).
+fn morton_key(surface: &Surface, p: DVec3) -> u64 {
+    let bbox = &surface.info().bbox;
+    let (min, max) = (DVec3::from(bbox.min), DVec3::from(bbox.max));
+    let size = (max - min).max(DVec3::splat(f64::MIN_POSITIVE));
+    let cell = ((p - min) / size).clamp(DVec3::ZERO, DVec3::ONE) * 2_097_151.0;
+    let spread = |x: f64| {
+        // Bits of x (0..2^21) moved to every third place.
+        let mut v = x as u64 & 0x1f_ffff;
+        v = (v | v << 32) & 0x1f_0000_0000_ffff;
+        v = (v | v << 16) & 0x1f_0000_ff00_00ff;
+        v = (v | v << 8) & 0x100f_00f0_0f00_f00f;
+        v = (v | v << 4) & 0x10c3_0c30_c30c_30c3;
+        (v | v << 2) & 0x1249_2492_4924_9249
+    };
+    spread(cell.x) | spread(cell.y) << 1 | spread(cell.z) << 2
 }

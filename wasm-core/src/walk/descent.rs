@@ -10,21 +10,59 @@ pub(super) fn height(gravity: DVec3, p: DVec3) -> f64 {
     -p.dot(gravity)
 }
 
-/// Gravity projected onto the face plane: the face's downhill direction. Its
-/// length is the sine of the face's dip (the descent per unit length along it).
-/// Independent of the face's winding.
-pub(super) fn face_flow(surface: &Surface, gravity: DVec3, face: u32) -> DVec3 {
-    let n = surface.face_normal(face);
-    gravity - n * gravity.dot(n)
+/// What one step reads of a face, read once: each rule used to read the normal and
+/// the corners again and project gravity again (the same numbers, computed twice).
+#[derive(Debug, Clone, Copy)]
+pub(super) struct FaceView {
+    pub id: u32,
+    pub triangle: [u32; 3],
+    pub normal: DVec3,
+    /// Gravity projected onto the face plane: the face's downhill direction. Its
+    /// length (`rate`) is the sine of the face's dip, the descent per unit length
+    /// along it. Independent of the face's winding.
+    pub flow: DVec3,
+    pub rate: f64,
 }
 
-/// k = tan(dip) of a face, capped at `SLOPE_CAP` (vertical faces).
-pub(super) fn face_slope(surface: &Surface, gravity: DVec3, face: u32) -> f64 {
-    let n = surface.face_normal(face);
-    capped_ratio(
-        face_flow(surface, gravity, face).length(),
-        gravity.dot(n).abs(),
-    )
+impl FaceView {
+    pub fn read(surface: &Surface, gravity: DVec3, face: u32) -> Self {
+        let normal = surface.face_normal(face);
+        let flow = gravity - normal * gravity.dot(normal);
+        FaceView {
+            id: face,
+            triangle: surface.triangle(face),
+            normal,
+            flow,
+            rate: flow.length(),
+        }
+    }
+
+    /// Starts reading, all at once, what crossing this face will read one after
+    /// another: its corners and the edges it may leave by. On a large mesh each is a
+    /// cache miss; issued together they overlap instead of waiting in turn (the
+    /// walk spent most of its time waiting for them). Changes nothing else.
+    pub fn warm(&self, surface: &Surface) {
+        let edges = surface.face_edges(self.id);
+        let corners = self.triangle.map(|v| surface.position(v));
+        std::hint::black_box((corners, edges.map(|e| surface.edge(e).faces)));
+    }
+
+    /// k = tan(dip), capped at `SLOPE_CAP` (vertical faces).
+    pub fn slope(&self, gravity: DVec3) -> f64 {
+        capped_ratio(self.rate, gravity.dot(self.normal).abs())
+    }
+
+    /// The corner not on the edge with these vertices.
+    pub fn opposite_corner(&self, edge: &Edge) -> Option<usize> {
+        self.triangle
+            .iter()
+            .position(|v| !edge.vertices.contains(v))
+    }
+
+    /// Which corner vertex `v` is.
+    pub fn corner_of(&self, v: u32) -> Option<usize> {
+        self.triangle.iter().position(|&c| c == v)
+    }
 }
 
 /// k = vertical drop / horizontal run of the straight move a → b, capped.
@@ -82,14 +120,6 @@ pub(super) fn side(flow: DVec3, a: DVec3, b: DVec3, o: DVec3) -> Side {
     } else {
         Side::Along
     }
-}
-
-/// The corner of `face` that is not on `edge`.
-pub(super) fn opposite_corner(surface: &Surface, face: u32, edge: &Edge) -> Option<usize> {
-    surface
-        .triangle(face)
-        .iter()
-        .position(|v| !edge.vertices.contains(v))
 }
 
 /// Does `direction`, started at corner `v` of triangle v-a-b, run inside the

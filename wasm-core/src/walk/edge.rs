@@ -2,8 +2,8 @@
 //! points away from the edge; else flow along the edge (a valley or crease),
 //! or drip off if the flow crosses an edge with no face across it.
 
-use super::descent::{face_flow, is_sloped, move_slope, opposite_corner, side, Side};
-use super::face::{bary_in_face, cross_face};
+use super::descent::{is_sloped, move_slope, side, FaceView, Side};
+use super::face::cross_face;
 use super::{Carrier, Move, Stop};
 use crate::surface::{corner as corner_of, Surface, SurfacePoint, NO_FACE};
 use glam::DVec3;
@@ -17,40 +17,48 @@ pub(super) fn leave_edge(
 ) -> Result<Move, Stop> {
     let edge = *surface.edge(edge_id);
     let [a, b] = edge.vertices.map(|v| surface.position(v));
-    let mut best: Option<(f64, u32, usize)> = None;
+    // Only on the mesh boundary does flow leaving over the edge matter (it drips off).
+    let missing = edge.faces.contains(&NO_FACE);
+    let mut best: Option<(FaceView, usize)> = None;
     let mut flows_over = false;
     for f in edge.faces {
         if f == NO_FACE {
             continue;
         }
-        let flow = face_flow(surface, gravity, f);
-        let rate = flow.length();
-        let Some(corner) = opposite_corner(surface, f, &edge) else {
+        let face = FaceView::read(surface, gravity, f);
+        if came_from != Some(Carrier::Face(f)) {
+            face.warm(surface);
+        }
+        let Some(corner) = face.opposite_corner(&edge) else {
             continue;
         };
-        if !is_sloped(rate) {
+        if !is_sloped(face.rate) {
             continue;
         }
-        let o = surface.position(corner_of(surface.triangle(f), corner));
-        match side(flow, a, b, o) {
-            // Never straight back into the face we just left (no ping-pong).
-            Side::Into
-                if came_from != Some(Carrier::Face(f)) && best.is_none_or(|(r, _, _)| rate > r) =>
-            {
-                best = Some((rate, f, corner));
-            }
+        // Never straight back into the face we just left (no ping-pong).
+        let candidate = came_from != Some(Carrier::Face(f))
+            && best.is_none_or(|(best, _)| face.rate > best.rate);
+        if !(candidate || missing) {
+            continue;
+        }
+        let o = surface.position(corner_of(face.triangle, corner));
+        match side(face.flow, a, b, o) {
+            Side::Into if candidate => best = Some((face, corner)),
             Side::Out => flows_over = true,
             _ => {}
         }
     }
-    if let Some((_, face, corner)) = best {
-        let point = SurfacePoint::Edge { edge: edge_id, t };
-        let bary = bary_in_face(surface, face, &point).ok_or(Stop::Boundary)?;
+    if let Some((face, corner)) = best {
+        // The edge point in the face's barycentric coordinates.
+        let mut bary = DVec3::ZERO;
+        for (v, weight) in edge.vertices.into_iter().zip([1.0 - t, t]) {
+            let at = face.corner_of(v).ok_or(Stop::Boundary)?;
+            bary[at] = weight;
+        }
         let exits = [0, 1, 2].map(|i| i != corner);
-        return cross_face(surface, gravity, face, bary, exits);
+        return cross_face(surface, gravity, &face, bary, exits);
     }
     // An edge with no face across it is the mesh boundary: flow over it drips off.
-    let missing = edge.faces.contains(&NO_FACE);
     if missing && (flows_over || edge.faces == [NO_FACE; 2]) {
         return Err(Stop::Boundary);
     }
@@ -81,15 +89,15 @@ pub(super) fn carries_flow(surface: &Surface, gravity: DVec3, edge_id: u32) -> b
     let missing = edge.faces.contains(&NO_FACE);
     let [a, b] = edge.vertices.map(|v| surface.position(v));
     edge.faces.iter().filter(|&&f| f != NO_FACE).all(|&f| {
-        let flow = face_flow(surface, gravity, f);
-        if !is_sloped(flow.length()) {
+        let face = FaceView::read(surface, gravity, f);
+        if !is_sloped(face.rate) {
             return true;
         }
-        let Some(corner) = opposite_corner(surface, f, &edge) else {
+        let Some(corner) = face.opposite_corner(&edge) else {
             return false;
         };
-        let o = surface.position(corner_of(surface.triangle(f), corner));
-        match side(flow, a, b, o) {
+        let o = surface.position(corner_of(face.triangle, corner));
+        match side(face.flow, a, b, o) {
             Side::Into => false,
             Side::Out => !missing,
             Side::Along => true,

@@ -1,7 +1,7 @@
 //! Inside a face: follow the face's downhill direction to where it leaves the
 //! triangle, in barycentric coordinates (no line–line intersections).
 
-use super::descent::{face_flow, face_slope, is_sloped};
+use super::descent::{is_sloped, FaceView};
 use super::{Carrier, Move};
 use crate::surface::{Surface, SurfacePoint};
 use crate::walk::Stop;
@@ -14,15 +14,14 @@ use glam::DVec3;
 pub(super) fn cross_face(
     surface: &Surface,
     gravity: DVec3,
-    face: u32,
+    face: &FaceView,
     bary: DVec3,
     exits: [bool; 3],
 ) -> Result<Move, Stop> {
-    let flow = face_flow(surface, gravity, face);
-    if !is_sloped(flow.length()) {
+    if !is_sloped(face.rate) {
         return Err(Stop::Flat);
     }
-    let rate = surface.barycentric_direction(face, flow);
+    let rate = surface.barycentric_direction(face.id, face.flow);
     let mut exit: Option<(usize, f64)> = None;
     let (rates, barys) = (rate.to_array(), bary.to_array());
     for (i, ((&open, &r), &b)) in exits.iter().zip(&rates).zip(&barys).enumerate() {
@@ -40,33 +39,14 @@ pub(super) fn cross_face(
     let mut end = bary + rate * t;
     end[i] = 0.0;
     let end = surface
-        .snap(SurfacePoint::Face { face, bary: end })
+        .snap(SurfacePoint::Face {
+            face: face.id,
+            bary: end,
+        })
         .ok_or(Stop::Flat)?;
     Ok(Move {
-        carrier: Carrier::Face(face),
-        slope: face_slope(surface, gravity, face),
+        carrier: Carrier::Face(face.id),
+        slope: face.slope(gravity),
         end,
     })
-}
-
-/// Barycentric coordinates in `face` of a point on its boundary or inside it.
-pub(super) fn bary_in_face(surface: &Surface, face: u32, point: &SurfacePoint) -> Option<DVec3> {
-    let tri = surface.triangle(face);
-    let corner = |v: u32| tri.iter().position(|&c| c == v);
-    let mut bary = DVec3::ZERO;
-    match *point {
-        SurfacePoint::Vertex(v) => bary[corner(v)?] = 1.0,
-        SurfacePoint::Edge { edge, t } => {
-            let [a, b] = surface.edge(edge).vertices;
-            bary[corner(a)?] = 1.0 - t;
-            bary[corner(b)?] = t;
-        }
-        SurfacePoint::Face { face: f, bary: b } => {
-            if f != face {
-                return None;
-            }
-            bary = b;
-        }
-    }
-    Some(bary)
 }

@@ -169,7 +169,8 @@ impl Walker {
             }
             let decided = match self.point {
                 SurfacePoint::Face { face, bary } => {
-                    face::cross_face(surface, self.gravity, face, bary, [true; 3])
+                    let face = descent::FaceView::read(surface, self.gravity, face);
+                    face::cross_face(surface, self.gravity, &face, bary, [true; 3])
                 }
                 SurfacePoint::Edge { edge, t } => {
                     edge::leave_edge(surface, self.gravity, edge, t, self.came_from)
@@ -186,7 +187,7 @@ impl Walker {
                 }
             };
             self.steps += 1;
-            let before = surface.point_position(&self.point);
+            let before = self.point;
             let after = surface.point_position(&step.end);
             self.point = step.end;
             self.came_from = Some(step.carrier);
@@ -207,7 +208,7 @@ impl Walker {
                 return Step::Move(segment);
             }
             self.hops += 1;
-            self.hop_length += before.distance(after);
+            self.hop_length += surface.point_position(&before).distance(after);
             if self.hops > MAX_HOPS
                 || self.hop_length > self.max_hop_length
                 || self.hop_length.is_nan()

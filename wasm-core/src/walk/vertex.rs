@@ -1,7 +1,7 @@
 //! At a vertex: take the steepest way down among the faces whose downhill
 //! direction starts inside their corner, and the valley edges going down.
 
-use super::descent::{face_flow, in_wedge, is_sloped, move_slope};
+use super::descent::{in_wedge, is_sloped, move_slope, FaceView};
 use super::edge::carries_flow;
 use super::face::cross_face;
 use super::{Carrier, Move, Stop};
@@ -10,7 +10,7 @@ use glam::DVec3;
 
 #[derive(Clone, Copy)]
 enum Way {
-    Face { face: u32, corner: usize },
+    Face { face: FaceView, corner: usize },
     Edge { edge: u32, to: u32 },
 }
 
@@ -23,28 +23,27 @@ pub(super) fn leave_vertex(
     let p = surface.position(v);
     // Ways are ranked by descent per unit length (cosine of the angle with gravity).
     let mut best: Option<(f64, Way)> = None;
-    let mut offer = |rate: f64, way: Way| {
-        if best.is_none_or(|(r, _)| rate > r) {
-            best = Some((rate, way));
-        }
-    };
     let (mut any_flat, mut any_sloped) = (false, false);
+    let beats = |best: &Option<(f64, Way)>, rate: f64| best.is_none_or(|(r, _)| rate > r);
     for &face in surface.vertex_faces(v) {
-        let flow = face_flow(surface, gravity, face);
-        let rate = flow.length();
-        if !is_sloped(rate) {
+        let view = FaceView::read(surface, gravity, face);
+        if !is_sloped(view.rate) {
             any_flat = true;
             continue;
         }
         any_sloped = true;
-        let tri = surface.triangle(face);
-        let Some(corner) = tri.iter().position(|&c| c == v) else {
+        // A face no steeper than the best way so far cannot win: skip its wedge test.
+        if came_from == Some(Carrier::Face(face)) || !beats(&best, view.rate) {
+            continue;
+        }
+        let tri = view.triangle;
+        let Some(corner) = view.corner_of(v) else {
             continue;
         };
         let a = surface.position(corner_of(tri, corner + 1));
         let b = surface.position(corner_of(tri, corner + 2));
-        if came_from != Some(Carrier::Face(face)) && in_wedge(p, a, b, flow) {
-            offer(rate, Way::Face { face, corner });
+        if in_wedge(p, a, b, view.flow) {
+            best = Some((view.rate, Way::Face { face: view, corner }));
         }
     }
     // Steepest downhill edge of all: the fallback when rounding matched no way.
@@ -61,11 +60,12 @@ pub(super) fn leave_vertex(
             continue;
         }
         let way = Way::Edge { edge, to };
-        if steepest_edge.is_none_or(|(r, _)| rate > r) {
+        if beats(&steepest_edge, rate) {
             steepest_edge = Some((rate, way));
         }
-        if carries_flow(surface, gravity, edge) {
-            offer(rate, way);
+        // Whether it is a valley only matters if it would be the steepest way.
+        if beats(&best, rate) && carries_flow(surface, gravity, edge) {
+            best = Some((rate, way));
         }
     }
     let way = match (best, steepest_edge) {
@@ -81,7 +81,7 @@ pub(super) fn leave_vertex(
             let mut bary = DVec3::ZERO;
             bary[corner] = 1.0;
             let exits = [0, 1, 2].map(|i| i == corner);
-            return cross_face(surface, gravity, face, bary, exits);
+            return cross_face(surface, gravity, &face, bary, exits);
         }
         Way::Edge { edge, to } => Move {
             carrier: Carrier::Edge(edge),

@@ -14,12 +14,21 @@ fn walker_keeps_returning_its_stop() {
         }
     };
     let last = last.expect("the walk moved before it stopped");
+    assert_eq!(
+        stop,
+        Stop::Minimum,
+        "a paraboloid's walk ends at its bottom"
+    );
     for _ in 0..5 {
         assert_eq!(walker.next(&s), Step::Stop(stop));
         // It stays where its last move ended (hops after it undone).
         assert_eq!(walker.point(), last.end);
-        assert_eq!(s.point_position(&walker.point()), last.to);
     }
+    // Where it stopped is a real stop: a fresh walk from there has no move to make
+    // (a walker that stopped early, or reported a point it never reached, moves on).
+    let mut again = Walker::new(&s, walker.point(), DOWN, 1000);
+    assert_eq!(again.next(&s), Step::Stop(stop));
+    assert_eq!(again.steps(), 0);
 }
 
 #[test]

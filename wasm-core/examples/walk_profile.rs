@@ -1,0 +1,112 @@
+//! Where the bench walk's time goes: closest points, the bare walk, and the timed
+//! traces, each timed on its own, and how the moves split between faces, edges and
+//! vertices.
+//!
+//!   cargo run --profile quick --example walk_profile -- MODEL.glb [TRACES]
+
+use bloodstream_core::load::{self, no_files, LoadLimits};
+use bloodstream_core::options::JsOptions;
+use bloodstream_core::surface::{Surface, SurfaceOptions, SurfacePoint};
+use bloodstream_core::traces::flat_traces;
+use bloodstream_core::walk::{Step, Walker};
+use glam::DVec3;
+
+fn random_points(count: usize, min: [f64; 3], max: [f64; 3]) -> Vec<f64> {
+    let mut s: u64 = 7;
+    let mut next = || {
+        s = (s * 1103515245 + 12345) % 2147483648;
+        s as f64 / 2147483648.0
+    };
+    (0..count * 3)
+        .map(|i| {
+            let k = i % 3;
+            min[k] + next() * (max[k] - min[k])
+        })
+        .collect()
+}
+
+/// Seconds this thread has run on a CPU (the machine is shared: wall time waits too).
+fn cpu_s() -> f64 {
+    std::fs::read_to_string("/proc/thread-self/schedstat")
+        .ok()
+        .and_then(|s| s.split_whitespace().next()?.parse::<f64>().ok())
+        .map_or(0.0, |ns| ns / 1e9)
+}
+
+/// Best of three CPU times of `run`.
+fn best_of_3(mut run: impl FnMut()) -> f64 {
+    (0..3)
+        .map(|_| {
+            let t = cpu_s();
+            run();
+            cpu_s() - t
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let args: Vec<String> = std::env::args().collect();
+    let path = args.get(1).ok_or("usage: walk_profile MODEL [TRACES]")?;
+    let traces: usize = args.get(2).map_or(Ok(2000), |s| s.parse())?;
+    let bytes = std::fs::read(path)?;
+    let soup = load::load(&bytes, &no_files, &LoadLimits::default())?;
+    let surface = Surface::new(&soup, &SurfaceOptions::default())?;
+    let info = surface.info();
+    let starts = random_points(traces, info.bbox.min, info.bbox.max);
+    let options = JsOptions::parse("{}")?;
+    let (walk, law, max_time) = (options.walk()?, options.speed()?, options.max_time()?);
+    let at: Vec<DVec3> = starts
+        .chunks_exact(3)
+        .map(|c| DVec3::new(c[0], c[1], c[2]))
+        .collect();
+
+    let mut points = Vec::new();
+    let closest_s = best_of_3(|| {
+        points = at
+            .iter()
+            .map(|&p| surface.closest_point(p))
+            .collect::<Vec<SurfacePoint>>()
+    });
+
+    let (mut steps, mut moves) = (0u64, 0u64);
+    let mut kinds = [0u64; 3];
+    let walk_s = best_of_3(|| {
+        (steps, moves, kinds) = (0, 0, [0; 3]);
+        for &p in &points {
+            let mut walker = Walker::new(&surface, p, walk.gravity, walk.max_steps);
+            loop {
+                match walker.next(&surface) {
+                    Step::Stop(_) => break,
+                    Step::Move(segment) => {
+                        moves += 1;
+                        kinds[match segment.end {
+                            SurfacePoint::Face { .. } => 0,
+                            SurfacePoint::Edge { .. } => 1,
+                            SurfacePoint::Vertex(_) => 2,
+                        }] += 1;
+                    }
+                }
+            }
+            steps += u64::from(walker.steps());
+        }
+    });
+
+    let mut flat = Vec::new();
+    let flat_s = best_of_3(|| {
+        flat = flat_traces(&surface, &starts, &walk, &law, max_time).unwrap_or_default()
+    });
+
+    println!(
+        "closest {:.1} ms ({:.0} µs each) | bare walk {:.1} ms, {steps} steps, {moves} moves \
+         (end on face/edge/vertex {kinds:?}), {:.2} M steps/s | flat_traces {:.1} ms ({} f64), \
+         {:.2} M steps/s incl. closest",
+        closest_s * 1e3,
+        closest_s * 1e6 / traces as f64,
+        walk_s * 1e3,
+        steps as f64 / walk_s / 1e6,
+        flat_s * 1e3,
+        flat.len(),
+        steps as f64 / flat_s / 1e6,
+    );
+    Ok(())
+}
