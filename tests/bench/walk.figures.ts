@@ -3,7 +3,7 @@
 // identical to the last bit, and crossings (walk steps) per second are compared.
 import { describe, expect, it } from "vitest";
 import { initNode, Surface, traceMany } from "../../web/src/core/node.js";
-import { f64File, native, sphereBytes, timeMs } from "./core-fixture.js";
+import { f64File, native, sphereBytes, timeMs, type NativeFigures } from "./core-fixture.js";
 import { recordResults } from "./results.js";
 
 /**
@@ -48,6 +48,7 @@ describe("walk figures", () => {
   it("traces the native bench's starts in WASM with identical tracks", async () => {
     await initNode();
     const figures = native();
+    const walkOnly = figures as NativeFigures & { nativeClosestMs: number; nativeWalkOnlyCrossingsPerSec: number };
     const starts = f64File("starts.f64");
     const expected = f64File("tracks.f64");
     const surface = Surface.fromBytes(sphereBytes());
@@ -64,6 +65,10 @@ describe("walk figures", () => {
       traces: starts.length / 3,
       crossings: steps,
       nativeCrossingsPerSec: figures.nativeCrossingsPerSec,
+      // The native traces' time less their closest points (timed alone, same starts,
+      // same order): the walk itself.
+      nativeClosestMs: walkOnly.nativeClosestMs,
+      nativeWalkOnlyCrossingsPerSec: walkOnly.nativeWalkOnlyCrossingsPerSec,
       wasmCrossingsPerSec,
       ratio: +(wasmCrossingsPerSec / figures.nativeCrossingsPerSec).toFixed(2),
       identicalTracks,
