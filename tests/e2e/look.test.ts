@@ -10,7 +10,7 @@ import { mkdirSync, writeFileSync } from "node:fs";
 import { join } from "node:path";
 import type { Page } from "playwright-core";
 import { launch, OUTPUT, type Browser } from "./browser.js";
-import { regionColors, streak, type Mask } from "./lookPixels.js";
+import { regionColors, streak, type Mask, type RegionColors } from "./lookPixels.js";
 import type { BloodstreamHook } from "../../web/src/demo/main.js";
 
 declare global {
@@ -27,10 +27,24 @@ const FAST_FORWARD = 20;
 
 /** The turned view of the shots (yaw, degrees): the first rivulet runs across it. */
 const TURNED_YAW = 75;
+/** Yaws (degrees) that turn the first rivulet's slope away from the eye, toward edge-on (105: about 70 px of it within 20°). */
+const GRAZING_YAWS = [105];
+/** A point (model frame, m) on the CT liver above the hollow between its lobes, when rolled 90°. */
+const ABOVE_HOLLOW: [number, number, number] = [-0.009, 0.057, 0.02];
 
 let browser: Browser;
 let page: Page;
 const shots = new Map<string, Buffer>();
+
+/** `box` cut to the screenshot (960 × 640). */
+function onScreen(box: { left: number; top: number; right: number; bottom: number }) {
+  return {
+    left: Math.max(0, box.left),
+    top: Math.max(0, box.top),
+    right: Math.min(960, box.right),
+    bottom: Math.min(640, box.bottom),
+  };
+}
 
 async function shot(name: string): Promise<Buffer> {
   const png = await page.screenshot();
@@ -45,6 +59,22 @@ async function bleedUntil(seconds: number, timeout = 300_000): Promise<void> {
   await page.waitForFunction((s) => window.bloodstream!.look.bleedingTime() >= s, seconds, { timeout, polling: 200 });
   await frames(2);
 }
+/** A screenshot of the same moment without the blood on the organ (its stain stays): the bleeding pauses for it. */
+async function withoutBlood(): Promise<Buffer> {
+  await page.evaluate(() => {
+    window.bloodstream!.look.pause(true);
+    window.bloodstream!.look.showBlood(false);
+  });
+  await frames(2);
+  const bare = await page.screenshot();
+  await page.evaluate(() => {
+    window.bloodstream!.look.showBlood(true);
+    window.bloodstream!.look.pause(false);
+  });
+  await frames(1);
+  return bare;
+}
+
 /** Lets the page draw `n` more frames. */
 async function frames(n: number): Promise<void> {
   await page.evaluate(
@@ -80,7 +110,7 @@ describe("the look of blood on the liver", () => {
   it("shows the organ on its drape before a cut", async () => {
     await frames(3);
     const png = await shot("1-organ-before-cut");
-    const box = (await page.evaluate(() => window.bloodstream!.organScreenBox()))!;
+    const box = onScreen((await page.evaluate(() => window.bloodstream!.organScreenBox()))!);
     // The liver fills a good part of the view (the camera frames where blood goes).
     expect(box.right - box.left).toBeGreaterThan(300);
     // Its tissue is a red-brown, not blood: green and blue stay well up with red.
@@ -93,7 +123,7 @@ describe("the look of blood on the liver", () => {
 
   it("bleeds a dark, saturated red film distinct from the tissue (5 s, 30 s)", async () => {
     const centre = (await page.evaluate(() => window.bloodstream!.organScreenCenter()))!;
-    const box = (await page.evaluate(() => window.bloodstream!.organScreenBox()))!;
+    const box = onScreen((await page.evaluate(() => window.bloodstream!.organScreenBox()))!);
     // A cut high on the front of the organ, where the tissue faces up: the blood runs down toward the viewer.
     const found = await page.evaluate(
       ({ x, top, bottom }) => {
@@ -115,9 +145,11 @@ describe("the look of blood on the liver", () => {
     await shot("2-fresh-cut-5s");
     await bleedUntil(30);
     const png = await shot("3-rivulet-30s");
+    // Where the blood is: what hiding it changes (the blood stands still meanwhile; its stain stays).
+    const bare = await withoutBlood();
     const before = shots.get("1-organ-before-cut")!;
-    const blood = await regionColors(page, png, before, { changedFrom: before, near: cut });
-    console.log("fresh blood", blood.mean, blood.count, "tissue around", blood.around);
+    const blood = await regionColors(page, png, before, { changedFrom: bare, near: cut });
+    console.log("fresh blood", blood.mean, blood.count, "tissue before the cut", blood.around);
     fresh = blood.mask;
     // A film running across the view: a streak far longer than it is thick, not a blob.
     const band = streak(blood.mask, 960);
@@ -128,7 +160,7 @@ describe("the look of blood on the liver", () => {
     expect(blood.mean.r).toBeGreaterThan(60);
     expect(blood.mean.g).toBeLessThan(blood.mean.r * 0.3);
     expect(blood.mean.b).toBeLessThan(blood.mean.r * 0.3);
-    // …distinct from the tissue around it, which keeps its green and blue.
+    // …distinct from the tissue there before the cut, which keeps its green and blue.
     expect(blood.around.g / blood.around.r).toBeGreaterThan(2 * (blood.mean.g / blood.mean.r));
     // No glassy grey or white: almost no changed pixel is light and unsaturated.
     expect(blood.greyish).toBeLessThan(0.02 * blood.count);
@@ -185,12 +217,56 @@ describe("the look of blood on the liver", () => {
     await page.evaluate(() => window.bloodstream!.look.ageScale(1));
   });
 
-  it("shows the turned organ, and the stain after a reset", async () => {
+  it("shows the turned organ; blood at a grazing angle stays red; the stain after a reset", async () => {
     await page.evaluate((yaw) => window.bloodstream!.look.turn(yaw, 0), TURNED_YAW);
     await frames(3);
     await shot("7-turned-organ");
-    await page.evaluate(() => window.bloodstream!.look.turn(0, 0));
+    // The blood stands still from here on (the picture still draws): the same blood at every angle.
+    await page.evaluate(() => window.bloodstream!.look.pause(true));
+    // Turned on, the rivulet's slope is seen more and more edge-on: where blood is (what hiding
+    // it changes) and the film is seen within 25° of edge-on, it is still a saturated red.
+    let best: RegionColors | null = null;
+    for (const yaw of GRAZING_YAWS) {
+      await page.evaluate((yaw) => window.bloodstream!.look.turn(yaw, 0), yaw);
+      await frames(3);
+      const png = await page.screenshot();
+      await page.evaluate(() => window.bloodstream!.look.showBlood(false));
+      await frames(2);
+      const bare = await page.screenshot();
+      await page.evaluate(() => window.bloodstream!.look.showBlood(true));
+      const box = onScreen((await page.evaluate(() => window.bloodstream!.organScreenBox()))!);
+      const where = await regionColors(page, png, null, { changedFrom: bare, box });
+      const edgeOn = await page.evaluate(
+        ({ mask, width }) =>
+          mask.filter((i, k) => {
+            if (k % 2 !== 0) return false;
+            const c = window.bloodstream!.look.viewCosine(i % width, Math.floor(i / width));
+            return c !== null && c < Math.sin((25 * Math.PI) / 180);
+          }),
+        { mask: where.mask, width: 960 },
+      );
+      const blood = await regionColors(page, png, null, { mask: edgeOn });
+      console.log("grazing", {
+        yaw,
+        blood: where.count,
+        edgeOn: blood.count,
+        mean: blood.mean,
+        greyish: blood.greyish,
+      });
+      if (!best || blood.count > best.count) {
+        best = blood;
+        writeFileSync(join(SHOTS, "9-grazing-angle.png"), png);
+      }
+    }
+    expect(best!.count).toBeGreaterThan(20);
+    // Still blood: a saturated red (green and blue far below red), no grey or white sheen.
+    expect(best!.mean.r).toBeGreaterThan(50);
+    expect(best!.mean.g).toBeLessThan(best!.mean.r * 0.3);
+    expect(best!.mean.b).toBeLessThan(best!.mean.r * 0.3);
+    expect(best!.greyish).toBeLessThan(0.02 * best!.count);
+
     await page.evaluate(() => window.bloodstream!.look.reset());
+    await page.evaluate(() => window.bloodstream!.look.turn(0, 0));
     await frames(3);
     const cleared = await shot("8-stain-after-reset");
     // The stain: where the blood ran, the tissue is darker than it was before the cut, and not blood.
@@ -201,6 +277,26 @@ describe("the look of blood on the liver", () => {
       0.85 * (before.mean.r + before.mean.g + before.mean.b),
     );
     expect(after.mean.g / after.mean.r).toBeGreaterThan(0.25);
+  });
+
+  it("pools on the organ: turned with its hollow up, a bleed above it fills it", async () => {
+    // Resting as it lies, this liver has no hollow facing up (every stream ends hanging from an
+    // edge: the core reports no pool). Rolled 90° (its right side up), the hollow between its
+    // lobes faces up: a cut above it runs in and the core fills it (basin.rs) until it spills.
+    await page.evaluate(() => window.bloodstream!.look.turn(0, 0, 90));
+    await page.evaluate((n) => {
+      window.bloodstream!.look.pause(false);
+      window.bloodstream!.look.fastForward(n);
+    }, FAST_FORWARD);
+    await frames(3);
+    expect(await page.evaluate((at) => window.bloodstream!.look.cutModel(at), ABOVE_HOLLOW)).toBe(true);
+    await page.waitForFunction(() => window.bloodstream!.stats().pools > 0, null, { timeout: 300_000, polling: 200 });
+    await bleedUntil((await time()) + 2);
+    await shot("4b-pool-on-organ");
+    const s = await page.evaluate(() => window.bloodstream!.stats());
+    console.log("pool on the organ", s);
+    expect(s.pools).toBeGreaterThan(0);
+    await page.evaluate(() => window.bloodstream!.look.turn(0, 0, 0));
   });
 
   it("logged no console errors", () => {

@@ -27,9 +27,13 @@ type ModelSource = { url: URL; name: string } | { files: File[] };
  *   normalAt(x, y)      the world normal of the organ there ([x, y, z]), or null
  *   sourceCount()       cuts made so far (all layers)
  *   stats()             tiles, static tiles, polygonizations, fps, …
- *   look                for the screenshots (npm run shots): turn(yaw°, pitch°), pause(on), reset() the blood,
+ *   look                for the screenshots (npm run shots): turn(yaw°, pitch°[, roll°]), pause(on), reset() the blood,
  *                       ageScale(×) the ageing time-lapse, fastForward(n) bleeding updates
- *                       per frame, bleedingTime() in seconds, floorBlood() mL on the drape
+ *                       per frame, bleedingTime() in seconds, floorBlood() mL on the drape,
+ *                       viewCosine(x, y) |cos| of the angle between the organ's normal there and the
+ *                       ray to the eye (0: seen edge-on), or null off the organ; showBlood(on) shows or
+ *                       hides the blood on the organ (where it is: the pixels that change), cutModel([x, y, z])
+ *                       cuts at the surface point closest to a point of the model's frame (m)
  */
 export interface BloodstreamHook {
   ready: boolean;
@@ -41,7 +45,7 @@ export interface BloodstreamHook {
   sourceCount(): number;
   stats(): ReturnType<Demo["stats"]>;
   look: {
-    turn(yaw: number, pitch: number): void;
+    turn(yaw: number, pitch: number, roll?: number): void;
     pause(paused: boolean): void;
     reset(): void;
     ageScale(scale: number): void;
@@ -50,6 +54,9 @@ export interface BloodstreamHook {
     /** The preset of the next cut (capillary, venous, arterial-pulsatile). */
     bleed(type: BleedType): void;
     floorBlood(): number;
+    viewCosine(x: number, y: number): number | null;
+    showBlood(visible: boolean): void;
+    cutModel(at: [number, number, number]): boolean;
   };
 }
 
@@ -104,7 +111,7 @@ async function main(): Promise<void> {
     sourceCount: () => demo.sourceCount,
     stats: () => demo.stats(),
     look: {
-      turn: (yaw, pitch) => demo.stage.turn(yaw, pitch, demo.params.roll),
+      turn: (yaw, pitch, roll = demo.params.roll) => demo.stage.turn(yaw, pitch, roll),
       pause: (paused) => (demo.params.paused = paused),
       reset: () => demo.reset(),
       ageScale: (scale) => (demo.stage.bloodAgeScale = scale),
@@ -112,6 +119,19 @@ async function main(): Promise<void> {
       bleedingTime: () => demo.stage.bleedingTime,
       bleed: (type) => demo.setBleedType(type),
       floorBlood: () => demo.stage.floorPools.volume,
+      viewCosine: (x, y) => {
+        const hit = demo.stage.pick(x, y);
+        return hit ? Math.abs(hit.normal.dot(demo.stage.camera.position.clone().sub(hit.world).normalize())) : null;
+      },
+      showBlood: (visible) => demo.stage.showBlood(visible),
+      cutModel: (at) => {
+        try {
+          demo.stage.cut(at);
+          return true;
+        } catch {
+          return false;
+        }
+      },
     },
   };
   window.bloodstream = hook;

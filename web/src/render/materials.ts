@@ -6,7 +6,9 @@
 // and the bleeding's time, and from them
 //   - age = (time − born) · ageScale: fresh blood is a bright, glossy red; over minutes it
 //     darkens toward brown and dulls (oxidised, drying);
-//   - depth: thin film is lighter (the tissue shows through), thick film is darker;
+//   - depth: thick film is darker; thin film lets the stained tissue below show through
+//     (Beer–Lambert over the film's two passes: red passes far, green and blue barely), so
+//     it reads slightly translucent where it thins out toward its edge;
 //   - the rim, where the film's surface turns away from the eye: a thin bright red edge
 //     (light through the thin meniscus), never a grey or white sheen: room reflections
 //     are tinted by the blood they pass through, and whatever comes out keeps blood's hue
@@ -14,6 +16,7 @@
 // A geometry without the data (no `color` attribute) reads as born when the bleeding
 // began, at nominal depth, in the groove.
 import { Color, MeshPhysicalMaterial, MeshStandardMaterial, type Material } from "three";
+import { STAIN_COLOR } from "./tissueMaterial.js";
 
 export { createTissueMaterial, type TissueMaterialOptions } from "./tissueMaterial.js";
 
@@ -39,6 +42,7 @@ interface BloodUniforms {
   bloodTime: { value: number };
   bloodAgeScale: { value: number };
   bloodFresh: { value: Color };
+  bloodUnder: { value: Color };
 }
 
 /** Fresh blood on tissue: deep red, glossy, ageing to brown with the bleeding's time. */
@@ -55,12 +59,14 @@ export function createBloodMaterial(options: BloodMaterialOptions = {}): MeshPhy
     bloodTime: { value: 0 },
     bloodAgeScale: { value: options.ageScale ?? 1 },
     bloodFresh: { value: material.color.clone() },
+    // What shows through a thin film: blood-stained tissue (the stain lies under every film).
+    bloodUnder: { value: new Color(STAIN_COLOR) },
   };
   material.name = "blood";
   material.userData.blood = uniforms;
   // No data: born at the start, nominal depth, groove (three sets these when `color` is missing).
   (material as Material & { defaultAttributeValues?: object }).defaultAttributeValues = { color: [0, 0, 1] };
-  material.customProgramCacheKey = () => "bloodstream-blood-1";
+  material.customProgramCacheKey = () => "bloodstream-blood-2";
   material.onBeforeCompile = (shader) => {
     Object.assign(shader.uniforms, uniforms);
     shader.vertexShader = shader.vertexShader
@@ -103,6 +109,7 @@ const BLOOD_FRAGMENT_PARS = /* glsl */ `
 uniform float bloodTime;
 uniform float bloodAgeScale;
 uniform vec3 bloodFresh;
+uniform vec3 bloodUnder;
 varying vec3 vBloodData;
 float bloodAged;  // 0 fresh … 1 old
 float bloodThick; // 0 thin film … 1 thick
@@ -118,13 +125,19 @@ const BLOOD_COLOR = /* glsl */ `
   bloodRim = 1.0 - abs(dot(normalize(vNormal), normalize(vViewPosition)));
   // Linear colours: fresh thick = the material colour, fresh thin lighter and warmer;
   // old blood dark reddish brown.
-  vec3 freshThin = vec3(0.30, 0.012, 0.009);
-  vec3 oldThick = vec3(0.024, 0.0095, 0.005);
-  vec3 oldThin = vec3(0.058, 0.024, 0.012);
+  vec3 freshThin = vec3(0.24, 0.007, 0.006);
+  vec3 oldThick = vec3(0.02, 0.008, 0.0042);
+  vec3 oldThin = vec3(0.046, 0.019, 0.0095);
   vec3 fresh = mix(freshThin, bloodFresh, bloodThick);
   vec3 old = mix(oldThin, oldThick, bloodThick);
   vec3 c = mix(fresh, old, bloodAged);
-  // The meniscus: the film thins to nothing at its edge, light comes back through it red.
+  // Thin film: the tissue below shows through it. The film thins toward the meniscus (where
+  // the surface turns away); light crosses it twice; penetration depths in mm per channel
+  // (whole blood: red goes far, green and blue are absorbed within a few hundredths of a mm).
+  float filmMm = depthMm * (1.0 - 0.85 * bloodRim * bloodRim);
+  vec3 through = exp(-2.0 * filmMm / vec3(0.7, 0.045, 0.055));
+  c = c * (1.0 - through) + bloodUnder * through;
+  // The meniscus: light comes back out of the thin edge red (a thin bright rim).
   c = mix(c, mix(vec3(0.45, 0.025, 0.015), oldThin, bloodAged), 0.5 * pow(bloodRim, 2.0));
   diffuseColor.rgb = c;
 }
@@ -144,8 +157,10 @@ const BLOOD_HUE = /* glsl */ `
 {
   // Keep blood's hue at every angle: green and blue stay well below red, except in the
   // brightest part of the key light's highlight.
+  // (The film's own colour sets the floor: where it thins out to the tissue, the tissue's hue.)
   float peak = max(max(outgoingLight.r, outgoingLight.g), 1e-5);
-  float allow = mix(mix(0.12, 0.5, bloodAged), 0.9, smoothstep(1.0, 2.4, peak));
+  float own = max(diffuseColor.g, diffuseColor.b) / max(diffuseColor.r, 1e-5);
+  float allow = mix(max(mix(0.08, 0.5, bloodAged), own), 0.9, smoothstep(1.2, 2.8, peak));
   outgoingLight.g = min(outgoingLight.g, outgoingLight.r * allow);
   outgoingLight.b = min(outgoingLight.b, outgoingLight.r * allow);
 }

@@ -16,12 +16,13 @@ export interface TissueMaterialOptions {
 }
 
 /**
- * Liver colour: green and blue stay above 0.45 of red (sRGB) under any light, so lit or
+ * Liver colour: a living liver's dark red-brown with a purple cast (blue about as high as
+ * green); green and blue stay above a third of red (sRGB) under any light, so lit or
  * shaded tissue never passes for blood (a dark *saturated* red).
  */
-export const LIVER_COLOR = 0x7a4232;
+export const LIVER_COLOR = 0x603431;
 /** Blood soaked into the capsule: darker, redder, but still duller than blood itself. */
-export const STAIN_COLOR = 0x36100b;
+export const STAIN_COLOR = 0x3a1210;
 
 /** The stain attribute's name on the tissue geometry. */
 export const STAIN_ATTRIBUTE = "stain";
@@ -30,14 +31,17 @@ export function createTissueMaterial(options: TissueMaterialOptions = {}): MeshP
   const detail = createTissueDetailTexture();
   const material = new MeshPhysicalMaterial({
     color: new Color(options.color ?? LIVER_COLOR),
-    roughness: 0.5,
+    roughness: 0.62,
     metalness: 0,
-    clearcoat: 0.6,
-    clearcoatRoughness: 0.12,
-    sheen: 0.3,
-    sheenRoughness: 0.5,
-    sheenColor: new Color(options.sheenColor ?? 0x6a463a),
-    specularIntensity: 0.5,
+    // The wet film on the capsule: thin and broken by the lobules (TISSUE_COAT), so its
+    // highlights are many small glints, not one large plastic sheen.
+    clearcoat: 0.55,
+    clearcoatRoughness: 0.24,
+    // Light scattered back out of the tissue: a dull purple-red glow toward the silhouette.
+    sheen: 0.45,
+    sheenRoughness: 0.6,
+    sheenColor: new Color(options.sheenColor ?? 0x4a2634),
+    specularIntensity: 0.4,
     side: DoubleSide,
   });
   material.name = "tissue";
@@ -48,7 +52,7 @@ export function createTissueMaterial(options: TissueMaterialOptions = {}): MeshP
   };
   material.userData.tissue = uniforms;
   (material as Material & { defaultAttributeValues?: object }).defaultAttributeValues = { [STAIN_ATTRIBUTE]: [0] };
-  material.customProgramCacheKey = () => "bloodstream-tissue-1";
+  material.customProgramCacheKey = () => "bloodstream-tissue-2";
   material.onBeforeCompile = (shader) => {
     Object.assign(shader.uniforms, uniforms);
     shader.vertexShader = shader.vertexShader
@@ -58,7 +62,12 @@ export function createTissueMaterial(options: TissueMaterialOptions = {}): MeshP
       .replace("#include <common>", `#include <common>\n${TISSUE_FRAGMENT_PARS}`)
       .replace("#include <color_fragment>", `#include <color_fragment>\n${TISSUE_COLOR}`)
       .replace("#include <roughnessmap_fragment>", `#include <roughnessmap_fragment>\n${TISSUE_ROUGHNESS}`)
-      .replace("#include <normal_fragment_maps>", `#include <normal_fragment_maps>\n${TISSUE_BUMP}`);
+      .replace("#include <normal_fragment_maps>", `#include <normal_fragment_maps>\n${TISSUE_BUMP}`)
+      .replace(
+        "#include <clearcoat_normal_fragment_maps>",
+        `#include <clearcoat_normal_fragment_maps>\n${TISSUE_COAT_NORMAL}`,
+      )
+      .replace("#include <lights_physical_fragment>", `#include <lights_physical_fragment>\n${TISSUE_COAT}`);
   };
   const dispose = material.dispose.bind(material);
   material.dispose = () => {
@@ -89,6 +98,7 @@ varying vec3 vTissuePos;
 varying vec3 vTissueNormal;
 varying float vStain;
 vec2 tissueSample; // x height, y roughness (0–1)
+vec2 tissueSlope;  // the height's screen derivatives
 
 /** The detail map projected along the three axes, blended by the normal. */
 vec2 tissueTriplanar(vec3 p, vec3 n) {
@@ -126,7 +136,22 @@ roughnessFactor *= mix(0.6, 1.35, tissueSample.y) * mix(1.0, 0.45, vStain);
 const TISSUE_BUMP = /* glsl */ `
 {
   float h = tissueSample.x;
-  vec2 dHdxy = vec2(dFdx(h), dFdy(h)) * 0.9;
-  normal = tissueBumped(-vViewPosition, normal, dHdxy, faceDirection);
+  tissueSlope = vec2(dFdx(h), dFdy(h));
+  normal = tissueBumped(-vViewPosition, normal, tissueSlope * 0.9, faceDirection);
 }
+`;
+
+const TISSUE_COAT_NORMAL = /* glsl */ `
+#ifdef USE_CLEARCOAT
+// The wet film follows the lobules too (three's clearcoat normal is the smooth one).
+clearcoatNormal = tissueBumped(-vViewPosition, clearcoatNormal, tissueSlope * 0.35, faceDirection);
+#endif
+`;
+
+const TISSUE_COAT = /* glsl */ `
+#ifdef USE_CLEARCOAT
+// Wetter in the furrows, a thinner film on the lobules' tops; blood soaked in wets it all.
+material.clearcoat *= mix(mix(1.0, 0.45, tissueSample.y), 1.0, vStain);
+material.clearcoatRoughness = clamp(material.clearcoatRoughness * mix(0.8, 1.4, tissueSample.y) * mix(1.0, 0.6, vStain), 0.04, 1.0);
+#endif
 `;

@@ -70,6 +70,11 @@ export class Layers {
     return this.layers.length;
   }
 
+  /** Shows or hides every layer's blood (the marks it left stay): the look test's mask of where blood is. */
+  showBlood(visible: boolean): void {
+    for (const layer of this.layers) layer.view.visible = visible;
+  }
+
   /** Seconds the newest layer's bleeding has run. */
   get time(): number {
     return this.layers[this.layers.length - 1]?.bleeding.time ?? 0;

@@ -88,7 +88,7 @@ export class OrganStage {
     this.model.name = "model";
     this.organ.rotation.order = "YXZ";
     this.organ.add(this.model);
-    this.floorPools = new FloorPools(this.floorBlood);
+    this.floorPools = new FloorPools(this.floorBlood, (at, volume, seed) => this.drape.soak(at, volume, seed));
     this.scene.add(this.organ, this.drape, this.floorPools);
   }
 
@@ -240,6 +240,7 @@ export class OrganStage {
     const updates = Math.max(1, Math.round(this.fastForward));
     for (let i = 0; i < updates; i++) layers?.update(dt);
     setBloodTime(this.floorBlood, layers?.time ?? 0);
+    if (this.floorPools.update(layers?.time ?? 0)) this.dirty = true;
     setBloodAgeScale(this.floorBlood, this.bloodAgeScale);
     const changed = this.dirty || (layers?.busy ?? false);
     this.dirty = false;
@@ -250,6 +251,12 @@ export class OrganStage {
   reset(): void {
     this.shown?.layers.reset();
     this.floorPools.clearAll();
+    this.dirty = true;
+  }
+
+  /** Shows or hides the blood on the organ (its stain stays), e.g. to see where it is. */
+  showBlood(visible: boolean): void {
+    this.shown?.layers.showBlood(visible);
     this.dirty = true;
   }
 

@@ -82,7 +82,8 @@ export function addReflections(scene: Scene, renderer: WebGLRenderer): void {
  */
 export function frameCamera(camera: PerspectiveCamera, controls: OrbitControls | null, radius: number): void {
   const fov = (camera.fov * Math.PI) / 180;
-  const distance = (radius / Math.sin(fov / 2)) * 0.85;
+  // Close enough that a capillary ooze's rivulet (about 2 mm) is several pixels wide.
+  const distance = (radius / Math.sin(fov / 2)) * 0.72;
   const target = new Vector3(0, 0, 0.1 * radius);
   camera.near = distance / 100;
   camera.far = distance * 10;

@@ -1,8 +1,9 @@
 // The setting the organ lies in: a surgical drape under it (not a void). The drape is a
 // softly folded sheet of green cotton, flat where the organ rests, with a contact shadow
-// under the organ baked into its vertex colours, and it soaks up the drops that fall on
-// it (a dark splash where each lands). It lies in the world: turning the organ does not
-// turn it, and `rest()` lowers or raises it to the organ's lowest point.
+// under the organ baked into its vertex colours, and it soaks up the blood that falls on
+// it (drapeSoak.ts: a drip stain where each drop lands, the soaked patch of a puddle). It
+// lies in the world: turning the organ does not turn it, and `rest()` lowers or raises it
+// to the organ's lowest point.
 import {
   BufferAttribute,
   Color,
@@ -17,23 +18,25 @@ import {
   Vector3,
   type Object3D,
 } from "three";
+import { DrapeSoak } from "../render/drapeSoak.js";
 
 /** The drape's cotton (sRGB): the green of surgical drapes. */
 const DRAPE_COLOR = 0x2f6a5e;
-/** Dried blood in cotton (linear multiplier of the drape's colour). */
-const SOAKED = new Color(0.5, 0.06, 0.05);
+/** Blood soaked into green cotton (linear): a dark maroon, near black where it gathers at a stain's rim. */
+const SOAKED = new Color(0.032, 0.004, 0.0035);
+const SOAKED_RIM = new Color(0.012, 0.0018, 0.0016);
 const SEGMENTS = 200;
 /** The organ size (bounding radius, m) the drape's cloth and folds are made for: a liver's. */
 const REFERENCE_RADIUS = 0.15;
-/** A drop of `v` mL spreads in cotton to this radius per cube root of mL, meters. */
-const SPLASH_PER_CBRT_ML = 0.035;
+/** Half the side of the middle of the drape that can soak up blood (its frame, m): where drops land. */
+const SOAK_HALF = 0.35;
 
 export class Drape extends Mesh<PlaneGeometry, MeshStandardMaterial> {
   /** Half the drape's side, meters. */
   readonly halfSize: number;
   private readonly colors: BufferAttribute;
   private readonly shade: Float32Array;
-  private readonly soak: Float32Array;
+  private readonly soaked = new DrapeSoak(SOAK_HALF);
 
   /** A drape `size` m across, flat in the middle `flat` m across. */
   constructor(size: number, flat: number) {
@@ -58,7 +61,7 @@ export class Drape extends Mesh<PlaneGeometry, MeshStandardMaterial> {
     this.halfSize = size / 2;
     this.colors = colors;
     this.shade = new Float32Array(count).fill(1);
-    this.soak = new Float32Array(count);
+    soakIntoMaterial(this.material, this.soaked);
   }
 
   /**
@@ -85,33 +88,27 @@ export class Drape extends Mesh<PlaneGeometry, MeshStandardMaterial> {
     this.bakeShadow(points.map((q) => this.worldToLocal(q)));
   }
 
-  /** A drop of `volume` mL landed at world point `at`: the cotton soaks it up. */
+  /** A drop of `volume` mL landed at world point `at`: its drip stain soaks into the cotton. */
   splash(at: Vector3, volume: number): void {
     const local = this.worldToLocal(at.clone());
-    const radius = SPLASH_PER_CBRT_ML * Math.cbrt(Math.max(0.005, volume));
-    const position = this.geometry.getAttribute("position");
-    const seed = at.x * 7919 + at.z * 104729;
-    for (let i = 0; i < position.count; i++) {
-      const dx = position.getX(i) - local.x;
-      const dz = position.getZ(i) - local.z;
-      if (Math.abs(dx) > radius || Math.abs(dz) > radius) continue;
-      // Cotton wicks unevenly: a ragged edge.
-      const reach = radius * (0.7 + 0.3 * Math.sin(6 * Math.atan2(dz, dx) + seed) ** 2);
-      const d = Math.hypot(dx, dz) / reach;
-      if (d < 1) this.soak[i] = Math.min(1, this.soak[i] + (1 - d * d) * 0.9);
-    }
-    this.updateColors();
+    this.soaked.drip(local.x, local.z, volume, this.scale.x);
+  }
+
+  /** A puddle centred on world point `at` has given `volume` mL to the cotton: its soaked patch (outline from `seed`). */
+  soak(at: Vector3, volume: number, seed: number): void {
+    const local = this.worldToLocal(at.clone());
+    this.soaked.soak(local.x, local.z, volume, this.scale.x, seed);
   }
 
   /** Clears the soaked blood (a new organ). */
   clean(): void {
-    this.soak.fill(0);
-    this.updateColors();
+    this.soaked.clear();
   }
 
   dispose(): void {
     this.geometry.dispose();
     this.material.map?.dispose();
+    this.soaked.dispose();
     this.material.dispose();
   }
 
@@ -154,15 +151,54 @@ export class Drape extends Mesh<PlaneGeometry, MeshStandardMaterial> {
 
   private updateColors(): void {
     const c = this.colors.array as Float32Array;
-    for (let v = 0; v < this.shade.length; v++) {
-      const s = this.soak[v];
-      c[3 * v] = this.shade[v] * (1 + (SOAKED.r - 1) * s);
-      c[3 * v + 1] = this.shade[v] * (1 + (SOAKED.g - 1) * s);
-      c[3 * v + 2] = this.shade[v] * (1 + (SOAKED.b - 1) * s);
-    }
+    for (let v = 0; v < this.shade.length; v++) c.fill(this.shade[v], 3 * v, 3 * v + 3);
     this.colors.needsUpdate = true;
   }
 }
+
+/** The drape's material reads the soak texture (its frame's x, z over the soaking square): blood in the weave. */
+function soakIntoMaterial(material: MeshStandardMaterial, soak: DrapeSoak): void {
+  const uniforms = {
+    drapeSoak: { value: soak.texture },
+    drapeSoakHalf: { value: soak.half },
+    drapeSoaked: { value: SOAKED },
+    drapeSoakedRim: { value: SOAKED_RIM },
+  };
+  material.customProgramCacheKey = () => "bloodstream-drape-1";
+  material.onBeforeCompile = (shader) => {
+    Object.assign(shader.uniforms, uniforms);
+    shader.vertexShader = shader.vertexShader
+      .replace("#include <common>", "#include <common>\nuniform float drapeSoakHalf;\nvarying vec2 vSoakUv;")
+      .replace(
+        "#include <begin_vertex>",
+        "#include <begin_vertex>\nvSoakUv = position.xz / (2.0 * drapeSoakHalf) + 0.5;",
+      );
+    shader.fragmentShader = shader.fragmentShader
+      .replace(
+        "#include <common>",
+        "#include <common>\nuniform sampler2D drapeSoak;\nuniform vec3 drapeSoaked;\nuniform vec3 drapeSoakedRim;\nvarying vec2 vSoakUv;",
+      )
+      .replace("#include <color_fragment>", `#include <color_fragment>\n${DRAPE_SOAK}`);
+  };
+}
+
+const DRAPE_SOAK = /* glsl */ `
+{
+  vec2 soak = all(greaterThan(vSoakUv, vec2(0.0))) && all(lessThan(vSoakUv, vec2(1.0)))
+    ? texture2D(drapeSoak, vSoakUv).rg : vec2(0.0);
+  // The weave still shows through the blood in it (its threads lighter, the gaps darker).
+  #ifdef USE_MAP
+  float weave = sampledDiffuseColor.g * 1.15;
+  #else
+  float weave = 1.0;
+  #endif
+  vec3 blood = mix(drapeSoaked, drapeSoakedRim, soak.g) * weave;
+  #ifdef USE_COLOR
+  blood *= vColor.rgb;
+  #endif
+  diffuseColor.rgb = mix(diffuseColor.rgb, blood, soak.r);
+}
+`;
 
 /** Soft folds in the cloth beyond `flatRadius` of the centre (where the organ lies flat). */
 function foldOutside(geometry: PlaneGeometry, flatRadius: number, size: number): void {
