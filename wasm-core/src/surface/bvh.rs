@@ -5,10 +5,14 @@ use glam::DVec3;
 
 const LEAF_SIZE: usize = 4;
 
+/// 32 bytes, aligned: two siblings share a cache line (traversal is bound by
+/// memory, not arithmetic). Boxes are f32, rounded outward, so they still hold
+/// every face they bound.
 #[derive(Debug, Clone, Copy)]
+#[repr(C, align(32))]
 pub(crate) struct Node {
-    pub min: DVec3,
-    pub max: DVec3,
+    lo: [f32; 3],
+    hi: [f32; 3],
     /// Leaf: first index into `order`; interior: index of the first child
     /// (the second child follows it).
     pub first: u32,
@@ -16,11 +20,62 @@ pub(crate) struct Node {
     pub count: u32,
 }
 
+impl Node {
+    pub(crate) const BLANK: Node = Node {
+        lo: [0.0; 3],
+        hi: [0.0; 3],
+        first: 0,
+        count: 0,
+    };
+
+    /// A node whose f32 box contains the f64 box `min`..`max`.
+    pub(crate) fn new(min: DVec3, max: DVec3, first: u32, count: u32) -> Node {
+        Node {
+            lo: min.to_array().map(f32_below),
+            hi: max.to_array().map(f32_above),
+            first,
+            count,
+        }
+    }
+
+    pub(crate) fn min(&self) -> DVec3 {
+        DVec3::from_array(self.lo.map(f64::from))
+    }
+
+    pub(crate) fn max(&self) -> DVec3 {
+        DVec3::from_array(self.hi.map(f64::from))
+    }
+}
+
+/// The largest f32 not above `x`.
+fn f32_below(x: f64) -> f32 {
+    let f = x as f32;
+    if f64::from(f) > x {
+        f.next_down()
+    } else {
+        f
+    }
+}
+
+/// The smallest f32 not below `x`.
+fn f32_above(x: f64) -> f32 {
+    let f = x as f32;
+    if f64::from(f) < x {
+        f.next_up()
+    } else {
+        f
+    }
+}
+
 #[derive(Debug, Clone, Default)]
 pub(crate) struct Bvh {
     nodes: Vec<Node>,
     /// Face ids, grouped so that each leaf owns a contiguous run.
     order: Vec<u32>,
+    /// The vertices of `order`'s faces, in its order: a leaf reads its corners
+    /// from one run, not through a face id into the whole triangle array (one
+    /// cache miss less per face; queries are bound by memory).
+    corners: Vec<[u32; 3]>,
 }
 
 /// The closest face, its barycentrics and the squared distance.
@@ -35,12 +90,24 @@ impl Bvh {
         self.nodes.get(index)
     }
 
-    /// The faces of a leaf.
-    pub(crate) fn leaf(&self, node: &Node) -> &[u32] {
-        let start = node.first as usize;
-        self.order
-            .get(start..start + node.count as usize)
-            .unwrap_or_default()
+    /// The faces of a leaf, with their vertices.
+    pub(crate) fn leaf(&self, node: &Node) -> impl Iterator<Item = (u32, [u32; 3])> + '_ {
+        let run = node.first as usize..node.first as usize + node.count as usize;
+        let faces = self.order.get(run.clone()).unwrap_or_default();
+        let corners = self.corners.get(run).unwrap_or_default();
+        faces.iter().copied().zip(corners.iter().copied())
+    }
+
+    fn with_corners(nodes: Vec<Node>, order: Vec<u32>, triangles: &[[u32; 3]]) -> Bvh {
+        let corners = order
+            .iter()
+            .map(|&f| triangles.get(f as usize).copied().unwrap_or([0; 3]))
+            .collect();
+        Bvh {
+            nodes,
+            order,
+            corners,
+        }
     }
 
     /// Median split on the widest axis of the faces' centroids, top down over
@@ -63,12 +130,7 @@ impl Bvh {
                 (c.as_vec3().to_array(), f)
             })
             .collect();
-        let blank = Node {
-            min: DVec3::ZERO,
-            max: DVec3::ZERO,
-            first: 0,
-            count: 0,
-        };
+        let blank = Node::BLANK;
         let mut nodes = vec![blank];
         // Explicit stack: (node, start, end) ranges of `items` still to split.
         let mut stack = vec![(0usize, 0usize, triangles.len())];
@@ -116,26 +178,20 @@ impl Bvh {
                     }
                 } else {
                     for child in [nodes[node.first as usize], nodes[node.first as usize + 1]] {
-                        min = super::lower(min, child.min);
-                        max = super::upper(max, child.max);
+                        min = super::lower(min, child.min());
+                        max = super::upper(max, child.max());
                     }
                 }
-                nodes[i].min = min;
-                nodes[i].max = max;
+                nodes[i] = Node::new(min, max, node.first, node.count);
             }
         });
-        Bvh { nodes, order }
+        Bvh::with_corners(nodes, order, triangles)
     }
 
     /// Closest face to `p`; `None` only when there are no faces or `p` is not finite.
     /// Near child first; each box's squared distance is computed once, kept on the
     /// stack with it, and compared again when popped (the best may have shrunk).
-    pub(crate) fn closest(
-        &self,
-        p: DVec3,
-        positions: &[DVec3],
-        triangles: &[[u32; 3]],
-    ) -> Option<Hit> {
+    pub(crate) fn closest(&self, p: DVec3, positions: &[DVec3]) -> Option<Hit> {
         let root = self.nodes.first()?;
         if !p.is_finite() {
             return None;
@@ -145,22 +201,22 @@ impl Bvh {
             bary: DVec3::ZERO,
             distance_squared: f64::INFINITY,
         };
-        let reach = |index: u32| {
+        let reach = |index: usize| {
             self.nodes
-                .get(index as usize)
-                .map_or(f64::INFINITY, |n| box_distance_squared(p, n.min, n.max))
+                .get(index)
+                .map_or(f64::INFINITY, |n| box_distance_squared(p, n.min(), n.max()))
         };
-        let mut stack: Vec<(u32, f64)> = Vec::with_capacity(64);
-        stack.push((0, box_distance_squared(p, root.min, root.max)));
+        let mut stack = super::ray::Stack::new();
+        stack.push(0, box_distance_squared(p, root.min(), root.max()));
         while let Some((index, distance)) = stack.pop() {
             if distance >= best.distance_squared {
                 continue;
             }
-            let Some(node) = self.nodes.get(index as usize) else {
+            let Some(node) = self.nodes.get(index) else {
                 continue;
             };
             if node.count == 0 {
-                let (a, b) = (node.first, node.first + 1);
+                let (a, b) = (node.first as usize, node.first as usize + 1);
                 let (da, db) = (reach(a), reach(b));
                 // The nearer is pushed last, popped first; the farther only if it can still win.
                 let (near, far) = if da < db {
@@ -169,17 +225,14 @@ impl Bvh {
                     ((b, db), (a, da))
                 };
                 if far.1 < best.distance_squared {
-                    stack.push(far);
+                    stack.push(far.0, far.1);
                 }
                 if near.1 < best.distance_squared {
-                    stack.push(near);
+                    stack.push(near.0, near.1);
                 }
                 continue;
             }
-            for &face in self.leaf(node) {
-                let Some(t) = triangles.get(face as usize) else {
-                    continue;
-                };
+            for (face, t) in self.leaf(node) {
                 let [a, b, c] =
                     t.map(|v| positions.get(v as usize).copied().unwrap_or(DVec3::ZERO));
                 // No point of the face is nearer than its plane: most faces a query
@@ -248,9 +301,10 @@ impl Bvh {
     pub(crate) fn from_raw(
         nodes: Vec<Node>,
         order: Vec<u32>,
-        faces: u32,
+        triangles: &[[u32; 3]],
     ) -> crate::error::Result<Bvh> {
         use crate::error::Error;
+        let faces = triangles.len() as u32;
         if let Some(bad) = order.iter().find(|&&f| f >= faces) {
             return Err(Error::invalid(format!(
                 "surface parts: the BVH names face {bad}, but there are {faces}"
@@ -266,12 +320,43 @@ impl Bvh {
             } else {
                 first > i && first + 1 < nodes.len()
             };
-            if !fits || !node.min.is_finite() || !node.max.is_finite() {
+            if !fits || !node.min().is_finite() || !node.max().is_finite() {
                 return Err(Error::invalid(format!(
                     "surface parts: BVH node {i} is malformed (links out of order or range, or a non-finite box)"
                 )));
             }
         }
-        Ok(Bvh { nodes, order })
+        Ok(Bvh::with_corners(nodes, order, triangles))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// f32 boxes rounded outward still hold the f64 box: a face on the box's
+    /// edge must never fall outside it (queries would miss it).
+    #[test]
+    fn f32_boxes_contain_the_f64_box() {
+        let values = [
+            0.1,
+            -0.1,
+            1e7 + 0.3,
+            -1e7 - 0.3,
+            1e-40,
+            -1e-40,
+            0.0,
+            123.456_789,
+        ];
+        for &x in &values {
+            assert!(f64::from(f32_below(x)) <= x, "{x} below");
+            assert!(f64::from(f32_above(x)) >= x, "{x} above");
+        }
+        let (min, max) = (
+            DVec3::new(0.1, -0.3, 1e7 + 0.3),
+            DVec3::new(0.7, 2.0 / 3.0, 1e7 + 0.9),
+        );
+        let node = Node::new(min, max, 0, 1);
+        assert!(node.min().cmple(min).all() && node.max().cmpge(max).all());
     }
 }

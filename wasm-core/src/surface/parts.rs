@@ -50,8 +50,8 @@ impl Surface {
         xyz(&self.face_normals, &mut floats);
         xyz(&self.vertex_normals, &mut floats);
         for n in nodes {
-            floats.extend(n.min.to_array());
-            floats.extend(n.max.to_array());
+            floats.extend(n.min().to_array());
+            floats.extend(n.max().to_array());
         }
         let mut ints = counts.to_vec();
         ints.extend(self.triangles.iter().flatten());
@@ -233,7 +233,7 @@ impl Adoption {
                 let links = run(&self.ints, &mut self.int_at, 2 * n, "integer", "BVH links")?;
                 let nodes = nodes(boxes, links);
                 let order = run(&self.ints, &mut self.int_at, o, "integer", "BVH order")?;
-                self.bvh = Some(Bvh::from_raw(nodes, order.to_vec(), fs)?);
+                self.bvh = Some(Bvh::from_raw(nodes, order.to_vec(), &self.triangles)?);
                 let left = self.ints.len() - self.int_at;
                 if left > 0 {
                     return Err(Error::invalid(format!(
@@ -314,18 +314,10 @@ fn nodes(boxes: &[f64], links: &[u32]) -> Vec<Node> {
         .chunks_exact(6)
         .zip(links.chunks_exact(2))
         .map(|(b, l)| match (b, l) {
-            (&[x0, y0, z0, x1, y1, z1], &[first, count]) => Node {
-                min: DVec3::new(x0, y0, z0),
-                max: DVec3::new(x1, y1, z1),
-                first,
-                count,
-            },
-            _ => Node {
-                min: DVec3::ZERO,
-                max: DVec3::ZERO,
-                first: 0,
-                count: 0,
-            },
+            (&[x0, y0, z0, x1, y1, z1], &[first, count]) => {
+                Node::new(DVec3::new(x0, y0, z0), DVec3::new(x1, y1, z1), first, count)
+            }
+            _ => Node::BLANK,
         })
         .collect()
 }

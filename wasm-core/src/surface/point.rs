@@ -51,7 +51,7 @@ impl Surface {
             bary: DVec3::splat(1.0 / 3.0),
         };
         let p = self.within_reach(p);
-        let Some(hit) = self.bvh.closest(p, &self.positions, &self.triangles) else {
+        let Some(hit) = self.bvh.closest(p, &self.positions) else {
             return centroid;
         };
         self.snap(SurfacePoint::Face {

@@ -21,13 +21,9 @@ impl Surface {
         if !(origin.is_finite() && direction.is_finite()) || direction == DVec3::ZERO {
             return None;
         }
-        let (face, t, bary) = self.bvh.ray(
-            origin,
-            direction,
-            max_distance,
-            &self.positions,
-            &self.triangles,
-        )?;
+        let (face, t, bary) = self
+            .bvh
+            .ray(origin, direction, max_distance, &self.positions)?;
         let point = self.snap(SurfacePoint::Face { face, bary })?;
         Some(RayHit {
             point,
@@ -45,19 +41,19 @@ impl Bvh {
         direction: DVec3,
         max_t: f64,
         positions: &[DVec3],
-        triangles: &[[u32; 3]],
     ) -> Option<(u32, f64, DVec3)> {
         let inverse = direction.recip();
         let mut best: Option<(u32, f64, DVec3)> = None;
         let entry = |index: usize, limit: f64| {
             self.node(index)
-                .and_then(|n| slab_entry(origin, inverse, n.min, n.max, limit))
+                .and_then(|n| slab_entry(origin, inverse, n.min(), n.max(), limit))
         };
         // (node, where the ray enters its box): nearer boxes are visited first, so
-        // the first hits found cut off the boxes behind them.
-        let mut stack: Vec<(usize, f64)> = Vec::with_capacity(64);
+        // the first hits found cut off the boxes behind them. A fixed array, no
+        // allocation per ray: each level leaves at most one box behind.
+        let mut stack = Stack::new();
         if let Some(t) = entry(0, max_t) {
-            stack.push((0, t));
+            stack.push(0, t);
         }
         while let Some((index, enters)) = stack.pop() {
             let limit = best.map_or(max_t, |(_, t, _)| t);
@@ -67,18 +63,21 @@ impl Bvh {
             if node.count == 0 {
                 let (a, b) = (node.first as usize, node.first as usize + 1);
                 match (entry(a, limit), entry(b, limit)) {
-                    (Some(ta), Some(tb)) if ta <= tb => stack.extend([(b, tb), (a, ta)]),
-                    (Some(ta), Some(tb)) => stack.extend([(a, ta), (b, tb)]),
-                    (Some(ta), None) => stack.push((a, ta)),
-                    (None, Some(tb)) => stack.push((b, tb)),
+                    (Some(ta), Some(tb)) if ta <= tb => {
+                        stack.push(b, tb);
+                        stack.push(a, ta);
+                    }
+                    (Some(ta), Some(tb)) => {
+                        stack.push(a, ta);
+                        stack.push(b, tb);
+                    }
+                    (Some(ta), None) => stack.push(a, ta),
+                    (None, Some(tb)) => stack.push(b, tb),
                     (None, None) => {}
                 }
                 continue;
             }
-            for &face in self.leaf(node) {
-                let Some(t) = triangles.get(face as usize) else {
-                    continue;
-                };
+            for (face, t) in self.leaf(node) {
                 let [a, b, c] = t.map(|v| positions.get(v as usize).copied().unwrap_or_default());
                 if let Some((t, bary)) = intersect(origin, direction, a, b, c) {
                     let limit = best.map_or(max_t, |(_, t, _)| t);
@@ -89,6 +88,37 @@ impl Bvh {
             }
         }
         best
+    }
+}
+
+/// Nodes still to visit, with where the ray enters them. Median splits halve
+/// the faces per level, so a u32 face count gives at most 33 levels and 34
+/// entries; a push past the end (impossible) is dropped rather than trapping.
+pub(crate) struct Stack {
+    items: [(usize, f64); 64],
+    len: usize,
+}
+
+impl Stack {
+    pub(crate) fn new() -> Stack {
+        Stack {
+            items: [(0, 0.0); 64],
+            len: 0,
+        }
+    }
+
+    #[inline]
+    pub(crate) fn push(&mut self, index: usize, key: f64) {
+        if let Some(slot) = self.items.get_mut(self.len) {
+            *slot = (index, key);
+            self.len += 1;
+        }
+    }
+
+    #[inline]
+    pub(crate) fn pop(&mut self) -> Option<(usize, f64)> {
+        self.len = self.len.checked_sub(1)?;
+        self.items.get(self.len).copied()
     }
 }
 
