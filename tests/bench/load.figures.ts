@@ -14,8 +14,16 @@ const COLD = fileURLToPath(new URL("./load-cold.mjs", import.meta.url));
 const QUERIES = 2000;
 const ROUNDS = 3;
 
-/** The least disturbed of `ROUNDS` runs. */
-const bestMs = (run: () => void) => Math.min(...Array.from({ length: ROUNDS }, () => timeMs(run)));
+const QUERY_ROUNDS = 7;
+
+/**
+ * The least disturbed of `QUERY_ROUNDS` runs, after one untimed run: both sides warmed up
+ * (MeshBVH's JS optimized by the JIT, our WASM tiered up), or the ratio measures the JIT.
+ */
+const bestMs = (run: () => void) => {
+  run();
+  return Math.min(...Array.from({ length: QUERY_ROUNDS }, () => timeMs(run)));
+};
 
 function cold(which: "ours" | "three"): { triangles: number; loadMs: number; initMs?: number; peakBytes?: number } {
   return JSON.parse(execFileSync(process.execPath, [COLD, which, SPHERE_PATH], { encoding: "utf8" }));
