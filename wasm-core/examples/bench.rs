@@ -13,21 +13,6 @@ use bloodstream_core::traces::{flat_traces, walk_order};
 use glam::DVec3;
 use std::time::Instant;
 
-/// The bench's random points: the same generator as tests/bench (LCG, seed 7).
-pub fn random_points(count: usize, min: [f64; 3], max: [f64; 3]) -> Vec<f64> {
-    let mut s: u64 = 7;
-    let mut next = || {
-        s = (s * 1103515245 + 12345) % 2147483648;
-        s as f64 / 2147483648.0
-    };
-    (0..count * 3)
-        .map(|i| {
-            let k = i % 3;
-            min[k] + next() * (max[k] - min[k])
-        })
-        .collect()
-}
-
 /// Points on the surface (a random face, a random point of it), each coordinate
 /// moved by up to ±`spread`.
 fn points_near(surface: &Surface, count: usize, spread: f64, seed: u64) -> Vec<DVec3> {
@@ -80,7 +65,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let surface = surface.ok_or("no rounds")?;
     let info = surface.info();
 
-    let starts = random_points(traces, info.bbox.min, info.bbox.max);
+    // The walk starts from random points on the mesh: a random point of a random face.
+    let starts: Vec<f64> = points_near(&surface, traces, 0.0, 7)
+        .into_iter()
+        .flat_map(|p| p.to_array())
+        .collect();
     let options = JsOptions::parse("{}")?;
     let (walk, law, max_time) = (options.walk()?, options.speed()?, options.max_time()?);
     let (mut walk_s, mut flat) = (f64::INFINITY, Vec::new());
