@@ -1,8 +1,11 @@
 // Blood pixels in a screenshot, counted inside the browser (no PNG decoder needed in node).
 import type { Page } from "playwright-core";
 
-/** Blood is a dark, saturated red on screen; tissue is a lighter pink-red, the background grey. */
-export const BLOOD = { minRed: 90, maxGreen: 40, maxBlue: 40 } as const;
+/**
+ * Blood is a saturated red on screen: green and blue each under 0.22 of red. The liver's
+ * red-brown has green about 0.38 of red in light and shade alike, blood about 0.17.
+ */
+export const BLOOD = { minRed: 60, maxGreenOfRed: 0.22, maxBlueOfRed: 0.22 } as const;
 
 export interface BloodPixels {
   count: number;
@@ -55,7 +58,7 @@ export async function bloodPixels(
       const { data, width, height } = await decode(b64);
       const before = before64 ? (await decode(before64)).data : null;
       const isBlood = (d: Uint8ClampedArray, i: number) =>
-        d[i] > t.minRed && d[i + 1] < t.maxGreen && d[i + 2] < t.maxBlue;
+        d[i] > t.minRed && d[i + 1] < t.maxGreenOfRed * d[i] && d[i + 2] < t.maxBlueOfRed * d[i];
       let count = 0;
       let sx = 0;
       let sy = 0;
