@@ -174,16 +174,25 @@ describe("browser figures", () => {
       await page.mouse.click(center.x, center.y);
       await page.waitForFunction(() => window.bloodstream!.sourceCount() === 1, null, { timeout: 30_000 });
     }
-    // Four more cuts around the first, inside the organ's screen box, wherever they hit it.
+    // Four more cuts around the first, wherever a point of the organ's screen box hits it and
+    // no panel (the HUD, the GUI) lies over the canvas there.
     const w = box.right - box.left;
     const h = box.bottom - box.top;
-    const spots = [-0.18, 0.18].flatMap((dx) =>
-      [-0.15, 0.12].map((dy) => ({ x: center.x + dx * w, y: center.y + dy * h })),
+    const spots = [-0.3, -0.15, 0.15, 0.3].flatMap((dy) =>
+      [-0.3, -0.15, 0.15, 0.3].map((dx) => ({ x: center.x + dx * w, y: center.y + dy * h })),
     );
     for (const spot of spots) {
-      if (await page.evaluate(({ x, y }) => window.bloodstream!.hits(x, y), spot))
-        await page.mouse.click(spot.x, spot.y);
+      if (sources >= 5) break;
+      const open = await page.evaluate(
+        ({ x, y }) => window.bloodstream!.hits(x, y) && document.elementFromPoint(x, y)?.tagName === "CANVAS",
+        spot,
+      );
+      if (!open) continue;
+      await page.mouse.click(spot.x, spot.y);
+      await page.waitForFunction((n) => window.bloodstream!.sourceCount() > n, sources, { timeout: 30_000 });
+      sources = await page.evaluate(() => window.bloodstream!.sourceCount());
     }
+    expect(sources).toBe(5);
     sources = await page.evaluate(() => window.bloodstream!.sourceCount());
     await watchLongTasks(page);
     const fpsFiveBleeds = await fps(page, FPS_WINDOW_MS);
