@@ -73,9 +73,21 @@ describe("demo page", () => {
     expect(late.cy).toBeGreaterThan(early.cy);
     expect(late.bottom).toBeGreaterThan(first.y + 10);
 
-    // A second cut, to the left of the first, starts its own stream.
-    const second = { x: Math.round(first.x - 0.22 * (box!.right - box!.left)), y: first.y + 10 };
-    expect(await page.evaluate(({ x, y }) => window.bloodstream!.hits(x, y), second)).toBe(true);
+    // A second cut beside the first starts its own stream: to the right first, since the HUD
+    // (drawn over the canvas, letting the pointer through) covers the organ's upper left.
+    const beside = [0.22, 0.3, -0.22].map((dx) => ({
+      x: Math.round(first.x + dx * (box!.right - box!.left)),
+      y: first.y + 10,
+    }));
+    const open = await page.evaluate(
+      (spots) =>
+        spots.map(
+          (p) => window.bloodstream!.hits(p.x, p.y) && document.elementFromPoint(p.x, p.y)?.tagName === "CANVAS",
+        ),
+      beside,
+    );
+    const second = beside[open.indexOf(true)];
+    expect(second).toBeDefined();
     const beforeSecond = await bloodPixels(page, await shot("e2e-3-before-second"), [second], options);
     await page.mouse.click(second.x, second.y);
     await page.waitForFunction(() => window.bloodstream!.sourceCount() === 2, null, { timeout: 30_000 });
