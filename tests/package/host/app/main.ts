@@ -90,7 +90,7 @@ async function addonScene(): Promise<void> {
     );
     raycaster.setFromCamera(ndc, camera);
     const hit = raycaster.intersectObject(organ)[0];
-    if (hit) view.cut(hit.point);
+    if (hit) view.cut(hit.point, { rate: 8 }); // a venous cut: a film wide enough to see from this far
   });
   const onScreen = top.clone().project(camera);
   const rect = canvas.getBoundingClientRect();
