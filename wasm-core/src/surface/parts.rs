@@ -184,6 +184,19 @@ impl Adoption {
         )
     }
 
+    /// The next per-vertex rows: `rows + 1` offsets, then `len` items below `limit`.
+    fn take_rows(
+        &mut self,
+        rows: usize,
+        len: usize,
+        limit: u32,
+        [offsets, items]: [&str; 2],
+    ) -> Result<Csr> {
+        let offset_ints = self.take_ints(rows + 1, u32::MAX, offsets)?.to_vec();
+        let item_ints = self.take_ints(len, u32::MAX, items)?.to_vec();
+        Csr::from_raw(offset_ints, item_ints, rows, limit, items)
+    }
+
     /// Adopts the next part; true when every part is in.
     pub fn step(&mut self) -> Result<bool> {
         let [v, f, e, vf, ve, n, o] = self.counts;
@@ -205,18 +218,12 @@ impl Adoption {
             }
             5 => self.face_edges = triples(self.take_ints(3 * f, es, "face edges")?),
             6 => {
-                let offsets = self
-                    .take_ints(v + 1, u32::MAX, "vertex-face offsets")?
-                    .to_vec();
-                let items = self.take_ints(vf, u32::MAX, "vertex faces")?.to_vec();
-                self.vertex_faces = Csr::from_raw(offsets, items, v, fs, "vertex faces")?;
+                self.vertex_faces =
+                    self.take_rows(v, vf, fs, ["vertex-face offsets", "vertex faces"])?
             }
             7 => {
-                let offsets = self
-                    .take_ints(v + 1, u32::MAX, "vertex-edge offsets")?
-                    .to_vec();
-                let items = self.take_ints(ve, u32::MAX, "vertex edges")?.to_vec();
-                self.vertex_edges = Csr::from_raw(offsets, items, v, es, "vertex edges")?;
+                self.vertex_edges =
+                    self.take_rows(v, ve, es, ["vertex-edge offsets", "vertex edges"])?
             }
             8 => {
                 let flags = self.take_ints(v, 2, "boundary flags")?;
