@@ -66,7 +66,12 @@ describe("tools", () => {
       expect(l.suctioned).toBeCloseTo(removed.total, 12);
       expect(balance(l)).toBeLessThan(1e-9 * l.bled);
       const events = b.takeEvents();
-      expect(events.find((e) => e.kind === "suction")).toMatchObject({ radius, position: centre });
+      expect(events.find((e) => e.kind === "suction")).toMatchObject({
+        radius,
+        position: centre,
+        stream: null,
+        source: null,
+      });
       expect(events.some((e) => e.kind === "reform")).toBe(true);
       expect(b.sources()[0]).toMatchObject({ id, state: "open", pressed: null, grade: vibeGrade(6), clotted: false });
     }));

@@ -76,7 +76,7 @@ class ScriptedBleeding {
   private end(s: { start: Vec3; travelled: number }): Vec3 {
     return [s.start[0], s.start[1] - s.travelled, 0];
   }
-  private event(kind: BleedingEvent["kind"], stream: number, position: Vec3): void {
+  private event(kind: "cut" | "drip" | "pool", stream: number, position: Vec3): void {
     this.events.push({ time: this.time, kind, stream, source: stream, position, volume: 0.05 });
   }
   takeEvents(): BleedingEvent[] {

@@ -100,9 +100,12 @@ pub struct Event {
     /// Simulation time, seconds.
     pub time: f64,
     pub kind: EventKind,
-    /// The stream it concerns (for a cut, the stream it starts).
+    /// The stream it concerns (for a cut, the stream it starts); `NONE` for a
+    /// suction or gauze (they take from any stream), written `null` in JSON.
+    #[serde(serialize_with = "id_or_null")]
     pub stream: u32,
-    /// The wound the blood came from.
+    /// The wound the blood came from; `NONE` where there is none.
+    #[serde(serialize_with = "id_or_null")]
     pub source: u32,
     pub position: [f64; 3],
     /// mL: of the drop, the spill, the pool so far.
@@ -115,6 +118,18 @@ pub struct Event {
     /// For pressure: what the rate is scaled by.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub factor: Option<f64>,
+}
+
+/// Marks an event's stream or source as none (a tool's event).
+pub const NONE: u32 = u32::MAX;
+
+/// An id, or `null` for `NONE` (the page must not read 4294967295 as a stream).
+fn id_or_null<S: serde::Serializer>(id: &u32, to: S) -> std::result::Result<S::Ok, S::Error> {
+    if *id == NONE {
+        to.serialize_none()
+    } else {
+        to.serialize_u32(*id)
+    }
 }
 
 /// m³ → mL.

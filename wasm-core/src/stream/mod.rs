@@ -19,7 +19,7 @@ mod timed;
 mod tools;
 
 pub use drops::{FallingDrop, Floor, Landing};
-pub use ledger::{Event, EventKind, Ledger};
+pub use ledger::{Event, EventKind, Ledger, NONE as NO_ID};
 pub use options::{check_gravity, StreamLimits, StreamOptions};
 pub use pool::PoolShape;
 pub use timed::{timed_trace, TimedTrack};
@@ -738,7 +738,7 @@ impl Bleeding {
                 self.record(
                     time,
                     EventKind::Floor,
-                    u32::MAX,
+                    NO_ID,
                     drop.source,
                     position,
                     drop.volume,
@@ -749,7 +749,7 @@ impl Bleeding {
                 self.record(
                     time,
                     EventKind::Lost,
-                    u32::MAX,
+                    NO_ID,
                     drop.source,
                     position,
                     drop.volume,

@@ -10,7 +10,7 @@
 
 use super::ledger::ml;
 use super::reform::Gap;
-use super::{Ball, Bleeding, EventKind};
+use super::{Ball, Bleeding, EventKind, NO_ID};
 use crate::error::{Error, Result};
 use crate::flow::vibe_grade;
 use crate::surface::Surface;
@@ -189,7 +189,7 @@ impl Bleeding {
             Tool::Suction => EventKind::Suction,
             Tool::Gauze => EventKind::Gauze,
         };
-        self.record(self.time, kind, u32::MAX, u32::MAX, c, total);
+        self.record(self.time, kind, NO_ID, NO_ID, c, total);
         if let Some(last) = self.events.last_mut() {
             last.radius = Some(r);
         }

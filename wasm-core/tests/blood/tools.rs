@@ -8,7 +8,7 @@ use super::{count, run_balanced, steady};
 use bloodstream_core::error::ErrorKind;
 use bloodstream_core::flow::{SourceFlow, ML_PER_MIN};
 use bloodstream_core::load::TriangleSoup;
-use bloodstream_core::stream::{Ball, Bleeding, EventKind, SourceState, StreamOptions};
+use bloodstream_core::stream::{Ball, Bleeding, Event, EventKind, SourceState, StreamOptions};
 use bloodstream_core::surface::{Surface, SurfaceOptions};
 use bloodstream_core::walk::Stop;
 use glam::DVec3;
@@ -121,6 +121,19 @@ fn suction_over_a_groove_takes_exactly_the_balls_within_its_radius_into_the_ledg
         (middle.to_array(), Some(radius))
     );
     assert!((suction.volume - removed.total).abs() < 1e-12);
+    // A suction takes from any stream: the page reads no stream and no wound, not 4294967295.
+    let json = serde_json::to_value(suction).unwrap();
+    assert_eq!(
+        (&json["stream"], &json["source"]),
+        (&serde_json::Value::Null, &serde_json::Value::Null)
+    );
+    let with_ids = Event {
+        stream: 3,
+        source: 1,
+        ..*suction
+    };
+    let json = serde_json::to_value(with_ids).unwrap();
+    assert_eq!((&json["stream"], &json["source"]), (&3.into(), &1.into()));
 }
 
 #[test]

@@ -112,14 +112,14 @@ export type BleedingEventKind =
   | "reform"
   | "rejoin";
 
-export interface BleedingEvent {
+/** Events a tool makes: it takes from any stream, so they name none. */
+export type ToolEventKind = "suction" | "gauze";
+/** A drop that fell off the organ: its wound, but no stream (it starts none). */
+export type OffOrganEventKind = "floor" | "lost";
+
+interface EventFields {
   /** Simulation seconds. */
   time: number;
-  kind: BleedingEventKind;
-  /** The stream it concerns (the ids of balls and droplets). */
-  stream: number;
-  /** The wound the blood came from. */
-  source: number;
   position: Vec3;
   /** mL of the drop, spill or pool. */
   volume: number;
@@ -130,6 +130,18 @@ export interface BleedingEvent {
   /** For "pressure": the share of its rate the wound still bleeds. */
   factor?: number;
 }
+
+/** What the core tells about the blood; `stream` and `source` are null where the event has none. */
+export type BleedingEvent =
+  | (EventFields & {
+      kind: Exclude<BleedingEventKind, ToolEventKind | OffOrganEventKind>;
+      /** The stream it concerns (the ids of balls and droplets). */
+      stream: number;
+      /** The wound the blood came from. */
+      source: number;
+    })
+  | (EventFields & { kind: OffOrganEventKind; stream: null; source: number })
+  | (EventFields & { kind: ToolEventKind; stream: null; source: null });
 
 /** What a suction, a gauze or a removed cut took, mL; `balls`: groove balls taken. */
 export interface RemovedBlood {
