@@ -40,6 +40,27 @@ describe("surface parts", () => {
     adopted.free();
   });
 
+  it("adoption in steps stops at the next step once its load is aborted, and adopts the same surface when not", async () => {
+    const surface = built();
+    const parts = surface.toParts();
+    const controller = new AbortController();
+    let heard = 0;
+    const aborted = Surface.fromPartsInSteps(
+      copy(parts),
+      () => {
+        heard++;
+        controller.abort();
+      },
+      controller.signal,
+    );
+    await expect(aborted).rejects.toMatchObject({ name: "AbortError" });
+    expect(heard).toBe(1);
+    const adopted = await Surface.fromPartsInSteps(copy(parts));
+    expect(adopted.toParts().ints).toEqual(parts.ints);
+    surface.free();
+    adopted.free();
+  });
+
   it("refuses corrupted parts with an invalid error naming the part", () => {
     const surface = built();
     const parts = surface.toParts();

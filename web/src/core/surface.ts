@@ -133,20 +133,30 @@ export class Surface {
    * `fromParts` in short steps with the page's event loop running between them (a large
    * organ's adoption would block it for longer than a frame). `onFraction` hears 0 → 1.
    */
-  static async fromPartsInSteps(parts: SurfaceParts, onFraction?: (fraction: number) => void): Promise<Surface> {
+  static async fromPartsInSteps(
+    parts: SurfaceParts,
+    onFraction?: (fraction: number) => void,
+    signal?: AbortSignal,
+  ): Promise<Surface> {
     const adoption = new raw.RawAdoption(parts.floats.length, parts.ints.length);
+    // An aborted load stops between steps: a newer model must not wait for this one's copy.
+    const step = async () => {
+      await nextTask();
+      signal?.throwIfAborted();
+    };
     try {
+      signal?.throwIfAborted();
       const copies = [...chunks(parts.floats), ...chunks(parts.ints)];
       for (const [i, chunk] of copies.entries()) {
         if (chunk instanceof Float64Array) adoption.pushFloats(chunk);
         else adoption.pushInts(chunk);
         onFraction?.((0.5 * (i + 1)) / copies.length);
-        await nextTask();
+        await step();
       }
       adoption.start(JSON.stringify(parts.info));
       while (!adoption.step()) {
         onFraction?.(0.5 + 0.5 * adoption.fraction());
-        await nextTask();
+        await step();
       }
       return new Surface(adoption.finish());
     } finally {
