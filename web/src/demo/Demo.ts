@@ -111,8 +111,8 @@ export class Demo {
       say: ui.event,
       error: (m) => ui.error(m),
     });
-    window.addEventListener("resize", () => this.resize());
-    this.resize();
+    window.addEventListener("resize", () => this.fitView());
+    this.fitView();
     this.renderer.setAnimationLoop((t) => this.frame(t));
   }
 
@@ -197,6 +197,9 @@ export class Demo {
     return clientBox(tissue.geometry.boundingBox!, this.stage.model, this.stage.camera, this.canvas);
   }
 
+  /** The settings panel over the canvas's right side (the organ is framed clear of it). */
+  private sidePanel: Element | null = null;
+
   private get canvas(): HTMLCanvasElement {
     return this.renderer.domElement;
   }
@@ -213,18 +216,32 @@ export class Demo {
     } else if (type === "pool") this.ui.event(`cut ${(detail as BleedingEventDetails["pool"]).source + 1}: pooling`);
   }
 
-  private resize(): void {
+  /** Fits the renderer and the view to the canvas and the panels over it; `sidePanel`: the settings panel on the right, once made. */
+  fitView(sidePanel?: Element): void {
+    if (sidePanel) this.sidePanel = sidePanel;
     const el = this.canvas.parentElement ?? document.body;
     const w = Math.max(1, el.clientWidth);
     const h = Math.max(1, el.clientHeight);
     this.renderer.setSize(w, h, false);
     this.stage.resize(w, h);
-    // Keep the organ clear of the GUI panel (top right) on wide screens: shift the image left.
+    // On wide screens the organ sits in the middle of what the panels leave free (the HUD's
+    // measures on the left, the GUI on the right), not under either.
     const camera = this.stage.camera;
-    const shift = w > 800 ? Math.min(130, w * 0.12) : 0;
-    if (shift > 0) camera.setViewOffset(w, h, shift, 0, w, h);
+    const [left, right] = this.freeColumns(w);
+    const shift = w > 800 && right > left ? w / 2 - (left + right) / 2 : 0;
+    if (shift !== 0) camera.setViewOffset(w, h, shift, 0, w, h);
     else camera.clearViewOffset();
     camera.updateProjectionMatrix();
+  }
+
+  /** The canvas columns (px from its left) between the HUD's measures and the GUI panel. */
+  private freeColumns(w: number): [number, number] {
+    const canvas = this.canvas.getBoundingClientRect();
+    const hud = document.getElementById("measures")?.getBoundingClientRect();
+    const gui = this.sidePanel?.getBoundingClientRect();
+    const left = hud && hud.width > 0 ? hud.right - canvas.left : 0;
+    const right = gui && gui.width > 0 ? gui.left - canvas.left : w;
+    return [Math.max(0, left), Math.min(w, right)];
   }
 
   private frame(time: number): void {

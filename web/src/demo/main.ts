@@ -147,7 +147,7 @@ async function main(): Promise<void> {
   }
   // The bleed presets are the core's: the panel is made once it is loaded.
   demo.setBleedType(demo.params.bleedType);
-  setupGui(demo);
+  demo.fitView(setupGui(demo).domElement);
   // public/organ.glb, next to the page (relative: the built site works from any folder).
   const shown = await show(demo, { url: new URL("organ.glb", document.baseURI), name: "organ.glb" });
   if (shown) hook.ready = true;
@@ -215,7 +215,7 @@ async function startScenario(demo: Demo, name: string | null): Promise<boolean> 
   return true;
 }
 
-function setupGui(demo: Demo): void {
+function setupGui(demo: Demo): GUI {
   const p = demo.params;
   const gui = new GUI({ title: "bloodstream" });
   // On a phone the panel would cover the organ: it starts folded.
@@ -323,6 +323,7 @@ function setupGui(demo: Demo): void {
       "defaults",
     )
     .name("defaults");
+  return gui;
 }
 
 function setupFiles(demo: Demo): void {
