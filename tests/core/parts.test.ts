@@ -40,19 +40,20 @@ describe("surface parts", () => {
     adopted.free();
   });
 
-  it("adoption in steps stops at the next step once its load is aborted, and adopts the same surface when not", async () => {
+  it("adoption in steps stops at the next yield once its load is aborted, and adopts the same surface when not", async () => {
     const surface = built();
     const parts = surface.toParts();
     const controller = new AbortController();
     let heard = 0;
-    const aborted = Surface.fromPartsInSteps(
-      copy(parts),
-      () => {
+    // A budget of 0 yields after every step.
+    const aborted = Surface.fromPartsInSteps(copy(parts), {
+      onFraction: () => {
         heard++;
         controller.abort();
       },
-      controller.signal,
-    );
+      signal: controller.signal,
+      taskBudgetMs: 0,
+    });
     await expect(aborted).rejects.toMatchObject({ name: "AbortError" });
     expect(heard).toBe(1);
     const adopted = await Surface.fromPartsInSteps(copy(parts));

@@ -18,6 +18,22 @@ const r = 0.002;
 const ball = (x: number, z: number): FieldBall => ({ x, y: 0, z, radius: GROOVE_SUPPORT * r, weight: 1 });
 
 describe("TissueStain", () => {
+  it("indexed in steps (as a loading organ is) stains exactly as indexed at once", () => {
+    const big = new PlaneGeometry(0.4, 0.4, 400, 400); // 160,801 vertices: more than one run
+    big.rotateX(-Math.PI / 2);
+    const atOnce = new TissueStain(big.clone());
+    const inSteps = new TissueStain(big, undefined, false);
+    let yields = 0;
+    for (const _ of inSteps.indexSteps()) yields++;
+    expect(yields).toBeGreaterThan(2);
+    const spots = [ball(0, 0), ball(0.1, -0.05), ball(-0.19, 0.19)];
+    atOnce.paintBalls(spots);
+    inSteps.paintBalls(spots);
+    const painted = (s: TissueStain) => Array.from(s.attribute.array as Float32Array);
+    expect(painted(inSteps).filter((x) => x > 0).length).toBeGreaterThan(30); // ~20 vertices under each
+    expect(painted(inSteps)).toEqual(painted(atOnce));
+  });
+
   it("stains the tissue around a groove ball and nothing far from it", () => {
     const g = sheet();
     const stain = new TissueStain(g);

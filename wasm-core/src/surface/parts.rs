@@ -103,14 +103,22 @@ pub struct Adoption {
     face_edges: Vec<[u32; 3]>,
     vertex_faces: Csr,
     vertex_edges: Csr,
+    /// The offsets, then the items, of the vertex rows being adopted (checked once whole).
+    row_offsets: Vec<u32>,
+    row_items: Vec<u32>,
     on_boundary: Vec<bool>,
+    /// The BVH's boxes, then its links and order, being adopted.
+    bvh_floats: Vec<f64>,
+    bvh_ints: Vec<u32>,
     bvh: Option<Bvh>,
 }
 
-/// What `Adoption::step` does, in order.
-const STAGES: usize = 10;
-/// Edges adopted per step (the edges are the largest part: 1.5 per face).
-const EDGE_RUN: usize = 1 << 19;
+/// What `Adoption::step` does, in order (each part in runs).
+const STAGES: usize = 11;
+/// Values adopted per step at most: every part is cut into runs of about this many,
+/// so a step stays short on a slow page (a whole part of a million-face organ took
+/// up to 70 ms on a busy machine).
+const RUN: usize = 1 << 18;
 
 impl Adoption {
     /// Checks the header and the arrays' lengths (cheap); the parts are checked step by step.
@@ -133,8 +141,12 @@ impl Adoption {
                 "surface parts: the info's counts differ from the arrays'",
             ));
         }
-        let expected_floats = 6 * v + 3 * f + 6 * n;
-        if floats.len() != expected_floats {
+        // In u64: hostile counts must not wrap around to a match on wasm32.
+        let expected_floats = [(v, 6), (f, 3), (n, 6)]
+            .iter()
+            .map(|&(c, per)| c as u64 * per)
+            .sum::<u64>();
+        if floats.len() as u64 != expected_floats {
             return Err(Error::invalid(format!(
                 "surface parts: {} floats, expected {expected_floats}",
                 floats.len()
@@ -148,15 +160,20 @@ impl Adoption {
             float_at: 0,
             int_at: HEADER,
             stage: 0,
-            positions: Vec::new(),
-            face_normals: Vec::new(),
-            vertex_normals: Vec::new(),
-            triangles: Vec::new(),
+            // Filled run by run; sized at once where the float count vouches for the size.
+            positions: Vec::with_capacity(v),
+            face_normals: Vec::with_capacity(f),
+            vertex_normals: Vec::with_capacity(v),
+            triangles: Vec::with_capacity(f),
             edges: Vec::new(),
-            face_edges: Vec::new(),
+            face_edges: Vec::with_capacity(f),
             vertex_faces: Csr::default(),
             vertex_edges: Csr::default(),
+            row_offsets: Vec::new(),
+            row_items: Vec::new(),
             on_boundary: Vec::new(),
+            bvh_floats: Vec::with_capacity(6 * n),
+            bvh_ints: Vec::new(),
             bvh: None,
         })
     }
@@ -166,90 +183,169 @@ impl Adoption {
         self.stage as f64 / STAGES as f64
     }
 
-    fn take_floats(&mut self, count: usize, what: &str) -> Result<Vec<DVec3>> {
+    /// The next run of a part of `len` floats (whole triples), `done` of them taken.
+    fn float_run(&mut self, done: usize, len: usize, what: &str) -> Result<Vec<DVec3>> {
+        let count = (len.saturating_sub(done)).min(RUN - RUN % 3);
         let run = run(&self.floats, &mut self.float_at, count, "float", what)?;
         if let Some(i) = run.iter().position(|x| !x.is_finite()) {
             return Err(Error::invalid(format!(
-                "surface parts: {what} value {i} is not finite"
+                "surface parts: {what} value {} is not finite",
+                done + i
             )));
         }
         Ok(vectors(run))
     }
 
-    fn take_ints(&mut self, count: usize, limit: u32, what: &str) -> Result<&[u32]> {
-        within(
-            run(&self.ints, &mut self.int_at, count, "integer", what)?,
-            limit,
-            what,
-        )
+    /// The next run of a part of `len` integers (in whole groups of `unit`), `done`
+    /// of them taken, each below `limit`.
+    fn int_run(
+        &mut self,
+        done: usize,
+        len: usize,
+        unit: usize,
+        limit: u32,
+        what: &str,
+    ) -> Result<&[u32]> {
+        let count = (len.saturating_sub(done)).min(RUN - RUN % unit);
+        let run = run(&self.ints, &mut self.int_at, count, "integer", what)?;
+        match run.iter().position(|&x| x >= limit) {
+            None => Ok(run),
+            Some(i) => Err(Error::invalid(format!(
+                "surface parts: {what} value {} is out of range (below {limit})",
+                done + i
+            ))),
+        }
     }
 
-    /// The next per-vertex rows: `rows + 1` offsets, then `len` items below `limit`.
-    fn take_rows(
+    /// The next run of per-vertex rows (`rows + 1` offsets, then `len` items below
+    /// `limit`), staged; the rows once whole and checked, else None.
+    fn rows_run(
         &mut self,
         rows: usize,
         len: usize,
         limit: u32,
         [offsets, items]: [&str; 2],
-    ) -> Result<Csr> {
-        let offset_ints = self.take_ints(rows + 1, u32::MAX, offsets)?.to_vec();
-        let item_ints = self.take_ints(len, u32::MAX, items)?.to_vec();
-        Csr::from_raw(offset_ints, item_ints, rows, limit, items)
+    ) -> Result<Option<Csr>> {
+        if self.row_offsets.len() < rows + 1 {
+            let done = self.row_offsets.len();
+            let run = self.int_run(done, rows + 1, 1, u32::MAX, offsets)?.to_vec();
+            self.row_offsets.extend(run);
+            return Ok(None);
+        }
+        let done = self.row_items.len();
+        let run = self.int_run(done, len, 1, u32::MAX, items)?.to_vec();
+        self.row_items.extend(run);
+        if self.row_items.len() < len {
+            return Ok(None);
+        }
+        let (o, i) = (
+            std::mem::take(&mut self.row_offsets),
+            std::mem::take(&mut self.row_items),
+        );
+        Csr::from_raw(o, i, rows, limit, items).map(Some)
     }
 
-    /// Adopts the next part; true when every part is in.
+    /// Adopts the next run of the current part; true when every part is in.
     pub fn step(&mut self) -> Result<bool> {
         let [v, f, e, vf, ve, n, o] = self.counts;
         let [vs, fs, es] = [v, f, e].map(|c| c as u32);
-        match self.stage {
-            0 => self.positions = self.take_floats(3 * v, "positions")?,
-            1 => self.face_normals = self.take_floats(3 * f, "face normals")?,
-            2 => self.vertex_normals = self.take_floats(3 * v, "vertex normals")?,
-            3 => self.triangles = triples(self.take_ints(3 * f, vs, "triangles")?),
+        let whole = match self.stage {
+            0 => {
+                let run = self.float_run(3 * self.positions.len(), 3 * v, "positions")?;
+                self.positions.extend(run);
+                self.positions.len() >= v
+            }
+            1 => {
+                let done = 3 * self.face_normals.len();
+                let run = self.float_run(done, 3 * f, "face normals")?;
+                self.face_normals.extend(run);
+                self.face_normals.len() >= f
+            }
+            2 => {
+                let done = 3 * self.vertex_normals.len();
+                let run = self.float_run(done, 3 * v, "vertex normals")?;
+                self.vertex_normals.extend(run);
+                self.vertex_normals.len() >= v
+            }
+            3 => {
+                let done = 3 * self.triangles.len();
+                let run = triples(self.int_run(done, 3 * f, 3, vs, "triangles")?);
+                self.triangles.extend(run);
+                self.triangles.len() >= f
+            }
             4 => {
-                // The largest part: in runs of EDGE_RUN edges, one run per step.
-                let count = EDGE_RUN.min(e - self.edges.len());
                 let first = self.edges.len();
+                let count = (e - first).min(RUN / 5);
                 let raw = run(&self.ints, &mut self.int_at, 5 * count, "integer", "edges")?;
                 self.edges.extend(edges(raw, first, vs, fs)?);
-                if self.edges.len() < e {
-                    return Ok(false);
-                }
+                self.edges.len() >= e
             }
-            5 => self.face_edges = triples(self.take_ints(3 * f, es, "face edges")?),
+            5 => {
+                let done = 3 * self.face_edges.len();
+                let run = triples(self.int_run(done, 3 * f, 3, es, "face edges")?);
+                self.face_edges.extend(run);
+                self.face_edges.len() >= f
+            }
             6 => {
-                self.vertex_faces =
-                    self.take_rows(v, vf, fs, ["vertex-face offsets", "vertex faces"])?
+                let names = ["vertex-face offsets", "vertex faces"];
+                let rows = self.rows_run(v, vf, fs, names)?;
+                rows.map(|rows| self.vertex_faces = rows).is_some()
             }
             7 => {
-                self.vertex_edges =
-                    self.take_rows(v, ve, es, ["vertex-edge offsets", "vertex edges"])?
+                let names = ["vertex-edge offsets", "vertex edges"];
+                let rows = self.rows_run(v, ve, es, names)?;
+                rows.map(|rows| self.vertex_edges = rows).is_some()
             }
             8 => {
-                let flags = self.take_ints(v, 2, "boundary flags")?;
-                self.on_boundary = flags.iter().map(|&b| b == 1).collect();
+                let done = self.on_boundary.len();
+                let flags = self.int_run(done, v, 1, 2, "boundary flags")?;
+                let flags: Vec<bool> = flags.iter().map(|&b| b == 1).collect();
+                self.on_boundary.extend(flags);
+                self.on_boundary.len() >= v
+            }
+            9 => {
+                // The BVH's boxes, links and order, staged run by run: checked as a whole next.
+                if self.bvh_floats.len() < 6 * n {
+                    let count = (6 * n - self.bvh_floats.len()).min(RUN - RUN % 6);
+                    let boxes = run(
+                        &self.floats,
+                        &mut self.float_at,
+                        count,
+                        "float",
+                        "BVH boxes",
+                    )?;
+                    self.bvh_floats.extend_from_slice(boxes);
+                    false
+                } else {
+                    let done = self.bvh_ints.len();
+                    let (what, end) = if done < 2 * n {
+                        ("BVH links", 2 * n)
+                    } else {
+                        ("BVH order", 2 * n + o)
+                    };
+                    let count = (end - done).min(RUN);
+                    let ints = run(&self.ints, &mut self.int_at, count, "integer", what)?;
+                    self.bvh_ints.extend_from_slice(ints);
+                    self.bvh_ints.len() >= 2 * n + o
+                }
             }
             _ => {
-                let boxes = run(
-                    &self.floats,
-                    &mut self.float_at,
-                    6 * n,
-                    "float",
-                    "BVH boxes",
-                )?;
-                let links = run(&self.ints, &mut self.int_at, 2 * n, "integer", "BVH links")?;
-                let nodes = nodes(boxes, links);
-                let order = run(&self.ints, &mut self.int_at, o, "integer", "BVH order")?;
+                let (links, order) = self.bvh_ints.split_at(2 * n);
+                let nodes = nodes(&self.bvh_floats, links);
                 self.bvh = Some(Bvh::from_raw(nodes, order.to_vec(), &self.triangles)?);
+                (self.bvh_floats, self.bvh_ints) = (Vec::new(), Vec::new());
                 let left = self.ints.len() - self.int_at;
                 if left > 0 {
                     return Err(Error::invalid(format!(
                         "surface parts: {left} values left over in the integer array"
                     )));
                 }
+                true
             }
+        };
+        if whole {
+            self.stage += 1;
         }
-        self.stage += 1;
         Ok(self.stage >= STAGES)
     }
 
@@ -329,16 +425,6 @@ fn nodes(boxes: &[f64], links: &[u32]) -> Vec<Node> {
         .collect()
 }
 
-/// `values` if each is below `limit`, else an error naming `what`.
-fn within<'a>(values: &'a [u32], limit: u32, what: &str) -> Result<&'a [u32]> {
-    match values.iter().position(|&x| x >= limit) {
-        None => Ok(values),
-        Some(i) => Err(Error::invalid(format!(
-            "surface parts: {what} value {i} is out of range (below {limit})"
-        ))),
-    }
-}
-
 fn vectors(flat: &[f64]) -> Vec<DVec3> {
     flat.chunks_exact(3)
         .map(|c| match *c {
@@ -395,6 +481,28 @@ mod tests {
         assert_eq!(adopted.scale(), built.scale());
         let p = DVec3::new(0.31, 0.5, 0.77);
         assert_eq!(adopted.closest_point(p), built.closest_point(p));
+    }
+
+    #[test]
+    fn a_large_part_is_adopted_in_runs_of_at_most_run_values() {
+        let built = grid(300); // 180,000 faces: the face normals alone are 540,000 floats
+        let parts = built.to_parts();
+        let mut adoption = Adoption::new(built.to_parts()).unwrap();
+        let (mut steps, mut longest) = (0, 0);
+        loop {
+            let (floats, ints) = (adoption.float_at, adoption.int_at);
+            let done = adoption.step().unwrap();
+            steps += 1;
+            longest = longest.max(adoption.float_at - floats + adoption.int_at - ints);
+            if done {
+                break;
+            }
+        }
+        assert!(longest <= RUN, "a step took {longest} values");
+        let values = parts.floats.len() + parts.ints.len() - HEADER;
+        assert!(steps >= values.div_ceil(RUN), "{steps} steps");
+        let adopted = adoption.finish().unwrap().to_parts();
+        assert_eq!((adopted.floats, adopted.ints), (parts.floats, parts.ints));
     }
 
     fn refused(edit: impl FnOnce(&mut SurfaceParts)) -> String {

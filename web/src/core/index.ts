@@ -8,6 +8,7 @@ export type {
   SurfaceLimits,
   SurfaceHit,
   SurfaceParts,
+  AdoptionSteps,
   MeshArrays,
   BufferResolver,
   Unit,

@@ -91,9 +91,22 @@ function chunks<T extends Float64Array | Uint32Array>(values: T): T[] {
   return out;
 }
 
+/** Work one task of a stepped adoption does before it yields (ms): well under a frame. */
+const TASK_BUDGET_MS = 8;
+
 /** Resolves in a later task: the page paints and handles input in between. */
 function nextTask(): Promise<void> {
   return new Promise((resolve) => setTimeout(resolve, 0));
+}
+
+/** How `Surface.fromPartsInSteps` shares the page. */
+export interface AdoptionSteps {
+  /** Hears the fraction done (0 → 1) whenever the adoption yields. */
+  onFraction?: (fraction: number) => void;
+  /** Stops the adoption (rejecting with its reason) at the next yield. */
+  signal?: AbortSignal;
+  /** Work between yields, ms (default 8: well under a frame). */
+  taskBudgetMs?: number;
 }
 
 /** A walkable surface held in WASM memory: call `free()` when done. */
@@ -133,16 +146,18 @@ export class Surface {
    * `fromParts` in short steps with the page's event loop running between them (a large
    * organ's adoption would block it for longer than a frame). `onFraction` hears 0 → 1.
    */
-  static async fromPartsInSteps(
-    parts: SurfaceParts,
-    onFraction?: (fraction: number) => void,
-    signal?: AbortSignal,
-  ): Promise<Surface> {
+  static async fromPartsInSteps(parts: SurfaceParts, steps: AdoptionSteps = {}): Promise<Surface> {
+    const { onFraction, signal, taskBudgetMs = TASK_BUDGET_MS } = steps;
     const adoption = new raw.RawAdoption(parts.floats.length, parts.ints.length);
-    // An aborted load stops between steps: a newer model must not wait for this one's copy.
-    const step = async () => {
+    // Steps run until a task's budget is spent, then the page gets its turn. An aborted
+    // load stops there: a newer model must not wait for this one's copy.
+    let deadline = performance.now() + taskBudgetMs;
+    const breathe = async (fraction: number) => {
+      if (performance.now() < deadline) return;
+      onFraction?.(fraction);
       await nextTask();
       signal?.throwIfAborted();
+      deadline = performance.now() + taskBudgetMs;
     };
     try {
       signal?.throwIfAborted();
@@ -150,14 +165,10 @@ export class Surface {
       for (const [i, chunk] of copies.entries()) {
         if (chunk instanceof Float64Array) adoption.pushFloats(chunk);
         else adoption.pushInts(chunk);
-        onFraction?.((0.5 * (i + 1)) / copies.length);
-        await step();
+        await breathe((0.5 * (i + 1)) / copies.length);
       }
       adoption.start(JSON.stringify(parts.info));
-      while (!adoption.step()) {
-        onFraction?.(0.5 + 0.5 * adoption.fraction());
-        await step();
-      }
+      while (!adoption.step()) await breathe(0.5 + 0.5 * adoption.fraction());
       return new Surface(adoption.finish());
     } finally {
       adoption.free();

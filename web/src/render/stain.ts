@@ -18,6 +18,9 @@ export interface StainSink {
   stainSplash(event: BleedingEvent): void;
 }
 
+/** Vertices `TissueStain.indexSteps` indexes between yields. */
+const INDEX_RUN = 1 << 17;
+
 /** The stain reaches this far beyond the film's half-width (a wet margin). */
 export const STAIN_MARGIN = 1.3;
 /** A landed drop's splash radius per cube root of its volume in mL, meters. */
@@ -33,31 +36,54 @@ export class TissueStain {
   private readonly cellStart: Int32Array;
   private readonly cellVertices: Int32Array;
 
-  /** Adds a zero `stain` attribute to `geometry` (positions in meters) and indexes its vertices in cells of `cell` m. */
-  constructor(geometry: BufferGeometry, cell = 0.004) {
+  /**
+   * Adds a zero `stain` attribute to `geometry` (positions in meters) and indexes its
+   * vertices in cells of `cell` m; `indexNow` false leaves the index to `indexSteps`.
+   */
+  constructor(geometry: BufferGeometry, cell = 0.004, indexNow = true) {
     const position = geometry.getAttribute("position");
     this.positions = position.array as ArrayLike<number>;
     const count = position.count;
     this.attribute = new BufferAttribute(new Float32Array(count), 1);
     geometry.setAttribute(STAIN_ATTRIBUTE, this.attribute);
-    geometry.computeBoundingBox();
+    // The organ's geometry comes with its box (a million-vertex pass less while it loads).
+    if (!geometry.boundingBox) geometry.computeBoundingBox();
     const box = geometry.boundingBox!;
     this.cell = cell;
     this.min = [box.min.x, box.min.y, box.min.z];
     const size = [box.max.x - box.min.x, box.max.y - box.min.y, box.max.z - box.min.z];
     this.dims = size.map((s) => Math.max(1, Math.ceil(s / cell) + 1)) as [number, number, number];
+    this.cellStart = new Int32Array(this.dims[0] * this.dims[1] * this.dims[2] + 1);
+    this.cellVertices = new Int32Array(count);
+    if (indexNow) for (const _ of this.indexSteps());
+  }
+
+  /** Indexes the vertices (a counting sort by cell), yielding every INDEX_RUN vertices: a large organ's page stays live. */
+  *indexSteps(): Generator<void, void, void> {
+    const count = this.cellVertices.length;
     const cells = new Int32Array(count);
-    const counts = new Int32Array(this.dims[0] * this.dims[1] * this.dims[2] + 1);
-    for (let v = 0; v < count; v++) {
-      const p = this.positions;
-      cells[v] = this.cellIndex(this.coord(p[3 * v], 0), this.coord(p[3 * v + 1], 1), this.coord(p[3 * v + 2], 2));
-      counts[cells[v] + 1]++;
+    const counts = this.cellStart;
+    const p = this.positions;
+    const [x0, y0, z0] = this.min;
+    const [nx, ny, nz] = this.dims;
+    const cell = this.cell;
+    const along = (value: number, n: number) => Math.min(n - 1, Math.max(0, Math.floor(value / cell)));
+    for (let start = 0; start < count; start += INDEX_RUN) {
+      // As coord and cellIndex, inlined: this runs once per vertex.
+      for (let v = start, end = Math.min(count, start + INDEX_RUN); v < end; v++) {
+        const k = along(p[3 * v] - x0, nx) + nx * (along(p[3 * v + 1] - y0, ny) + ny * along(p[3 * v + 2] - z0, nz));
+        cells[v] = k;
+        counts[k + 1]++;
+      }
+      yield;
     }
     for (let k = 1; k < counts.length; k++) counts[k] += counts[k - 1];
-    this.cellStart = counts.slice();
-    this.cellVertices = new Int32Array(count);
     const fill = counts.slice();
-    for (let v = 0; v < count; v++) this.cellVertices[fill[cells[v]]++] = v;
+    for (let start = 0; start < count; start += INDEX_RUN) {
+      for (let v = start, end = Math.min(count, start + INDEX_RUN); v < end; v++)
+        this.cellVertices[fill[cells[v]]++] = v;
+      yield;
+    }
   }
 
   /** Stains around each ball: the film's half-width is its support over GROOVE_SUPPORT. */

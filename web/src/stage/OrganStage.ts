@@ -195,8 +195,8 @@ export class OrganStage {
       tissue = new Mesh(geometryFromMesh(mesh, info.bbox), this.tissueMaterial);
       tissue.name = "tissue";
       yield;
-      const stain = new TissueStain(tissue.geometry);
-      yield;
+      const stain = new TissueStain(tissue.geometry, undefined, false);
+      yield* stain.indexSteps();
       const layers = new Layers(this.model, surface, this.listener, this.stainSink(stain));
       this.shown = { surface, info, name, tissue, layers, stain };
       shown = true;

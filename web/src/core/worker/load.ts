@@ -55,7 +55,7 @@ export function loadInWorker(url: URL, load: WorkerLoad): Promise<Surface | null
       onProgress?.({ phase: "adopt", fraction: 0 });
       const onFraction = (fraction: number) => onProgress?.({ phase: "adopt", fraction });
       const { mesh } = data;
-      Surface.fromPartsInSteps(data.parts, onFraction, signal).then((surface) => {
+      Surface.fromPartsInSteps(data.parts, { onFraction, signal }).then((surface) => {
         workerMeshes.set(surface, mesh);
         resolve(surface);
       }, reject);
