@@ -62,6 +62,17 @@ describe("surface parts", () => {
     adopted.free();
   });
 
+  it("parts too large for memory are a limit error, not a trap, and the core goes on", async () => {
+    const surface = built();
+    const parts = surface.toParts();
+    surface.free();
+    const huge = { ...parts, floats: { length: 2 ** 30 } as unknown as Float64Array };
+    await expect(Surface.fromPartsInSteps(huge)).rejects.toMatchObject({ kind: "limit", message: /do not fit/ });
+    const again = Surface.fromParts(copy(parts));
+    expect(again.info().triangles).toBe(parts.info.triangles);
+    again.free();
+  });
+
   it("refuses corrupted parts with an invalid error naming the part", () => {
     const surface = built();
     const parts = surface.toParts();

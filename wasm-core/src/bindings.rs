@@ -109,13 +109,26 @@ pub struct RawAdoption {
 
 #[wasm_bindgen]
 impl RawAdoption {
+    /// Room for the parts' `floats` and `ints` values, or a "limit" error (never an
+    /// allocation failure: that would trap in the page).
     #[wasm_bindgen(constructor)]
-    pub fn new(floats: usize, ints: usize) -> RawAdoption {
-        RawAdoption {
-            floats: Vec::with_capacity(floats),
-            ints: Vec::with_capacity(ints),
+    pub fn new(floats: usize, ints: usize) -> JsResult<RawAdoption> {
+        let too_many = |_| {
+            Error::limit(format!(
+                "surface parts: {floats} floats and {ints} integers do not fit in memory"
+            ))
+        };
+        let mut adoption = RawAdoption {
+            floats: Vec::new(),
+            ints: Vec::new(),
             adoption: None,
-        }
+        };
+        adoption
+            .floats
+            .try_reserve_exact(floats)
+            .map_err(too_many)?;
+        adoption.ints.try_reserve_exact(ints).map_err(too_many)?;
+        Ok(adoption)
     }
     #[wasm_bindgen(js_name = pushFloats)]
     pub fn push_floats(&mut self, chunk: &[f64]) {
