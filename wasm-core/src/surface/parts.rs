@@ -183,19 +183,6 @@ impl Adoption {
         self.stage as f64 / STAGES as f64
     }
 
-    /// The next run of a part of `len` floats (whole triples), `done` of them taken.
-    fn float_run(&mut self, done: usize, len: usize, what: &str) -> Result<Vec<DVec3>> {
-        let count = (len.saturating_sub(done)).min(RUN - RUN % 3);
-        let run = run(&self.floats, &mut self.float_at, count, "float", what)?;
-        if let Some(i) = run.iter().position(|x| !x.is_finite()) {
-            return Err(Error::invalid(format!(
-                "surface parts: {what} value {} is not finite",
-                done + i
-            )));
-        }
-        Ok(vectors(run))
-    }
-
     /// The next run of a part of `len` integers (in whole groups of `unit`), `done`
     /// of them taken, each below `limit`.
     fn int_run(
@@ -206,15 +193,47 @@ impl Adoption {
         limit: u32,
         what: &str,
     ) -> Result<&[u32]> {
-        let count = (len.saturating_sub(done)).min(RUN - RUN % unit);
-        let run = run(&self.ints, &mut self.int_at, count, "integer", what)?;
-        match run.iter().position(|&x| x >= limit) {
-            None => Ok(run),
-            Some(i) => Err(Error::invalid(format!(
-                "surface parts: {what} value {} is out of range (below {limit})",
+        int_run(&self.ints, &mut self.int_at, [done, len, unit], limit, what)
+    }
+
+    /// Adopts the next run (whole triples, all finite) of a part of `len` floats;
+    /// true once it is whole.
+    fn float_part(&mut self, part: FloatPart, len: usize, what: &str) -> Result<bool> {
+        let into = match part {
+            FloatPart::Positions => &mut self.positions,
+            FloatPart::FaceNormals => &mut self.face_normals,
+            FloatPart::VertexNormals => &mut self.vertex_normals,
+        };
+        let done = 3 * into.len();
+        let count = (len.saturating_sub(done)).min(RUN - RUN % 3);
+        let run = run(&self.floats, &mut self.float_at, count, "float", what)?;
+        if let Some(i) = run.iter().position(|x| !x.is_finite()) {
+            return Err(Error::invalid(format!(
+                "surface parts: {what} value {} is not finite",
                 done + i
-            ))),
+            )));
         }
+        into.extend(vectors(run));
+        Ok(3 * into.len() >= len)
+    }
+
+    /// Adopts the next run of a part of `len` integers in triples, each below
+    /// `limit`; true once it is whole.
+    fn triple_part(
+        &mut self,
+        part: TriplePart,
+        len: usize,
+        limit: u32,
+        what: &str,
+    ) -> Result<bool> {
+        let into = match part {
+            TriplePart::Triangles => &mut self.triangles,
+            TriplePart::FaceEdges => &mut self.face_edges,
+        };
+        let done = 3 * into.len();
+        let run = int_run(&self.ints, &mut self.int_at, [done, len, 3], limit, what)?;
+        into.extend(triples(run));
+        Ok(3 * into.len() >= len)
     }
 
     /// The next run of per-vertex rows (`rows + 1` offsets, then `len` items below
@@ -250,29 +269,10 @@ impl Adoption {
         let [v, f, e, vf, ve, n, o] = self.counts;
         let [vs, fs, es] = [v, f, e].map(|c| c as u32);
         let whole = match self.stage {
-            0 => {
-                let run = self.float_run(3 * self.positions.len(), 3 * v, "positions")?;
-                self.positions.extend(run);
-                self.positions.len() >= v
-            }
-            1 => {
-                let done = 3 * self.face_normals.len();
-                let run = self.float_run(done, 3 * f, "face normals")?;
-                self.face_normals.extend(run);
-                self.face_normals.len() >= f
-            }
-            2 => {
-                let done = 3 * self.vertex_normals.len();
-                let run = self.float_run(done, 3 * v, "vertex normals")?;
-                self.vertex_normals.extend(run);
-                self.vertex_normals.len() >= v
-            }
-            3 => {
-                let done = 3 * self.triangles.len();
-                let run = triples(self.int_run(done, 3 * f, 3, vs, "triangles")?);
-                self.triangles.extend(run);
-                self.triangles.len() >= f
-            }
+            0 => self.float_part(FloatPart::Positions, 3 * v, "positions")?,
+            1 => self.float_part(FloatPart::FaceNormals, 3 * f, "face normals")?,
+            2 => self.float_part(FloatPart::VertexNormals, 3 * v, "vertex normals")?,
+            3 => self.triple_part(TriplePart::Triangles, 3 * f, vs, "triangles")?,
             4 => {
                 let first = self.edges.len();
                 let count = (e - first).min(RUN / 5);
@@ -280,12 +280,7 @@ impl Adoption {
                 self.edges.extend(edges(raw, first, vs, fs)?);
                 self.edges.len() >= e
             }
-            5 => {
-                let done = 3 * self.face_edges.len();
-                let run = triples(self.int_run(done, 3 * f, 3, es, "face edges")?);
-                self.face_edges.extend(run);
-                self.face_edges.len() >= f
-            }
+            5 => self.triple_part(TriplePart::FaceEdges, 3 * f, es, "face edges")?,
             6 => {
                 let names = ["vertex-face offsets", "vertex faces"];
                 let rows = self.rows_run(v, vf, fs, names)?;
@@ -369,6 +364,41 @@ impl Adoption {
             scale: (max - min).length(),
             info: self.info,
         })
+    }
+}
+
+/// The float parts, adopted run by run into a vector of points each.
+#[derive(Clone, Copy)]
+enum FloatPart {
+    Positions,
+    FaceNormals,
+    VertexNormals,
+}
+
+/// The integer parts adopted run by run into a vector of triples each.
+#[derive(Clone, Copy)]
+enum TriplePart {
+    Triangles,
+    FaceEdges,
+}
+
+/// The next run of a part of `len` integers from `*at` (in whole groups of `unit`,
+/// `done` of them taken), each below `limit`.
+fn int_run<'a>(
+    all: &'a [u32],
+    at: &mut usize,
+    [done, len, unit]: [usize; 3],
+    limit: u32,
+    what: &str,
+) -> Result<&'a [u32]> {
+    let count = (len.saturating_sub(done)).min(RUN - RUN % unit);
+    let run = run(all, at, count, "integer", what)?;
+    match run.iter().position(|&x| x >= limit) {
+        None => Ok(run),
+        Some(i) => Err(Error::invalid(format!(
+            "surface parts: {what} value {} is out of range (below {limit})",
+            done + i
+        ))),
     }
 }
 
