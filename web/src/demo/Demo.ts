@@ -95,6 +95,7 @@ export class Demo {
     container.appendChild(this.renderer.domElement);
     this.stage = new OrganStage((type, detail) => this.onEvent(type, detail));
     addReflections(this.stage.scene, this.renderer);
+    this.stage.prepare(this.renderer);
     this.stage.attach(this.renderer.domElement);
     this.stage.controls!.enableDamping = true;
     this.bleedingOptionsChanged();

@@ -309,6 +309,7 @@ export class BloodstreamOrgan extends HTMLElement {
         return element.onScreen && element.stage !== null;
       },
       step: (dt) => this.stage?.update(dt) ?? false,
+      prepare: (renderer) => this.stage?.prepare(renderer),
       fail: (e) => this.fail("webgl", `drawing failed (is WebGL available?): ${errorMessage(e)}`, null),
     };
   }

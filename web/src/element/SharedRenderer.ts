@@ -18,6 +18,8 @@ export interface SharedView {
   readonly visible: boolean;
   /** Advances by `dt` seconds; returns whether the picture changed. */
   step(dt: number): boolean;
+  /** Readies `renderer` to draw this view (before each draw; cheap after the first). */
+  prepare?(renderer: WebGLRenderer): void;
   /** WebGL is missing or drawing threw: the view is dropped. */
   fail(error: unknown): void;
 }
@@ -105,6 +107,7 @@ export class SharedRenderer {
       renderer.setViewport(0, 0, width, height);
       renderer.setScissor(0, 0, width, height);
       addReflections(view.scene, renderer);
+      view.prepare?.(renderer);
       renderer.render(view.scene, view.camera);
       const context = canvas.getContext("2d");
       if (!context) throw new Error("the element's canvas has no 2D context");

@@ -12,7 +12,7 @@
 //
 // Gravity stays world-down: each view turns it into the model's frame, so when the organ
 // turns new blood runs toward the new "down" while blood already laid stays on the tissue.
-import { Group, Mesh, PerspectiveCamera, Raycaster, Scene, Vector3, type Box3 } from "three";
+import { Group, Mesh, PerspectiveCamera, Raycaster, Scene, Vector3, type Box3, type WebGLRenderer } from "three";
 import { OrbitControls } from "three/examples/jsm/controls/OrbitControls.js";
 import { errorMessage, isBloodstreamError } from "../core/errors.js";
 import { fetchSurface, type FetchOptions } from "../core/fetch.js";
@@ -25,6 +25,7 @@ import { FloorPools } from "../render/FloorPools.js";
 import { createBloodMaterial, createTissueMaterial, setBloodAgeScale, setBloodTime } from "../render/materials.js";
 import { TissueStain, type StainSink } from "../render/stain.js";
 import { geometryFromMesh } from "../render/surfaceGeometry.js";
+import { BloodPrograms } from "./bloodPrograms.js";
 import { listenForClicks } from "./clicks.js";
 import { Layers, emptyStats, type LayerListener } from "./Layers.js";
 import { frameCamera, lightScene } from "./lights.js";
@@ -71,6 +72,7 @@ export class OrganStage {
 
   private readonly tissueMaterial = createTissueMaterial();
   private readonly floorBlood = createBloodMaterial();
+  private readonly bloodPrograms = new BloodPrograms();
   private readonly raycaster = new Raycaster();
   private readonly listener: LayerListener;
   private cutOptions: CutOptions = {};
@@ -328,6 +330,12 @@ export class OrganStage {
     this.drape.dispose();
     this.floorPools.dispose();
     this.floorBlood.dispose();
+    this.bloodPrograms.dispose();
+  }
+
+  /** Readies `renderer` to draw blood in this scene: call before drawing it there (cheap after the first call). */
+  prepare(renderer: WebGLRenderer): void {
+    this.bloodPrograms.warm(renderer, this.scene, this.camera);
   }
 
   /** Puts the camera back where it was when the organ was shown. */
