@@ -55,11 +55,15 @@ describe("demo page", () => {
     const before = await bloodPixels(page, beforeShot, [first]);
     // Count only new blood: dark tissue at the silhouette is blood-coloured already (the camera stays put).
     const options = { baseline: beforeShot };
+    const programsBefore = await page.evaluate(() => window.bloodstream!.shaderPrograms());
     await page.mouse.click(first.x, first.y);
     await page.waitForFunction(() => window.bloodstream!.sourceCount() === 1, null, { timeout: 30_000 });
 
     await wait(5_000);
     const early = await bloodPixels(page, await shot("e2e-1-early"), [first], options);
+    // The blood's and the wound's programs were compiled with the stage: the first cut drew without compiling one.
+    expect(early.count).toBeGreaterThan(40);
+    expect(await page.evaluate(() => window.bloodstream!.shaderPrograms())).toBe(programsBefore);
     await wait(12_000);
     const late = await bloodPixels(page, await shot("e2e-2-late"), [first], options);
     console.log("blood pixels", { before, early, late });

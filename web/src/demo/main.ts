@@ -27,6 +27,7 @@ type ModelSource = { url: URL; name: string } | { files: File[] };
  *   normalAt(x, y)      the world normal of the organ there ([x, y, z]), or null
  *   sourceCount()       cuts made so far (all layers)
  *   stats()             tiles, static tiles, polygonizations, fps, …
+ *   shaderPrograms()    shader programs the renderer has compiled (a first cut should add none)
  *   look                for the screenshots (npm run shots): turn(yaw°, pitch°[, roll°]), pause(on), reset() the blood,
  *                       ageScale(×) the ageing time-lapse, fastForward(n) bleeding updates
  *                       per frame, bleedingTime() in seconds, floorBlood() mL on the drape,
@@ -44,6 +45,7 @@ export interface BloodstreamHook {
   normalAt(x: number, y: number): [number, number, number] | null;
   sourceCount(): number;
   stats(): ReturnType<Demo["stats"]>;
+  shaderPrograms(): number;
   look: {
     turn(yaw: number, pitch: number, roll?: number): void;
     pause(paused: boolean): void;
@@ -110,6 +112,7 @@ async function main(): Promise<void> {
     normalAt: (x, y) => demo.stage.pick(x, y)?.normal.toArray() ?? null,
     sourceCount: () => demo.sourceCount,
     stats: () => demo.stats(),
+    shaderPrograms: () => demo.renderer.info.programs?.length ?? 0,
     look: {
       turn: (yaw, pitch, roll = demo.params.roll) => demo.stage.turn(yaw, pitch, roll),
       pause: (paused) => (demo.params.paused = paused),
