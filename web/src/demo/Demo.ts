@@ -251,9 +251,10 @@ export class Demo {
     const step = this.params.paused ? 0 : Math.min(dt, MAX_STEP);
     try {
       // Fast-forward as whole logged steps, so the tools act and the log records every one.
+      this.stage.moveCamera(dt);
       for (let i = 0; i < this.stage.updatesPerFrame; i++) {
         this.training.beforeStep(step);
-        this.stage.update(step, 1);
+        this.stage.stepBlood(step, 1);
         this.training.afterStep();
       }
       this.renderer.render(this.stage.scene, this.stage.camera);

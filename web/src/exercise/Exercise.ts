@@ -261,7 +261,7 @@ export class Exercise {
 
   /**
    * Before the stage steps by `dt`: the held tool works for `dt`, gravity is logged if the
-   * organ turned, and the step itself is logged (call `stage.update(dt)` right after).
+   * organ turned, and the step itself is logged (call `stage.stepBlood(dt, 1)` right after).
    */
   beforeStep(dt: number): void {
     if (this.finished) return;

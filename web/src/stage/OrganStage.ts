@@ -280,12 +280,22 @@ export class OrganStage {
     return Math.max(1, Math.round(this.fastForward));
   }
 
+  /** One frame: the camera's damping, then `updates` steps of the blood; returns whether the picture changed (draw it then). */
+  update(dt: number, updates = this.updatesPerFrame): boolean {
+    this.moveCamera(dt);
+    return this.stepBlood(dt, updates);
+  }
+
+  /** The camera's damping: once a frame, however many steps the blood takes. */
+  moveCamera(dt: number): void {
+    if (this.controls?.update(dt)) this.dirty = true;
+  }
+
   /**
    * Advances the blood by `updates` steps of `dt` seconds (a host that acts between steps,
-   * like the exercise, passes 1); returns whether the picture changed (draw it then).
+   * like the exercise, passes 1); returns whether the picture changed since the last call.
    */
-  update(dt: number, updates = this.updatesPerFrame): boolean {
-    if (this.controls?.update(dt)) this.dirty = true;
+  stepBlood(dt: number, updates = this.updatesPerFrame): boolean {
     const layers = this.shown?.layers;
     if (layers) layers.ageScale = this.bloodAgeScale;
     for (let i = 0; i < updates; i++) layers?.update(dt);
