@@ -183,10 +183,7 @@ describe("browser figures", () => {
     );
     for (const spot of spots) {
       if (sources >= 5) break;
-      const open = await page.evaluate(
-        ({ x, y }) => window.bloodstream!.hits(x, y) && document.elementFromPoint(x, y)?.tagName === "CANVAS",
-        spot,
-      );
+      const open = await page.evaluate(({ x, y }) => window.bloodstream!.cuttable(x, y), spot);
       if (!open) continue;
       await page.mouse.click(spot.x, spot.y);
       await page.waitForFunction((n) => window.bloodstream!.sourceCount() > n, sources, { timeout: 30_000 });

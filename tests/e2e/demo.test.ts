@@ -83,13 +83,7 @@ describe("demo page", () => {
       x: Math.round(first.x + dx * (box!.right - box!.left)),
       y: first.y + 10,
     }));
-    const open = await page.evaluate(
-      (spots) =>
-        spots.map(
-          (p) => window.bloodstream!.hits(p.x, p.y) && document.elementFromPoint(p.x, p.y)?.tagName === "CANVAS",
-        ),
-      beside,
-    );
+    const open = await page.evaluate((spots) => spots.map((p) => window.bloodstream!.cuttable(p.x, p.y)), beside);
     const second = beside[open.indexOf(true)];
     expect(second).toBeDefined();
     const beforeSecond = await bloodPixels(page, await shot("e2e-3-before-second"), [second], options);

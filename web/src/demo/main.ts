@@ -24,6 +24,7 @@ type ModelSource = { url: URL; name: string } | { files: File[] };
  *   organScreenCenter() client px of the organ's middle (a point that hits it), or null
  *   organScreenBox()    client px box of the organ's projected bounds, or null
  *   hits(x, y)          whether a click at client px (x, y) would land on the organ
+ *   cuttable(x, y)      whether it would cut: it lands on the organ and no panel covers the canvas there
  *   normalAt(x, y)      the world normal of the organ there ([x, y, z]), or null
  *   sourceCount()       cuts made so far (all layers)
  *   stats()             tiles, static tiles, polygonizations, fps, …
@@ -42,6 +43,7 @@ export interface BloodstreamHook {
   organScreenCenter(): { x: number; y: number } | null;
   organScreenBox(): { left: number; top: number; right: number; bottom: number } | null;
   hits(x: number, y: number): boolean;
+  cuttable(x: number, y: number): boolean;
   normalAt(x: number, y: number): [number, number, number] | null;
   sourceCount(): number;
   stats(): ReturnType<Demo["stats"]>;
@@ -109,6 +111,7 @@ async function main(): Promise<void> {
     organScreenCenter: () => demo.organScreenCenter(),
     organScreenBox: () => demo.organScreenBox(),
     hits: (x, y) => demo.stage.pick(x, y) !== null,
+    cuttable: (x, y) => document.elementFromPoint(x, y) === demo.renderer.domElement && demo.stage.pick(x, y) !== null,
     normalAt: (x, y) => demo.stage.pick(x, y)?.normal.toArray() ?? null,
     sourceCount: () => demo.sourceCount,
     stats: () => demo.stats(),
