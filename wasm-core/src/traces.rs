@@ -4,7 +4,7 @@
 use crate::bindings::stop_code;
 use crate::error::{Error, Result};
 use crate::speed::SpeedLaw;
-use crate::stream::timed_trace;
+use crate::stream::timed_walk;
 use crate::surface::Surface;
 use crate::walk::WalkOptions;
 use glam::DVec3;
@@ -41,24 +41,44 @@ pub fn flat_traces(
         }
         at.push(p);
     }
-    let mut tracks: Vec<Vec<f64>> = vec![Vec::new(); at.len()];
+    // Tracks go into one buffer as they are walked (in walk order, each written once,
+    // its points straight from the walk), then are copied out in the callers' order.
+    let mut walked = Vec::new();
+    let mut placed = vec![0..0; at.len()];
+    let mut speeds = Vec::new();
     for i in walk_order(surface, &at) {
-        let (Some(&p), Some(slot)) = (at.get(i), tracks.get_mut(i)) else {
+        let (Some(&p), Some(slot)) = (at.get(i), placed.get_mut(i)) else {
             continue;
         };
-        let track = timed_trace(surface, p, walk, law, max_time)?;
-        slot.reserve_exact(TRACK_HEADER + 4 * track.points.len());
-        slot.extend([
-            track.points.len() as f64,
-            stop_code(Some(track.stop)),
-            f64::from(track.steps),
-            track.length,
-            track.time,
-        ]);
-        slot.extend(track.points.iter().flat_map(|p| p.to_array()));
-        slot.extend(&track.speeds);
+        let begin = walked.len();
+        // Header and start, filled in when the walk is done.
+        walked.resize(begin + TRACK_HEADER + 3, 0.0);
+        speeds.clear();
+        let ends = timed_walk(surface, p, walk, law, max_time, |point, speed| {
+            walked.extend(point.to_array());
+            speeds.push(speed);
+        })?;
+        walked.extend_from_slice(&speeds);
+        let header = [
+            (speeds.len() + 1) as f64,
+            stop_code(Some(ends.stop)),
+            f64::from(ends.steps),
+            ends.length,
+            ends.time,
+            ends.start.x,
+            ends.start.y,
+            ends.start.z,
+        ];
+        if let Some(head) = walked.get_mut(begin..begin + header.len()) {
+            head.copy_from_slice(&header);
+        }
+        *slot = begin..walked.len();
     }
-    Ok(tracks.concat())
+    let mut flat = Vec::with_capacity(walked.len());
+    for range in placed {
+        flat.extend_from_slice(walked.get(range).unwrap_or_default());
+    }
+    Ok(flat)
 }
 
 /// The order `flat_traces` walks its starts in: along a space-filling curve, so that

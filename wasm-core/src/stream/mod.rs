@@ -22,7 +22,7 @@ pub use drops::{FallingDrop, Floor, Landing};
 pub use ledger::{Event, EventKind, Ledger};
 pub use options::{check_gravity, StreamLimits, StreamOptions};
 pub use pool::PoolShape;
-pub use timed::{timed_trace, TimedTrack};
+pub use timed::{timed_trace, timed_walk, TimedEnds, TimedTrack};
 pub use tools::{Removed, SourceInfo, SourceState, Tool};
 
 use crate::error::{Error, Result};

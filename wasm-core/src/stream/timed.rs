@@ -6,6 +6,7 @@ use crate::speed::SpeedLaw;
 use crate::surface::Surface;
 use crate::walk::{Keep, Segment, Stop, WalkOptions};
 use glam::DVec3;
+use std::cell::Cell;
 
 /// A whole walk with the speed law applied: what `bloodstream trace` prints.
 #[derive(Debug, Clone, PartialEq)]
@@ -23,6 +24,16 @@ pub struct TimedTrack {
     pub steps: u32,
 }
 
+/// A timed walk whose points and speeds went to a sink: the rest of a `TimedTrack`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TimedEnds {
+    pub start: DVec3,
+    pub length: f64,
+    pub time: f64,
+    pub stop: Stop,
+    pub steps: u32,
+}
+
 /// Walks from the surface point closest to `at` at the speed law's pace, from
 /// rest, stopping early past `max_time` seconds.
 pub fn timed_trace(
@@ -32,49 +43,92 @@ pub fn timed_trace(
     law: &SpeedLaw,
     max_time: f64,
 ) -> Result<TimedTrack> {
+    // The start goes first; it is known once the walk is done.
+    let (mut points, mut speeds) = (vec![DVec3::ZERO], Vec::new());
+    let ends = timed_walk(surface, at, walk, law, max_time, |point, speed| {
+        points.push(point);
+        speeds.push(speed);
+    })?;
+    if let Some(first) = points.first_mut() {
+        *first = ends.start;
+    }
+    Ok(TimedTrack {
+        start: ends.start,
+        points,
+        speeds,
+        length: ends.length,
+        time: ends.time,
+        stop: ends.stop,
+        steps: ends.steps,
+    })
+}
+
+/// `timed_trace`, handing the end point and mean speed of each segment to `sink` as
+/// the walk goes (nothing collected). The speed law runs once per segment: the time
+/// `keep` found for a whole segment is its duration; only a cut one is timed again.
+pub fn timed_walk(
+    surface: &Surface,
+    at: DVec3,
+    walk: &WalkOptions,
+    law: &SpeedLaw,
+    max_time: f64,
+    mut sink: impl FnMut(DVec3, f64),
+) -> Result<TimedEnds> {
     check_gravity(walk.gravity)?;
     if !at.is_finite() {
         return Err(Error::argument(format!(
             "trace start must be finite, got {at:?}"
         )));
     }
-    let mut clock = Clock::default();
-    let mut cut_duration = None;
-    let track = crate::walk::trace_with(surface, surface.closest_point(at), walk, |segment| {
-        let start = clock.time;
-        let keep = clock.keep(law, segment, max_time);
+    // Shared by the two closures: the clock after the last segment `keep` saw, the
+    // clock before it, and that segment's duration.
+    let clock = Cell::new(Clock::default());
+    let before = Cell::new(Clock::default());
+    let duration = Cell::new(0.0);
+    let cut_duration = Cell::new(None);
+    let (mut length, mut time) = (0.0, 0.0);
+    let keep = |segment: &Segment| {
+        let mut c = clock.get();
+        before.set(c);
+        let (keep, d) = c.keep(law, segment, max_time);
         if matches!(keep, Keep::Part(..)) {
-            cut_duration = Some(max_time - start);
+            cut_duration.set(Some(max_time - before.get().time));
         }
+        clock.set(c);
+        duration.set(d);
         keep
-    });
-    let mut timed = TimedTrack {
-        start: track.start,
-        points: vec![track.start],
-        speeds: Vec::new(),
-        length: 0.0,
-        time: 0.0,
-        stop: track.stop,
-        steps: track.steps,
     };
-    let mut clock = Clock::default();
-    let last = track.segments.len().saturating_sub(1);
-    for (i, segment) in track.segments.iter().enumerate() {
-        let length = segment.length();
-        let mut duration = clock.advance(law, segment.slope, length);
-        // The segment cut at max_time took exactly the time left (inverting the
-        // law there loses precision when the droplet nearly stops).
-        if let (true, Stop::MaxTime, Some(d)) = (i == last, track.stop, cut_duration) {
-            duration = d;
-        }
-        let speed = if duration > 0.0 {
-            length / duration
+    let timed = |segment: &Segment, cut: Option<Stop>| {
+        let l = segment.length();
+        let d = match cut {
+            None => duration.get(),
+            Some(stop) => {
+                let d = before.get().step(law, segment.slope, l);
+                // The segment cut at max_time took exactly the time left (inverting the
+                // law there loses precision when the droplet nearly stops).
+                match (stop, cut_duration.get()) {
+                    (Stop::MaxTime, Some(left)) => left,
+                    _ => d,
+                }
+            }
+        };
+        let speed = if d > 0.0 {
+            l / d
         } else {
             law.terminal(segment.slope)
         };
-        timed.push(segment.to, speed, duration);
-    }
-    Ok(timed)
+        length += l;
+        time += d;
+        sink(segment.to, speed);
+    };
+    let ends = crate::walk::trace_into(surface, surface.closest_point(at), walk, keep, timed);
+    Ok(TimedEnds {
+        start: ends.start,
+        length,
+        time,
+        stop: ends.stop,
+        steps: ends.steps,
+    })
 }
 
 /// Time and speed along a walk, segment by segment.
@@ -87,7 +141,7 @@ struct Clock {
 impl Clock {
     /// Seconds to cover `length` at `slope`, entering at the current speed.
     /// Infinite when the law never gets there.
-    fn advance(&mut self, law: &SpeedLaw, slope: f64, length: f64) -> f64 {
+    fn step(&mut self, law: &SpeedLaw, slope: f64, length: f64) -> f64 {
         let terminal = law.terminal(slope);
         let duration = law
             .time_to_cover(self.speed, terminal, length)
@@ -97,27 +151,21 @@ impl Clock {
         duration
     }
 
-    /// All of `segment`, or the part covered before `max_time`.
-    fn keep(&mut self, law: &SpeedLaw, segment: &Segment, max_time: f64) -> Keep {
+    /// All of `segment`, or the part covered before `max_time`; and the time all of
+    /// it takes.
+    fn keep(&mut self, law: &SpeedLaw, segment: &Segment, max_time: f64) -> (Keep, f64) {
         let (start, entry) = (self.time, self.speed);
         let length = segment.length();
-        self.advance(law, segment.slope, length);
+        let duration = self.step(law, segment.slope, length);
         if self.time <= max_time {
-            return Keep::Whole;
+            return (Keep::Whole, duration);
         }
         let terminal = law.terminal(segment.slope);
         let covered = law.distance_after(entry, terminal, max_time - start);
         let fraction = if length > 0.0 { covered / length } else { 0.0 };
-        Keep::Part(fraction.clamp(0.0, 1.0), Stop::MaxTime)
-    }
-}
-
-impl TimedTrack {
-    fn push(&mut self, point: DVec3, speed: f64, duration: f64) {
-        let from = self.points.last().copied().unwrap_or(self.start);
-        self.length += (point - from).length();
-        self.time += duration;
-        self.points.push(point);
-        self.speeds.push(speed);
+        (
+            Keep::Part(fraction.clamp(0.0, 1.0), Stop::MaxTime),
+            duration,
+        )
     }
 }

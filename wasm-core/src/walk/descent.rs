@@ -103,12 +103,11 @@ pub(super) enum Side {
     Out,
 }
 
-/// `flow` (in the plane of the face) relative to edge a–b, whose face has its
-/// third corner at `o`.
-pub(super) fn side(flow: DVec3, a: DVec3, b: DVec3, o: DVec3) -> Side {
+/// `flow` (in the plane of the face, of length `length`: the face's `rate`) relative
+/// to edge a–b, whose face has its third corner at `o`.
+pub(super) fn side(flow: DVec3, length: f64, a: DVec3, b: DVec3, o: DVec3) -> Side {
     let u = (b - a).normalize_or_zero();
     let inward = ((o - a) - u * (o - a).dot(u)).normalize_or_zero();
-    let length = flow.length();
     if !positive(length) {
         return Side::Along;
     }
@@ -122,12 +121,13 @@ pub(super) fn side(flow: DVec3, a: DVec3, b: DVec3, o: DVec3) -> Side {
     }
 }
 
-/// Does `direction`, started at corner `v` of triangle v-a-b, run inside the
-/// corner's wedge (on its sides within `DIRECTION_SINE`)? Winding-independent.
-pub(super) fn in_wedge(v: DVec3, a: DVec3, b: DVec3, direction: DVec3) -> bool {
+/// Does `direction` (of length `length`: a face's `rate`), started at corner `v` of
+/// triangle v-a-b, run inside the corner's wedge (on its sides within
+/// `DIRECTION_SINE`)? Winding-independent.
+pub(super) fn in_wedge(v: DVec3, a: DVec3, b: DVec3, direction: DVec3, length: f64) -> bool {
     let (e1, e2) = (a - v, b - v);
     let n = e1.cross(e2);
-    let scale = direction.length() * n.length();
+    let scale = length * n.length();
     if !positive(scale) {
         return false;
     }

@@ -25,8 +25,14 @@ pub(super) fn leave_edge(
         if f == NO_FACE {
             continue;
         }
+        // The face just left is never entered again: off the boundary, nothing of it
+        // matters (its reads and its dip were the most repeated work of the walk).
+        let left = came_from == Some(Carrier::Face(f));
+        if left && !missing {
+            continue;
+        }
         let face = FaceView::read(surface, gravity, f);
-        if came_from != Some(Carrier::Face(f)) {
+        if !left {
             face.warm(surface);
         }
         let Some(corner) = face.opposite_corner(&edge) else {
@@ -36,13 +42,12 @@ pub(super) fn leave_edge(
             continue;
         }
         // Never straight back into the face we just left (no ping-pong).
-        let candidate = came_from != Some(Carrier::Face(f))
-            && best.is_none_or(|(best, _)| face.rate > best.rate);
+        let candidate = !left && best.is_none_or(|(best, _)| face.rate > best.rate);
         if !(candidate || missing) {
             continue;
         }
         let o = surface.position(corner_of(face.triangle, corner));
-        match side(face.flow, a, b, o) {
+        match side(face.flow, face.rate, a, b, o) {
             Side::Into if candidate => best = Some((face, corner)),
             Side::Out => flows_over = true,
             _ => {}
@@ -97,7 +102,7 @@ pub(super) fn carries_flow(surface: &Surface, gravity: DVec3, edge_id: u32) -> b
             return false;
         };
         let o = surface.position(corner_of(face.triangle, corner));
-        match side(face.flow, a, b, o) {
+        match side(face.flow, face.rate, a, b, o) {
             Side::Into => false,
             Side::Out => !missing,
             Side::Along => true,

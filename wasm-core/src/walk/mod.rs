@@ -7,7 +7,7 @@ mod face;
 mod trace;
 mod vertex;
 
-pub use trace::{trace, trace_with, Keep};
+pub use trace::{trace, trace_into, trace_with, Ends, Keep};
 
 use crate::surface::tolerance::{MAX_HOPS, MAX_HOP_LENGTH, MIN_DROP};
 use crate::surface::{Surface, SurfacePoint};
@@ -102,6 +102,8 @@ pub fn unit_direction(v: DVec3) -> Option<DVec3> {
 pub struct Walker {
     gravity: DVec3,
     point: SurfacePoint,
+    /// Where `point` is (kept, not found again from the surface).
+    position: DVec3,
     came_from: Option<Carrier>,
     max_steps: u32,
     steps: u32,
@@ -143,6 +145,7 @@ impl Walker {
         Walker {
             gravity,
             point,
+            position,
             came_from: None,
             max_steps,
             steps: 0,
@@ -187,9 +190,10 @@ impl Walker {
                 }
             };
             self.steps += 1;
-            let before = self.point;
+            let before = self.position;
             let after = surface.point_position(&step.end);
             self.point = step.end;
+            self.position = after;
             self.came_from = Some(step.carrier);
             let h = height(self.gravity, after);
             if h < self.anchor_height - self.min_drop {
@@ -208,7 +212,7 @@ impl Walker {
                 return Step::Move(segment);
             }
             self.hops += 1;
-            self.hop_length += surface.point_position(&before).distance(after);
+            self.hop_length += before.distance(after);
             if self.hops > MAX_HOPS
                 || self.hop_length > self.max_hop_length
                 || self.hop_length.is_nan()
@@ -222,6 +226,7 @@ impl Walker {
     fn finish(&mut self, stop: Stop) {
         self.stop = Some(stop);
         self.point = self.anchor;
+        self.position = self.anchor_position;
     }
 
     /// Where the droplet is: the end of the last move (or the start).

@@ -2,6 +2,7 @@
 
 use super::{Carrier, Segment, Step, Stop, Track, WalkOptions, Walker};
 use crate::surface::{Surface, SurfacePoint};
+use glam::DVec3;
 
 pub fn trace(surface: &Surface, start: SurfacePoint, options: &WalkOptions) -> Track {
     trace_with(surface, start, options, |_| Keep::Whole)
@@ -21,8 +22,38 @@ pub fn trace_with(
     surface: &Surface,
     start: SurfacePoint,
     options: &WalkOptions,
-    mut keep: impl FnMut(&Segment) -> Keep,
+    keep: impl FnMut(&Segment) -> Keep,
 ) -> Track {
+    let mut segments = Vec::new();
+    let end = trace_into(surface, start, options, keep, |segment, _| {
+        segments.push(*segment)
+    });
+    Track {
+        start: end.start,
+        segments,
+        stop: end.stop,
+        steps: end.steps,
+    }
+}
+
+/// How a streamed walk began and ended (its segments went to the sink).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Ends {
+    pub start: DVec3,
+    pub stop: Stop,
+    pub steps: u32,
+}
+
+/// `trace_with`, handing each kept segment to `sink` as it comes instead of collecting
+/// them (no vector per walk). `sink` gets `None` for a segment kept whole, and the
+/// stop for the last one when it was cut (by `keep` or by the length limit).
+pub fn trace_into(
+    surface: &Surface,
+    start: SurfacePoint,
+    options: &WalkOptions,
+    mut keep: impl FnMut(&Segment) -> Keep,
+    mut sink: impl FnMut(&Segment, Option<Stop>),
+) -> Ends {
     let mut walker = Walker::new(surface, start, options.gravity, options.max_steps);
     let start = surface.point_position(&walker.point());
     // NaN means no limit; a limit of 0 or less ends the walk before it starts.
@@ -31,7 +62,6 @@ pub fn trace_with(
     } else {
         options.max_length
     };
-    let mut segments = Vec::new();
     let mut length = 0.0;
     let stop = loop {
         if length >= max_length {
@@ -50,15 +80,14 @@ pub fn trace_with(
             (Keep::Whole, None) => None,
         };
         if let Some((fraction, stop)) = cut_at {
-            segments.push(cut(surface, &segment, fraction));
+            sink(&cut(surface, &segment, fraction), Some(stop));
             break stop;
         }
         length += l;
-        segments.push(segment);
+        sink(&segment, None);
     };
-    Track {
+    Ends {
         start,
-        segments,
         stop,
         steps: walker.steps(),
     }

@@ -42,7 +42,7 @@ pub(super) fn leave_vertex(
         };
         let a = surface.position(corner_of(tri, corner + 1));
         let b = surface.position(corner_of(tri, corner + 2));
-        if in_wedge(p, a, b, view.flow) {
+        if in_wedge(p, a, b, view.flow, view.rate) {
             best = Some((view.rate, Way::Face { face: view, corner }));
         }
     }
