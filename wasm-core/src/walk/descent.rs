@@ -78,7 +78,7 @@ pub(super) fn is_sloped(rate: f64) -> bool {
 }
 
 /// Positive and not NaN.
-fn positive(x: f64) -> bool {
+pub(super) fn positive(x: f64) -> bool {
     x > 0.0
 }
 
@@ -132,6 +132,11 @@ pub(super) fn in_wedge(v: DVec3, a: DVec3, b: DVec3, direction: DVec3, length: f
         return false;
     }
     let past_first = e1.cross(direction).dot(n) / (scale * e1.length());
+    // Outside past the first side: the second is not worked out (at a minimum every
+    // face of the vertex is tested, and about half end here).
+    if past_first < -DIRECTION_SINE || past_first.is_nan() {
+        return false;
+    }
     let before_second = direction.cross(e2).dot(n) / (scale * e2.length());
-    past_first >= -DIRECTION_SINE && before_second >= -DIRECTION_SINE
+    before_second >= -DIRECTION_SINE
 }

@@ -1,7 +1,7 @@
 //! At a vertex: take the steepest way down among the faces whose downhill
 //! direction starts inside their corner, and the valley edges going down.
 
-use super::descent::{in_wedge, is_sloped, move_slope, FaceView};
+use super::descent::{in_wedge, is_sloped, move_slope, positive, FaceView};
 use super::edge::carries_flow;
 use super::face::cross_face;
 use super::{Carrier, Move, Stop};
@@ -55,7 +55,13 @@ pub(super) fn leave_vertex(
         let [e0, e1] = surface.edge(edge).vertices;
         let to = if e0 == v { e1 } else { e0 };
         let along = surface.position(to) - p;
-        let rate = along.dot(gravity) / along.length();
+        let drop = along.dot(gravity);
+        // Not going down (or NaN): its rate could not be sloped, so it is not worked out
+        // (at a minimum no edge goes down, and a pole vertex has hundreds).
+        if !positive(drop) {
+            continue;
+        }
+        let rate = drop / along.length();
         if !is_sloped(rate) {
             continue;
         }
