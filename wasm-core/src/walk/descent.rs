@@ -78,7 +78,7 @@ pub(super) fn is_sloped(rate: f64) -> bool {
 }
 
 /// Positive and not NaN.
-fn positive(x: f64) -> bool {
+pub(super) fn positive(x: f64) -> bool {
     x > 0.0
 }
 
@@ -103,12 +103,11 @@ pub(super) enum Side {
     Out,
 }
 
-/// `flow` (in the plane of the face) relative to edge a–b, whose face has its
-/// third corner at `o`.
-pub(super) fn side(flow: DVec3, a: DVec3, b: DVec3, o: DVec3) -> Side {
+/// `flow` (in the plane of the face, of length `length`: the face's `rate`) relative
+/// to edge a–b, whose face has its third corner at `o`.
+pub(super) fn side(flow: DVec3, length: f64, a: DVec3, b: DVec3, o: DVec3) -> Side {
     let u = (b - a).normalize_or_zero();
     let inward = ((o - a) - u * (o - a).dot(u)).normalize_or_zero();
-    let length = flow.length();
     if !positive(length) {
         return Side::Along;
     }
@@ -122,16 +121,22 @@ pub(super) fn side(flow: DVec3, a: DVec3, b: DVec3, o: DVec3) -> Side {
     }
 }
 
-/// Does `direction`, started at corner `v` of triangle v-a-b, run inside the
-/// corner's wedge (on its sides within `DIRECTION_SINE`)? Winding-independent.
-pub(super) fn in_wedge(v: DVec3, a: DVec3, b: DVec3, direction: DVec3) -> bool {
+/// Does `direction` (of length `length`: a face's `rate`), started at corner `v` of
+/// triangle v-a-b, run inside the corner's wedge (on its sides within
+/// `DIRECTION_SINE`)? Winding-independent.
+pub(super) fn in_wedge(v: DVec3, a: DVec3, b: DVec3, direction: DVec3, length: f64) -> bool {
     let (e1, e2) = (a - v, b - v);
     let n = e1.cross(e2);
-    let scale = direction.length() * n.length();
+    let scale = length * n.length();
     if !positive(scale) {
         return false;
     }
     let past_first = e1.cross(direction).dot(n) / (scale * e1.length());
+    // Outside past the first side: the second is not worked out (at a minimum every
+    // face of the vertex is tested, and about half end here).
+    if past_first < -DIRECTION_SINE || past_first.is_nan() {
+        return false;
+    }
     let before_second = direction.cross(e2).dot(n) / (scale * e2.length());
-    past_first >= -DIRECTION_SINE && before_second >= -DIRECTION_SINE
+    before_second >= -DIRECTION_SINE
 }
