@@ -83,7 +83,10 @@ function buildWasm() {
   run("cargo", ["build", "--release", "--lib", "--target", WASM_TARGET], { cwd: CORE });
   const built = join(CORE, "target", WASM_TARGET, "release", "bloodstream_core.wasm");
   run("wasm-bindgen", ["--target", "web", "--out-dir", PKG, built]);
-  run(npmBin("wasm-opt"), ["-O3", ...WASM_OPT_FEATURES, WASM_OUT, "-o", WASM_OUT]);
+  // The chunk runners stay functions (see surface/chunks.rs): inlined into their one caller,
+  // a build phase would be one long call again, all of it in V8's baseline code.
+  const keepChunks = ["--no-inline", "--pass-arg=no-inline@*surface::chunks::*"];
+  run(npmBin("wasm-opt"), [...keepChunks, "-O3", ...WASM_OPT_FEATURES, WASM_OUT, "-o", WASM_OUT]);
 }
 
 /** The package's built files (what `npm pack` ships) and, in dist/site, the demo site. */

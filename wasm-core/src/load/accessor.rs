@@ -8,6 +8,7 @@
 
 use super::buffers::Buffers;
 use crate::error::{Error, Result};
+use crate::surface::gathered;
 use glam::Vec3;
 use gltf::accessor::util::ItemIter;
 use gltf::accessor::{DataType, Dimensions, Item, Iter};
@@ -27,7 +28,7 @@ pub(super) fn positions(buffers: &mut Buffers, index: usize) -> Result<Vec<Vec3>
     let norm = acc.normalized();
     // gltf's `read_positions` only reads floats; integers are scaled as the extension says.
     Ok(match acc.data_type() {
-        DataType::F32 => read::<[f32; 3]>(buffers, acc)?.map(Vec3::from).collect(),
+        DataType::F32 => gathered(read::<[f32; 3]>(buffers, acc)?.map(Vec3::from)),
         DataType::I8 => quantized::<i8>(buffers, acc, norm, 127.0)?,
         DataType::U8 => quantized::<u8>(buffers, acc, norm, 255.0)?,
         DataType::I16 => quantized::<i16>(buffers, acc, norm, 32767.0)?,
@@ -42,9 +43,9 @@ pub(super) fn indices(buffers: &mut Buffers, index: usize) -> Result<Vec<u32>> {
         return Ok(Vec::new());
     };
     Ok(match acc.data_type() {
-        DataType::U8 => read::<u8>(buffers, acc)?.map(u32::from).collect(),
-        DataType::U16 => read::<u16>(buffers, acc)?.map(u32::from).collect(),
-        DataType::U32 => read::<u32>(buffers, acc)?.collect(),
+        DataType::U8 => gathered(read::<u8>(buffers, acc)?.map(u32::from)),
+        DataType::U16 => gathered(read::<u16>(buffers, acc)?.map(u32::from)),
+        DataType::U32 => gathered(read::<u32>(buffers, acc)?),
         other => {
             return Err(Error::invalid(format!(
                 "glTF accessor {index} holds {other:?} indices; they must be unsigned"
@@ -64,9 +65,9 @@ fn quantized<T: Item + Copy + Into<f64>>(
         let c = c.into();
         (if normalized { (c / max).max(-1.0) } else { c }) as f32
     };
-    Ok(read::<[T; 3]>(buffers, acc)?
-        .map(|p| Vec3::from(p.map(scale)))
-        .collect())
+    Ok(gathered(
+        read::<[T; 3]>(buffers, acc)?.map(|p| Vec3::from(p.map(scale))),
+    ))
 }
 
 /// The elements of a checked accessor, through gltf's iterator.

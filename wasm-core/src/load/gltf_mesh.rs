@@ -4,7 +4,7 @@ use super::accessor;
 use super::buffers::Buffers;
 use super::{check_size, LoadLimits, TriangleSoup};
 use crate::error::{Error, Result};
-use crate::surface::chunked;
+use crate::surface::{chunked, first_bad, gathered};
 use glam::{DMat4, Vec3};
 use gltf::json::validation::Checked::Valid;
 use gltf::mesh::{Mode, Semantic};
@@ -58,7 +58,7 @@ impl<'b, 'a> Meshes<'b, 'a> {
                 Some(i) => self.indices(i.value())?,
                 None => Rc::new((0..positions.len() as u32).collect()),
             };
-            if let Some(&bad) = order.iter().find(|&&v| v as usize >= positions.len()) {
+            if let Some((_, bad)) = first_bad(&order, |v| v as usize >= positions.len()) {
                 return Err(Error::invalid(format!(
                     "{}: index {bad} out of range (primitive has {} vertices)",
                     what(),
@@ -115,7 +115,7 @@ fn triangles(mode: Mode, order: &[u32]) -> Vec<[u32; 3]> {
                 .collect(),
             None => Vec::new(),
         },
-        _ => order.chunks_exact(3).filter_map(triple).collect(),
+        _ => gathered(order.chunks_exact(3).filter_map(triple)),
     }
 }
 
@@ -166,14 +166,17 @@ fn append(soup: &mut TriangleSoup, positions: &[Vec3], triangles: &[[u32; 3]], w
         }
     };
     soup.triangles.reserve(triangles.len());
-    soup.triangles.extend(triangles.iter().map(|t| {
-        let [a, b, c] = t.map(new_id);
-        if flip {
-            [a, c, b]
-        } else {
-            [a, b, c]
-        }
-    }));
+    chunked(triangles.len(), |range| {
+        let part = triangles.get(range).unwrap_or_default();
+        soup.triangles.extend(part.iter().map(|t| {
+            let [a, b, c] = t.map(new_id);
+            if flip {
+                [a, c, b]
+            } else {
+                [a, b, c]
+            }
+        }));
+    });
 }
 
 /// The vertex ids `triangles` use, sorted: by a table when the accessor is not
@@ -181,13 +184,15 @@ fn append(soup: &mut TriangleSoup, positions: &[Vec3], triangles: &[[u32; 3]], w
 fn used_vertices(vertices: usize, triangles: &[[u32; 3]]) -> Vec<u32> {
     if vertices <= 8 * triangles.len() + 1024 {
         let mut used = vec![false; vertices];
-        for &v in triangles.iter().flatten() {
-            if let Some(flag) = used.get_mut(v as usize) {
-                *flag = true;
+        chunked(triangles.len(), |range| {
+            for &v in triangles.get(range).unwrap_or_default().iter().flatten() {
+                if let Some(flag) = used.get_mut(v as usize) {
+                    *flag = true;
+                }
             }
-        }
+        });
         let ids = used.iter().enumerate().filter(|(_, &u)| u);
-        return ids.map(|(v, _)| v as u32).collect();
+        return gathered(ids.map(|(v, _)| v as u32));
     }
     let mut used: Vec<u32> = triangles.iter().flatten().copied().collect();
     used.sort_unstable();

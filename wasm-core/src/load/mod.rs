@@ -213,19 +213,16 @@ fn validate(soup: TriangleSoup) -> Result<TriangleSoup> {
         }
         return Err(Error::invalid(message));
     }
-    if let Some((i, p)) = soup
-        .positions
-        .iter()
-        .enumerate()
-        .find(|(_, p)| !p.is_finite())
-    {
+    if let Some((i, p)) = crate::surface::first_bad(&soup.positions, |p| !p.is_finite()) {
         let what = if p.is_nan() { "NaN" } else { "infinite" };
         return Err(Error::invalid(format!(
             "position {i} is not finite ({what})"
         )));
     }
     let n = soup.positions.len();
-    if let Some(&bad) = soup.triangles.iter().flatten().find(|&&v| v as usize >= n) {
+    let out = |v: u32| v as usize >= n;
+    let bad_triangle = crate::surface::first_bad(&soup.triangles, |t| t.into_iter().any(out));
+    if let Some(bad) = bad_triangle.and_then(|(_, t)| t.into_iter().find(|&v| out(v))) {
         return Err(Error::invalid(format!(
             "index {bad} out of range (model has {n} vertices)"
         )));

@@ -1,5 +1,6 @@
 //! Edge–face adjacency and vertex → face / vertex → edge lists.
 
+use super::chunks::chunked;
 use super::{Edge, NO_FACE};
 
 /// Compressed rows: the items of row i are `items[offsets[i]..offsets[i + 1]]`.
@@ -10,16 +11,23 @@ pub(crate) struct Csr {
 }
 
 impl Csr {
-    /// Rows from (row, item) pairs, items kept in the order given. `pairs` makes
-    /// the pairs afresh: once to count the rows, once to fill them (no list of
-    /// pairs is stored).
-    fn from_pairs<I: Iterator<Item = (u32, u32)>>(rows: usize, pairs: impl Fn() -> I) -> Csr {
+    /// Rows of items `0..count`: item i goes in each row `rows_of(i)` names, so every
+    /// row lists its items in increasing order.
+    fn by_rows<const K: usize>(
+        rows: usize,
+        count: usize,
+        rows_of: impl Fn(usize) -> [u32; K],
+    ) -> Csr {
         let mut offsets = vec![0u32; rows + 1];
-        for (row, _) in pairs() {
-            if let Some(o) = offsets.get_mut(row as usize + 1) {
-                *o += 1;
+        chunked(count, |range| {
+            for i in range {
+                for row in rows_of(i) {
+                    if let Some(o) = offsets.get_mut(row as usize + 1) {
+                        *o += 1;
+                    }
+                }
             }
-        }
+        });
         let mut total = 0;
         for o in offsets.iter_mut() {
             total += *o;
@@ -27,14 +35,18 @@ impl Csr {
         }
         let mut fill = offsets.clone();
         let mut items = vec![0u32; total as usize];
-        for (row, item) in pairs() {
-            if let Some(slot) = fill.get_mut(row as usize) {
-                if let Some(target) = items.get_mut(*slot as usize) {
-                    *target = item;
+        chunked(count, |range| {
+            for i in range {
+                for row in rows_of(i) {
+                    if let Some(slot) = fill.get_mut(row as usize) {
+                        if let Some(target) = items.get_mut(*slot as usize) {
+                            *target = i as u32;
+                        }
+                        *slot += 1;
+                    }
                 }
-                *slot += 1;
             }
-        }
+        });
         Csr { offsets, items }
     }
 
@@ -58,11 +70,13 @@ pub(crate) struct Adjacency {
     pub non_manifold_edges: u32,
 }
 
-/// The edge id of each half-edge (face f, side k at `3f + k`), edges numbered in
+/// The edge ids of each face's sides `[v0–v1, v1–v2, v2–v0]`, edges numbered in
 /// order of first appearance. Hash-free: half-edges are bucketed by their lower
 /// vertex (a counting sort) and each bucket is scanned for the upper one, so the
 /// cost is the vertex degree, not a hash lookup per half-edge.
-fn number_edges(vertex_count: usize, triangles: &[[u32; 3]]) -> (Vec<[u32; 2]>, Vec<u32>) {
+/// Each edge comes with the faces beside it (the first two, in face order) and
+/// how many there are, found in the same pass.
+fn number_edges(vertex_count: usize, triangles: &[[u32; 3]]) -> Numbered {
     let sides = |t: [u32; 3]| {
         [0, 1, 2].map(|k| {
             let (a, b) = (super::corner(t, k), super::corner(t, k + 1));
@@ -70,13 +84,15 @@ fn number_edges(vertex_count: usize, triangles: &[[u32; 3]]) -> (Vec<[u32; 2]>, 
         })
     };
     let mut offsets = vec![0u32; vertex_count + 1];
-    for &t in triangles {
-        for (lo, _) in sides(t) {
-            if let Some(o) = offsets.get_mut(lo as usize + 1) {
-                *o += 1;
+    chunked(triangles.len(), |range| {
+        for &t in triangles.get(range).unwrap_or_default() {
+            for (lo, _) in sides(t) {
+                if let Some(o) = offsets.get_mut(lo as usize + 1) {
+                    *o += 1;
+                }
             }
         }
-    }
+    });
     let mut total = 0;
     for o in offsets.iter_mut() {
         total += *o;
@@ -85,22 +101,39 @@ fn number_edges(vertex_count: usize, triangles: &[[u32; 3]]) -> (Vec<[u32; 2]>, 
     // Per bucket: the upper vertex and edge id of each distinct edge found so far.
     let mut uppers = vec![(0u32, 0u32); total as usize];
     let mut fill: Vec<u32> = offsets.clone();
-    let mut vertices: Vec<[u32; 2]> = Vec::with_capacity(triangles.len() * 3 / 2 + 3);
-    let mut ids = Vec::with_capacity(triangles.len() * 3);
-    super::chunks::chunked(triangles.len(), |range| {
-        for &t in triangles.get(range).unwrap_or_default() {
-            for (lo, hi) in sides(t) {
+    let mut edges: Vec<Edge> = Vec::with_capacity(triangles.len() * 3 / 2 + 3);
+    let mut face_counts: Vec<u32> = Vec::with_capacity(triangles.len() * 3 / 2 + 3);
+    let mut ids = Vec::with_capacity(triangles.len());
+    chunked(triangles.len(), |range| {
+        let first = range.start;
+        for (f, &t) in triangles.get(range).unwrap_or_default().iter().enumerate() {
+            let f = (first + f) as u32;
+            let ids_of = sides(t).map(|(lo, hi)| {
                 let start = offsets.get(lo as usize).copied().unwrap_or(0) as usize;
                 let Some(end) = fill.get_mut(lo as usize) else {
-                    ids.push(u32::MAX);
-                    continue;
+                    return u32::MAX;
                 };
                 let bucket = uppers.get(start..*end as usize).unwrap_or_default();
                 let id = match bucket.iter().find(|(upper, _)| *upper == hi) {
-                    Some(&(_, id)) => id,
+                    Some(&(_, id)) => {
+                        if let (Some(edge), Some(count)) =
+                            (edges.get_mut(id as usize), face_counts.get_mut(id as usize))
+                        {
+                            if let Some(side) = edge.faces.get_mut(*count as usize) {
+                                *side = f;
+                            }
+                            *count += 1;
+                        }
+                        id
+                    }
                     None => {
-                        let id = vertices.len() as u32;
-                        vertices.push([lo, hi]);
+                        let id = edges.len() as u32;
+                        edges.push(Edge {
+                            vertices: [lo, hi],
+                            faces: [f, NO_FACE],
+                            non_manifold: false,
+                        });
+                        face_counts.push(1);
                         if let Some(slot) = uppers.get_mut(*end as usize) {
                             *slot = (hi, id);
                         }
@@ -108,76 +141,64 @@ fn number_edges(vertex_count: usize, triangles: &[[u32; 3]]) -> (Vec<[u32; 2]>, 
                         id
                     }
                 };
-                ids.push(id);
-            }
+                id
+            });
+            ids.push(ids_of);
         }
     });
-    (vertices, ids)
+    Numbered {
+        edges,
+        face_counts,
+        face_edges: ids,
+    }
+}
+
+struct Numbered {
+    edges: Vec<Edge>,
+    face_counts: Vec<u32>,
+    face_edges: Vec<[u32; 3]>,
 }
 
 /// `triangles` must hold distinct vertex ids below `vertex_count`.
 pub(crate) fn build(vertex_count: usize, triangles: &[[u32; 3]]) -> Adjacency {
-    let (edge_vertices, half_edges) = number_edges(vertex_count, triangles);
-    let mut edges: Vec<Edge> = edge_vertices
-        .iter()
-        .map(|&vertices| Edge {
-            vertices,
-            faces: [NO_FACE; 2],
-            non_manifold: false,
-        })
-        .collect();
-    let mut face_counts = vec![0u32; edges.len()];
-    let mut face_edges = Vec::with_capacity(triangles.len());
-    for (f, sides) in half_edges.chunks_exact(3).enumerate() {
-        let fe = [0, 1, 2].map(|k| sides.get(k).copied().unwrap_or(u32::MAX));
-        for id in fe {
-            if let (Some(edge), Some(count)) =
-                (edges.get_mut(id as usize), face_counts.get_mut(id as usize))
-            {
-                if let Some(side) = edge.faces.get_mut(*count as usize) {
-                    *side = f as u32;
-                }
-                *count += 1;
-            }
-        }
-        face_edges.push(fe);
-    }
+    let Numbered {
+        mut edges,
+        face_counts,
+        face_edges,
+    } = number_edges(vertex_count, triangles);
 
     let mut on_boundary = vec![false; vertex_count];
     let (mut boundary_edges, mut non_manifold_edges) = (0, 0);
-    for (edge, &count) in edges.iter_mut().zip(&face_counts) {
-        if count > 2 {
-            // The walk treats a non-manifold edge as boundary.
-            edge.faces = [NO_FACE; 2];
-            edge.non_manifold = true;
-            non_manifold_edges += 1;
-        } else if count == 1 {
-            boundary_edges += 1;
-        }
-        if count != 2 {
-            for v in edge.vertices {
-                if let Some(b) = on_boundary.get_mut(v as usize) {
-                    *b = true;
+    chunked(edges.len(), |range| {
+        let counts = face_counts.get(range.clone()).unwrap_or_default();
+        for (edge, &count) in edges
+            .get_mut(range)
+            .unwrap_or_default()
+            .iter_mut()
+            .zip(counts)
+        {
+            if count > 2 {
+                // The walk treats a non-manifold edge as boundary.
+                edge.faces = [NO_FACE; 2];
+                edge.non_manifold = true;
+                non_manifold_edges += 1;
+            } else if count == 1 {
+                boundary_edges += 1;
+            }
+            if count != 2 {
+                for v in edge.vertices {
+                    if let Some(b) = on_boundary.get_mut(v as usize) {
+                        *b = true;
+                    }
                 }
             }
         }
-    }
-
-    let face_pairs = || {
-        triangles
-            .iter()
-            .enumerate()
-            .flat_map(|(f, t)| t.iter().map(move |&v| (v, f as u32)))
-    };
-    let edge_pairs = || {
-        edges
-            .iter()
-            .enumerate()
-            .flat_map(|(e, edge)| edge.vertices.iter().map(move |&v| (v, e as u32)))
-    };
+    });
+    let face_rows = |f: usize| triangles.get(f).copied().unwrap_or([u32::MAX; 3]);
+    let edge_rows = |e: usize| edges.get(e).map_or([u32::MAX; 2], |edge| edge.vertices);
     Adjacency {
-        vertex_faces: Csr::from_pairs(vertex_count, face_pairs),
-        vertex_edges: Csr::from_pairs(vertex_count, edge_pairs),
+        vertex_faces: Csr::by_rows(vertex_count, triangles.len(), face_rows),
+        vertex_edges: Csr::by_rows(vertex_count, edges.len(), edge_rows),
         edges,
         face_edges,
         on_boundary,

@@ -23,54 +23,45 @@ pub(crate) fn weld_and_clean(soup: &TriangleSoup, options: &SurfaceOptions) -> R
     let count = soup.positions.len();
     let mut min = DVec3::INFINITY;
     let mut max = DVec3::NEG_INFINITY;
+    let mut laps = super::phase::Laps::start();
+    // The soup vertices in order of first use by a triangle: the order they weld in.
+    // Checked, and boxed, at first use: the first bad corner is the one reported.
+    let mut welded_id = vec![u32::MAX; count];
+    let mut used: Vec<DVec3> = Vec::with_capacity(count);
+    let mut used_ids: Vec<u32> = Vec::with_capacity(count);
     try_chunked(soup.triangles.len(), |range| {
         let first = range.start;
-        for (i, t) in soup
-            .triangles
-            .get(range)
-            .unwrap_or_default()
-            .iter()
-            .enumerate()
-        {
+        let triangles = soup.triangles.get(range).unwrap_or_default();
+        for (i, t) in triangles.iter().enumerate() {
             for &v in t {
-                let Some(p) = soup.positions.get(v as usize) else {
+                let Some(slot) = welded_id.get_mut(v as usize) else {
                     return Err(Error::invalid(format!(
                         "triangle {} uses vertex {v}, but there are only {count} vertices",
                         first + i
                     )));
                 };
-                let p = *p;
+                if *slot != u32::MAX {
+                    continue;
+                }
+                let p = soup.positions.get(v as usize).copied().unwrap_or_default();
                 if !p.is_finite() {
                     return Err(Error::invalid(format!(
                         "vertex {v} has a non-finite position"
                     )));
                 }
+                *slot = 0;
                 min = super::lower(min, p);
                 max = super::upper(max, p);
+                used.push(p);
+                used_ids.push(v);
             }
         }
         Ok(())
     })?;
-    let mut laps = super::phase::Laps::start();
+    laps.lap("first use");
     let diagonal = (max - min).length();
-    // The soup vertices in order of first use by a triangle: the order they weld in.
-    let mut welded_id = vec![u32::MAX; count];
-    let mut used: Vec<DVec3> = Vec::with_capacity(count);
-    let mut used_ids: Vec<u32> = Vec::with_capacity(count);
-    chunked(soup.triangles.len(), |range| {
-        for t in soup.triangles.get(range).unwrap_or_default() {
-            for &v in t {
-                if let Some(slot) = welded_id.get_mut(v as usize) {
-                    if *slot == u32::MAX {
-                        *slot = 0;
-                        used.push(soup.positions.get(v as usize).copied().unwrap_or_default());
-                        used_ids.push(v);
-                    }
-                }
-            }
-        }
-    });
-    let mut welder = Welder::new(&used, min, options.weld_tolerance * diagonal);
+    let mut welder = Welder::new(&used, [min, max], options.weld_tolerance * diagonal);
+    laps.lap("weld grid");
     chunked(used_ids.len(), |range| {
         for i in range {
             let id = welder.insert(i);
@@ -79,6 +70,7 @@ pub(crate) fn weld_and_clean(soup: &TriangleSoup, options: &SurfaceOptions) -> R
             }
         }
     });
+    laps.lap("weld insert");
     let mut kept = Vec::with_capacity(soup.triangles.len());
     let mut dropped = 0;
     chunked(soup.triangles.len(), |range| {
@@ -99,7 +91,7 @@ pub(crate) fn weld_and_clean(soup: &TriangleSoup, options: &SurfaceOptions) -> R
             kept.push(ids);
         }
     });
-    laps.lap("weld");
+    laps.lap("weld faces");
     let before = kept.len();
     let mut kept = without_duplicates(kept, welder.positions.len());
     dropped += (before - kept.len()) as u32;
@@ -107,6 +99,14 @@ pub(crate) fn weld_and_clean(soup: &TriangleSoup, options: &SurfaceOptions) -> R
         return Err(Error::invalid("every triangle of the model has zero area"));
     }
     laps.lap("duplicates");
+    if dropped == 0 {
+        // Every face kept: the welded ids are already in order of first use.
+        return Ok(Faces {
+            positions: welder.positions,
+            triangles: kept,
+            dropped,
+        });
+    }
     // Compact: keep only vertices that kept faces use.
     let mut new_id = vec![u32::MAX; welder.positions.len()];
     let mut positions = Vec::with_capacity(welder.positions.len());
@@ -148,11 +148,13 @@ fn without_duplicates(triangles: Vec<[u32; 3]>, vertices: usize) -> Vec<[u32; 3]
         k
     };
     let mut offsets = vec![0u32; vertices + 1];
-    for t in &triangles {
-        if let Some(o) = offsets.get_mut(sorted(t)[0] as usize + 1) {
-            *o += 1;
+    chunked(triangles.len(), |range| {
+        for t in triangles.get(range).unwrap_or_default() {
+            if let Some(o) = offsets.get_mut(sorted(t)[0] as usize + 1) {
+                *o += 1;
+            }
         }
-    }
+    });
     let mut total = 0;
     for o in offsets.iter_mut() {
         total += *o;
@@ -161,34 +163,41 @@ fn without_duplicates(triangles: Vec<[u32; 3]>, vertices: usize) -> Vec<[u32; 3]
     // Per group: (the two upper vertices, packed; the face), filled in face order.
     let mut groups = vec![(0u64, 0u32); triangles.len()];
     let mut fill = offsets.clone();
-    for (i, t) in triangles.iter().enumerate() {
-        let [a, b, c] = sorted(t);
-        if let Some(at) = fill.get_mut(a as usize) {
-            if let Some(slot) = groups.get_mut(*at as usize) {
-                *slot = ((u64::from(b) << 32) | u64::from(c), i as u32);
+    chunked(triangles.len(), |range| {
+        let first = range.start;
+        for (i, t) in triangles.get(range).unwrap_or_default().iter().enumerate() {
+            let [a, b, c] = sorted(t);
+            if let Some(at) = fill.get_mut(a as usize) {
+                if let Some(slot) = groups.get_mut(*at as usize) {
+                    *slot = ((u64::from(b) << 32) | u64::from(c), (first + i) as u32);
+                }
+                *at += 1;
             }
-            *at += 1;
         }
-    }
+    });
     let mut repeats = Vec::new();
-    for bounds in offsets.windows(2) {
-        let &[start, end] = bounds else { continue };
-        let Some(group) = groups.get_mut(start as usize..end as usize) else {
-            continue;
-        };
-        if group.len() < 2 {
-            continue;
-        }
-        // By key, then face: the first of each key is the earliest face.
-        group.sort_unstable();
-        for pair in group.windows(2) {
-            if let &[(k0, _), (k1, later)] = pair {
-                if k0 == k1 {
-                    repeats.push(later);
+    chunked(vertices, |range| {
+        for v in range {
+            let (Some(&start), Some(&end)) = (offsets.get(v), offsets.get(v + 1)) else {
+                continue;
+            };
+            let Some(group) = groups.get_mut(start as usize..end as usize) else {
+                continue;
+            };
+            if group.len() < 2 {
+                continue;
+            }
+            // By key, then face: the first of each key is the earliest face.
+            group.sort_unstable();
+            for pair in group.windows(2) {
+                if let &[(k0, _), (k1, later)] = pair {
+                    if k0 == k1 {
+                        repeats.push(later);
+                    }
                 }
             }
         }
-    }
+    });
     if repeats.is_empty() {
         return triangles;
     }

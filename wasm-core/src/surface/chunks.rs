@@ -20,6 +20,16 @@ pub(crate) fn chunked(len: usize, mut body: impl FnMut(Range<usize>)) {
     }
 }
 
+/// `iter.collect()`, the items taken in chunks (sized by the iterator's upper bound).
+pub(crate) fn gathered<T>(mut iter: impl Iterator<Item = T>) -> Vec<T> {
+    let (lower, upper) = iter.size_hint();
+    let len = upper.unwrap_or(lower);
+    let mut out = Vec::with_capacity(len);
+    chunked(len, |range| out.extend(iter.by_ref().take(range.len())));
+    out.extend(iter);
+    out
+}
+
 /// `chunked` for a body that can fail: stops at the first error and returns it.
 pub(crate) fn try_chunked<E>(
     len: usize,
@@ -45,4 +55,19 @@ fn try_run<E, F: FnMut(Range<usize>) -> Result<(), E>>(
 #[inline(never)]
 fn run<F: FnMut(Range<usize>)>(body: &mut F, range: Range<usize>) {
     body(range)
+}
+
+/// The index and value of the first item of `items` that `bad` picks, looked for in chunks.
+pub(crate) fn first_bad<T: Copy>(items: &[T], bad: impl Fn(T) -> bool) -> Option<(usize, T)> {
+    let mut found = None;
+    let _ = try_chunked(items.len(), |range| {
+        let first = range.start;
+        let part = items.get(range).unwrap_or_default().iter().copied();
+        found = part
+            .enumerate()
+            .find(|&(_, t)| bad(t))
+            .map(|(i, t)| (first + i, t));
+        found.map_or(Ok(()), |_| Err(()))
+    });
+    found
 }

@@ -8,7 +8,7 @@ mod adjacency;
 mod build;
 mod bvh;
 mod chunks;
-pub(crate) use chunks::chunked;
+pub(crate) use chunks::{chunked, first_bad, gathered};
 mod fasthash;
 mod parts;
 pub use parts::{Adoption, SurfaceParts};
@@ -124,14 +124,16 @@ pub(crate) fn upper(a: DVec3, b: DVec3) -> DVec3 {
     DVec3::select(a.cmpgt(b), a, b)
 }
 
-/// The bounding-box diagonal of some points.
-fn diagonal(points: &[DVec3]) -> f64 {
+/// The bounding box of some points, as (min, max).
+fn bounds(points: &[DVec3]) -> (DVec3, DVec3) {
     let (mut min, mut max) = (DVec3::INFINITY, DVec3::NEG_INFINITY);
-    for p in points {
-        min = lower(min, *p);
-        max = upper(max, *p);
-    }
-    (max - min).length()
+    chunks::chunked(points.len(), |range| {
+        for p in points.get(range).unwrap_or_default() {
+            min = lower(min, *p);
+            max = upper(max, *p);
+        }
+    });
+    (min, max)
 }
 
 /// Coordinates stored coarser than this fraction of the model size lose its shape.
@@ -179,10 +181,12 @@ impl Surface {
         let faces = build::weld_and_clean(soup, options)?;
         laps.lap("weld + clean");
         let (mut positions, triangles) = (faces.positions, faces.triangles);
-        let (unit, guessed) = options.units.resolve(diagonal(&positions));
+        let (mut min, mut max) = bounds(&positions);
+        let (unit, guessed) = options.units.resolve((max - min).length());
         let meters = unit.meters();
         if meters != 1.0 {
             positions.iter_mut().for_each(|p| *p *= meters);
+            (min, max) = bounds(&positions);
         }
         let adjacency = adjacency::build(positions.len(), &triangles);
         laps.lap("adjacency");
@@ -204,20 +208,18 @@ impl Surface {
             }
         });
         // Inconsistent winding can cancel a vertex's sum; fall back to any face normal.
-        let vertex_normals = vertex_sums
-            .iter()
-            .enumerate()
-            .map(|(v, sum)| {
-                let first = adjacency.vertex_faces.row(v as u32).first();
-                let fallback = first.and_then(|&f| face_normals.get(f as usize)).copied();
-                sum.try_normalize().or(fallback).unwrap_or(DVec3::Y)
-            })
-            .collect();
-        let (mut min, mut max) = (DVec3::INFINITY, DVec3::NEG_INFINITY);
-        for p in &positions {
-            min = lower(min, *p);
-            max = upper(max, *p);
-        }
+        let mut vertex_normals = Vec::with_capacity(vertex_sums.len());
+        chunks::chunked(vertex_sums.len(), |range| {
+            let first = range.start;
+            let sums = vertex_sums.get(range).unwrap_or_default().iter();
+            vertex_normals.extend(sums.enumerate().map(|(i, sum)| {
+                let faces = adjacency.vertex_faces.row((first + i) as u32);
+                let fallback = faces.first().and_then(|&f| face_normals.get(f as usize));
+                sum.try_normalize()
+                    .or(fallback.copied())
+                    .unwrap_or(DVec3::Y)
+            }));
+        });
         let info = SurfaceInfo {
             triangles: triangles.len() as u32,
             vertices: positions.len() as u32,

@@ -2,42 +2,51 @@
 //! cells, duplicate faces, Morton codes) in a few sequential passes instead of a
 //! comparison sort's random accesses. Stable: equal keys keep their order.
 
+use super::chunks::chunked;
+
 const DIGIT: u32 = 11;
 const BUCKETS: usize = 1 << DIGIT;
 
 /// Sorts `pairs` by their keys, of which only the low `key_bits` bits may be set.
 pub(crate) fn sort_by_key(pairs: &mut Vec<(u64, u32)>, key_bits: u32) {
-    let mut scratch = vec![(0u64, 0u32); pairs.len()];
-    let mut shift = 0;
-    while shift < key_bits.min(64) {
-        let digit = |k: u64| ((k >> shift) as usize) & (BUCKETS - 1);
-        let mut starts = [0usize; BUCKETS];
-        for &(k, _) in pairs.iter() {
-            if let Some(count) = starts.get_mut(digit(k)) {
-                *count += 1;
+    let passes = key_bits.min(64).div_ceil(DIGIT) as usize;
+    // Every digit's counts in one read of the pairs, not one read per pass.
+    let mut counts = vec![[0usize; BUCKETS]; passes];
+    chunked(pairs.len(), |range| {
+        for &(k, _) in pairs.get(range).unwrap_or_default() {
+            for (pass, count) in counts.iter_mut().enumerate() {
+                let digit = ((k >> (pass as u32 * DIGIT)) as usize) & (BUCKETS - 1);
+                if let Some(c) = count.get_mut(digit) {
+                    *c += 1;
+                }
             }
         }
+    });
+    let mut scratch = vec![(0u64, 0u32); pairs.len()];
+    for (pass, starts) in counts.iter_mut().enumerate() {
         // A digit every key shares moves nothing: skip the pass.
         if starts.contains(&pairs.len()) {
-            shift += DIGIT;
             continue;
         }
+        let shift = pass as u32 * DIGIT;
+        let digit = |k: u64| ((k >> shift) as usize) & (BUCKETS - 1);
         let mut total = 0;
         for start in starts.iter_mut() {
             let count = *start;
             *start = total;
             total += count;
         }
-        for &pair in pairs.iter() {
-            if let Some(at) = starts.get_mut(digit(pair.0)) {
-                if let Some(slot) = scratch.get_mut(*at) {
-                    *slot = pair;
+        chunked(pairs.len(), |range| {
+            for &pair in pairs.get(range).unwrap_or_default() {
+                if let Some(at) = starts.get_mut(digit(pair.0)) {
+                    if let Some(slot) = scratch.get_mut(*at) {
+                        *slot = pair;
+                    }
+                    *at += 1;
                 }
-                *at += 1;
             }
-        }
+        });
         std::mem::swap(pairs, &mut scratch);
-        shift += DIGIT;
     }
 }
 

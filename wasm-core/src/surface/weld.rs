@@ -11,6 +11,7 @@
 //! lookup per point); a hash map remains for exact welding and for grids too
 //! large to pack.
 
+use super::chunks::chunked;
 use super::fasthash::FastMap;
 use super::radix;
 use glam::DVec3;
@@ -58,7 +59,8 @@ pub(crate) struct Welder<'a> {
     points: &'a [DVec3],
     origin: DVec3,
     tolerance: f64,
-    cell_size: f64,
+    /// Cells per unit length: a multiplication per axis, not a division.
+    inverse: f64,
     cells: Cells,
     /// Chains each welded vertex to the earlier one of its cell (flat lists
     /// instead of a vector per cell).
@@ -68,9 +70,9 @@ pub(crate) struct Welder<'a> {
 }
 
 impl<'a> Welder<'a> {
-    /// Welds `points` (finite, none below `origin`), inserted in their order by
-    /// `insert`. `tolerance` ≤ 0 (or NaN) welds only identical positions.
-    pub(crate) fn new(points: &'a [DVec3], origin: DVec3, tolerance: f64) -> Self {
+    /// Welds `points` (finite, inside the box from `origin` to `top`), inserted in
+    /// their order by `insert`. `tolerance` ≤ 0 (or NaN) welds only identical positions.
+    pub(crate) fn new(points: &'a [DVec3], [origin, top]: [DVec3; 2], tolerance: f64) -> Self {
         let tolerance = if tolerance > 0.0 && tolerance.is_finite() {
             tolerance
         } else {
@@ -80,12 +82,12 @@ impl<'a> Welder<'a> {
             points,
             origin,
             tolerance,
-            cell_size: tolerance * CELL_TOLERANCES,
+            inverse: 1.0 / (tolerance * CELL_TOLERANCES),
             cells: Cells::Hashed(FastMap::default()),
             next: Vec::with_capacity(points.len()),
             positions: Vec::with_capacity(points.len()),
         };
-        welder.cells = match welder.packed_cells() {
+        welder.cells = match welder.packed_cells(top) {
             Some(cells) => cells,
             None => Cells::Hashed(FastMap::with_capacity_and_hasher(
                 points.len(),
@@ -97,31 +99,47 @@ impl<'a> Welder<'a> {
 
     /// The packed grid, when there is a tolerance and every cell a point's
     /// tolerance box can touch packs into `AXIS_BITS` per axis.
-    fn packed_cells(&self) -> Option<Cells> {
+    fn packed_cells(&self, top: DVec3) -> Option<Cells> {
         if self.tolerance == 0.0 {
             return None;
         }
         // As few bits per axis as the occupied cells need: fewer radix passes.
-        let largest = self
-            .points
-            .iter()
-            .fold(0, |m, &p| self.cell(p).iter().fold(m, |m, &c| m.max(c)));
+        // Cells grow with the coordinates, so the box's top corner has the largest.
+        let largest = self.cell(top).into_iter().fold(0, i64::max);
         let width = (64 - largest.max(1).unsigned_abs().leading_zeros()).min(AXIS_BITS);
         let mut pairs = Vec::with_capacity(self.points.len());
-        for (i, &p) in self.points.iter().enumerate() {
-            pairs.push((pack(self.cell(p), width)?, i as u32));
+        let mut packs = true;
+        chunked(self.points.len(), |range| {
+            let first = range.start;
+            for (i, &p) in self
+                .points
+                .get(range)
+                .unwrap_or_default()
+                .iter()
+                .enumerate()
+            {
+                match pack(self.cell(p), width) {
+                    Some(key) => pairs.push((key, (first + i) as u32)),
+                    None => packs = false,
+                }
+            }
+        });
+        if !packs {
+            return None;
         }
         radix::sort_by_key(&mut pairs, 3 * width);
         let mut keys: Vec<u64> = Vec::new();
         let mut rank = vec![0u32; self.points.len()];
-        for &(key, i) in &pairs {
-            if keys.last() != Some(&key) {
-                keys.push(key);
+        chunked(pairs.len(), |range| {
+            for &(key, i) in pairs.get(range).unwrap_or_default() {
+                if keys.last() != Some(&key) {
+                    keys.push(key);
+                }
+                if let Some(r) = rank.get_mut(i as usize) {
+                    *r = keys.len() as u32 - 1;
+                }
             }
-            if let Some(r) = rank.get_mut(i as usize) {
-                *r = keys.len() as u32 - 1;
-            }
-        }
+        });
         let heads = vec![END; keys.len()];
         Some(Cells::Packed {
             keys,
@@ -139,20 +157,26 @@ impl<'a> Welder<'a> {
         }
         let id = self.positions.len() as u32;
         self.positions.push(p);
-        let cell = self.cell(p);
         let head = match &mut self.cells {
             Cells::Packed { rank, heads, .. } => rank
                 .get(i)
                 .and_then(|&r| heads.get_mut(r as usize))
                 .map(|h| std::mem::replace(h, id)),
-            Cells::Hashed(map) => Some(std::mem::replace(map.entry(Key(cell)).or_insert(END), id)),
+            Cells::Hashed(map) => {
+                let cell = Self::cell_of(self.tolerance, self.origin, self.inverse, p);
+                Some(std::mem::replace(map.entry(Key(cell)).or_insert(END), id))
+            }
         };
         self.next.push(head.unwrap_or(END));
         id
     }
 
     fn cell(&self, p: DVec3) -> Cell {
-        if self.tolerance == 0.0 {
+        Self::cell_of(self.tolerance, self.origin, self.inverse, p)
+    }
+
+    fn cell_of(tolerance: f64, origin: DVec3, inverse: f64, p: DVec3) -> Cell {
+        if tolerance == 0.0 {
             // Exact mode: the cell is the position itself (bit pattern).
             return [
                 p.x.to_bits() as i64,
@@ -160,12 +184,13 @@ impl<'a> Welder<'a> {
                 p.z.to_bits() as i64,
             ];
         }
-        let q = (p - self.origin) / self.cell_size;
-        [q.x.floor() as i64, q.y.floor() as i64, q.z.floor() as i64]
+        let q = (p - origin) * inverse;
+        [floor(q.x), floor(q.y), floor(q.z)]
     }
 
-    /// The most recent vertex of a cell (`own`: the cell of point `i`).
-    fn head(&self, cell: Cell, own: Option<usize>) -> u32 {
+    /// The most recent vertex of a cell: `own` when it is the cell of point `i`,
+    /// else a neighbour of that cell (searched for near point `i`'s own rank).
+    fn head(&self, cell: Cell, i: usize, own: bool) -> u32 {
         match &self.cells {
             Cells::Packed {
                 keys,
@@ -173,9 +198,10 @@ impl<'a> Welder<'a> {
                 heads,
                 width,
             } => {
+                let from = rank.get(i).map(|&r| r as usize);
                 let r = match own {
-                    Some(i) => rank.get(i).map(|&r| r as usize),
-                    None => pack(cell, *width).and_then(|key| keys.binary_search(&key).ok()),
+                    true => from,
+                    false => pack(cell, *width).and_then(|key| rank_near(keys, from?, key)),
                 };
                 r.and_then(|r| heads.get(r)).copied().unwrap_or(END)
             }
@@ -184,8 +210,8 @@ impl<'a> Welder<'a> {
     }
 
     /// The vertices of one cell, most recent first.
-    fn chain(&self, cell: Cell, own: Option<usize>) -> impl Iterator<Item = u32> + '_ {
-        let mut at = self.head(cell, own);
+    fn chain(&self, cell: Cell, i: usize, own: bool) -> impl Iterator<Item = u32> + '_ {
+        let mut at = self.head(cell, i, own);
         std::iter::from_fn(move || {
             let id = at;
             (id != END).then(|| {
@@ -199,11 +225,29 @@ impl<'a> Welder<'a> {
         let own = self.cell(p);
         if self.tolerance == 0.0 {
             // The earliest vertex at exactly this position (the chain's last).
-            return self.chain(own, Some(i)).last();
+            return self.chain(own, i, true).last();
         }
         let [lo, hi] = [-self.tolerance, self.tolerance].map(|d| self.cell(p + DVec3::splat(d)));
         let limit = self.tolerance * self.tolerance;
         let mut best: Option<(f64, u32)> = None;
+        let mut consider = |id: u32| {
+            let q = self
+                .positions
+                .get(id as usize)
+                .copied()
+                .unwrap_or(DVec3::NAN);
+            let d = p.distance_squared(q);
+            // Ties go to the earlier vertex, as a scan in id order would.
+            let better = best.is_none_or(|(bd, bid)| d < bd || (d == bd && id < bid));
+            if d <= limit && better {
+                best = Some((d, id));
+            }
+        };
+        if lo == hi {
+            // The tolerance box lies in the point's own cell (most points).
+            self.chain(own, i, true).for_each(&mut consider);
+            return best.map(|(_, id)| id);
+        }
         // Two cells per axis at most (a third only if rounding misplaces a bound).
         let upto = |axis: usize| {
             let (l, h) = (super::corner(lo, axis), super::corner(hi, axis));
@@ -213,24 +257,47 @@ impl<'a> Welder<'a> {
             for y in upto(1) {
                 for z in upto(2) {
                     let cell = [x, y, z];
-                    let mine = (cell == own).then_some(i);
-                    for id in self.chain(cell, mine) {
-                        let q = self
-                            .positions
-                            .get(id as usize)
-                            .copied()
-                            .unwrap_or(DVec3::NAN);
-                        let d = p.distance_squared(q);
-                        // Ties go to the earlier vertex, as a scan in id order would.
-                        let better = best.is_none_or(|(bd, bid)| d < bd || (d == bd && id < bid));
-                        if d <= limit && better {
-                            best = Some((d, id));
-                        }
-                    }
+                    self.chain(cell, i, cell == own).for_each(&mut consider);
                 }
             }
         }
         best.map(|(_, id)| id)
+    }
+}
+
+/// Where `key` is in the sorted `keys`, searched outward from rank `from`: a
+/// neighbouring cell's key is usually close to its own (a galloping search, not
+/// a binary search over all the cells with its cache misses).
+fn rank_near(keys: &[u64], from: usize, key: u64) -> Option<usize> {
+    let here = *keys.get(from)?;
+    if key == here {
+        return Some(from);
+    }
+    let (lo, hi) = if key > here {
+        let mut step = 1;
+        while keys.get(from + step).is_some_and(|&k| k < key) {
+            step *= 2;
+        }
+        (from + step / 2 + 1, (from + step + 1).min(keys.len()))
+    } else {
+        let mut step = 1;
+        while from >= step && keys.get(from - step).is_some_and(|&k| k > key) {
+            step *= 2;
+        }
+        (from.saturating_sub(step), from - step / 2)
+    };
+    let found = keys.get(lo..hi)?.binary_search(&key).ok()?;
+    Some(lo + found)
+}
+
+/// `x.floor() as i64` (saturating, NaN → 0) without a libm call: `floor` is one
+/// on x86-64 without SSE4.1, and the weld takes a dozen per point.
+fn floor(x: f64) -> i64 {
+    let t = x as i64;
+    if (t as f64) > x {
+        t.saturating_sub(1)
+    } else {
+        t
     }
 }
 
@@ -244,4 +311,19 @@ fn pack(cell: Cell, width: u32) -> Option<u64> {
         key = (key << width) | c as u64;
     }
     Some(key)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::rank_near;
+
+    #[test]
+    fn rank_near_finds_what_a_binary_search_finds_from_any_start() {
+        let keys: Vec<u64> = (0..300u64).map(|i| i * i / 7 + 3 * i).collect();
+        for from in 0..keys.len() {
+            for key in 0..keys.last().map_or(0, |&k| k + 3) {
+                assert_eq!(rank_near(&keys, from, key), keys.binary_search(&key).ok());
+            }
+        }
+    }
 }
