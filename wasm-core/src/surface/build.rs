@@ -20,6 +20,7 @@ pub(crate) fn weld_and_clean(soup: &TriangleSoup, options: &SurfaceOptions) -> R
     if soup.triangles.is_empty() {
         return Err(Error::invalid("the model has no triangles"));
     }
+    reserve_memory(soup.triangles.len());
     let count = soup.positions.len();
     let mut min = DVec3::INFINITY;
     let mut max = DVec3::NEG_INFINITY;
@@ -137,6 +138,19 @@ pub(crate) fn weld_and_clean(soup: &TriangleSoup, options: &SurfaceOptions) -> R
     })
 }
 
+/// Bytes per triangle the build below allocates, at least (measured on large models).
+const BUILD_BYTES_PER_TRIANGLE: usize = 160;
+
+/// Grows WASM memory once for the whole build: freed at once, the block stays with
+/// the allocator for the build's vectors. Else memory grows dozens of times, each
+/// grow costing milliseconds in V8. (Native allocators need no such help.)
+fn reserve_memory(triangles: usize) {
+    if cfg!(target_arch = "wasm32") {
+        let bytes = triangles.saturating_mul(BUILD_BYTES_PER_TRIANGLE);
+        drop(std::hint::black_box(Vec::<u8>::with_capacity(bytes)));
+    }
+}
+
 /// The triangles less any repeat of an earlier one (the same three vertices, either
 /// winding): a duplicate adds nothing the walk can use and would make its edges
 /// look non-manifold. Hash-free: a counting sort groups the faces by their lowest
@@ -188,7 +202,7 @@ fn without_duplicates(triangles: Vec<[u32; 3]>, vertices: usize) -> Vec<[u32; 3]
                 continue;
             }
             // By key, then face: the first of each key is the earliest face.
-            group.sort_unstable();
+            sort_small(group);
             for pair in group.windows(2) {
                 if let &[(k0, _), (k1, later)] = pair {
                     if k0 == k1 {
@@ -212,6 +226,22 @@ fn without_duplicates(triangles: Vec<[u32; 3]>, vertices: usize) -> Vec<[u32; 3]
         .zip(repeated)
         .filter_map(|(t, r)| (!r).then_some(t))
         .collect()
+}
+
+/// Sorts a group of faces, most of which hold two or three: an insertion sort in
+/// line for those (a call per group to the library sort shows in WASM profiles).
+fn sort_small(group: &mut [(u64, u32)]) {
+    if group.len() > 8 {
+        group.sort_unstable();
+        return;
+    }
+    for i in 1..group.len() {
+        let mut j = i;
+        while j > 0 && group.get(j - 1) > group.get(j) {
+            group.swap(j - 1, j);
+            j -= 1;
+        }
+    }
 }
 
 fn is_degenerate([a, b, c]: [DVec3; 3]) -> bool {

@@ -19,9 +19,21 @@ use glam::DVec3;
 /// Grid cell of a point; `as` saturates, so huge ratios are safe.
 type Cell = [i64; 3];
 
+/// Cells compared word by word: `==` on arrays is a `bcmp` call in WASM, a byte loop.
+fn same([a0, a1, a2]: Cell, [b0, b1, b2]: Cell) -> bool {
+    a0 == b0 && a1 == b1 && a2 == b2
+}
+
 /// A cell as a hash key: its three words, hashed without a length prefix.
-#[derive(PartialEq, Eq)]
 struct Key(Cell);
+
+impl PartialEq for Key {
+    fn eq(&self, other: &Self) -> bool {
+        same(self.0, other.0)
+    }
+}
+
+impl Eq for Key {}
 
 impl std::hash::Hash for Key {
     fn hash<H: std::hash::Hasher>(&self, state: &mut H) {
@@ -150,6 +162,8 @@ impl<'a> Welder<'a> {
     }
 
     /// The welded id of point `i`: an existing vertex within the tolerance, or a new one.
+    // Inlined into the insert loop: in WASM a call per point and cell shows in profiles.
+    #[inline(always)]
     pub(crate) fn insert(&mut self, i: usize) -> u32 {
         let p = self.points.get(i).copied().unwrap_or_default();
         if let Some(found) = self.find(p, i) {
@@ -171,6 +185,7 @@ impl<'a> Welder<'a> {
         id
     }
 
+    #[inline(always)]
     fn cell(&self, p: DVec3) -> Cell {
         Self::cell_of(self.tolerance, self.origin, self.inverse, p)
     }
@@ -190,6 +205,7 @@ impl<'a> Welder<'a> {
 
     /// The most recent vertex of a cell: `own` when it is the cell of point `i`,
     /// else a neighbour of that cell (searched for near point `i`'s own rank).
+    #[inline(always)]
     fn head(&self, cell: Cell, i: usize, own: bool) -> u32 {
         match &self.cells {
             Cells::Packed {
@@ -210,6 +226,7 @@ impl<'a> Welder<'a> {
     }
 
     /// The vertices of one cell, most recent first.
+    #[inline(always)]
     fn chain(&self, cell: Cell, i: usize, own: bool) -> impl Iterator<Item = u32> + '_ {
         let mut at = self.head(cell, i, own);
         std::iter::from_fn(move || {
@@ -221,6 +238,7 @@ impl<'a> Welder<'a> {
         })
     }
 
+    #[inline(always)]
     fn find(&self, p: DVec3, i: usize) -> Option<u32> {
         let own = self.cell(p);
         if self.tolerance == 0.0 {
@@ -243,7 +261,7 @@ impl<'a> Welder<'a> {
                 best = Some((d, id));
             }
         };
-        if lo == hi {
+        if same(lo, hi) {
             // The tolerance box lies in the point's own cell (most points).
             self.chain(own, i, true).for_each(&mut consider);
             return best.map(|(_, id)| id);
@@ -257,7 +275,7 @@ impl<'a> Welder<'a> {
             for y in upto(1) {
                 for z in upto(2) {
                     let cell = [x, y, z];
-                    self.chain(cell, i, cell == own).for_each(&mut consider);
+                    self.chain(cell, i, same(cell, own)).for_each(&mut consider);
                 }
             }
         }
