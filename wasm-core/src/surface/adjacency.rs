@@ -12,22 +12,13 @@ pub(crate) struct Csr {
 
 impl Csr {
     /// Rows of items `0..count`: item i goes in each row `rows_of(i)` names, so every
-    /// row lists its items in increasing order.
-    fn by_rows<const K: usize>(
-        rows: usize,
+    /// row lists its items in increasing order. Each row's item count is already at
+    /// `offsets[row + 1]` (counted where the items were made, saving a pass over them).
+    fn counted<const K: usize>(
+        mut offsets: Vec<u32>,
         count: usize,
         rows_of: impl Fn(usize) -> [u32; K],
     ) -> Csr {
-        let mut offsets = vec![0u32; rows + 1];
-        chunked(count, |range| {
-            for i in range {
-                for row in rows_of(i) {
-                    if let Some(o) = offsets.get_mut(row as usize + 1) {
-                        *o += 1;
-                    }
-                }
-            }
-        });
         let mut total = 0;
         for o in offsets.iter_mut() {
             total += *o;
@@ -84,12 +75,21 @@ fn number_edges(vertex_count: usize, triangles: &[[u32; 3]]) -> Numbered {
         })
     };
     let mut offsets = vec![0u32; vertex_count + 1];
+    // Each vertex's faces and edges, counted here for their rows.
+    let mut face_rows = vec![0u32; vertex_count + 1];
+    let mut edge_rows = vec![0u32; vertex_count + 1];
+    let count = |counts: &mut [u32], v: u32| {
+        if let Some(o) = counts.get_mut(v as usize + 1) {
+            *o += 1;
+        }
+    };
     chunked(triangles.len(), |range| {
         for &t in triangles.get(range).unwrap_or_default() {
             for (lo, _) in sides(t) {
-                if let Some(o) = offsets.get_mut(lo as usize + 1) {
-                    *o += 1;
-                }
+                count(&mut offsets, lo);
+            }
+            for v in t {
+                count(&mut face_rows, v);
             }
         }
     });
@@ -134,6 +134,8 @@ fn number_edges(vertex_count: usize, triangles: &[[u32; 3]]) -> Numbered {
                             non_manifold: false,
                         });
                         face_counts.push(1);
+                        count(&mut edge_rows, lo);
+                        count(&mut edge_rows, hi);
                         if let Some(slot) = uppers.get_mut(*end as usize) {
                             *slot = (hi, id);
                         }
@@ -150,6 +152,8 @@ fn number_edges(vertex_count: usize, triangles: &[[u32; 3]]) -> Numbered {
         edges,
         face_counts,
         face_edges: ids,
+        face_rows,
+        edge_rows,
     }
 }
 
@@ -157,6 +161,10 @@ struct Numbered {
     edges: Vec<Edge>,
     face_counts: Vec<u32>,
     face_edges: Vec<[u32; 3]>,
+    /// Faces per vertex at `[v + 1]`, as `Csr::counted` takes them.
+    face_rows: Vec<u32>,
+    /// Edges per vertex at `[v + 1]`.
+    edge_rows: Vec<u32>,
 }
 
 /// `triangles` must hold distinct vertex ids below `vertex_count`.
@@ -165,6 +173,8 @@ pub(crate) fn build(vertex_count: usize, triangles: &[[u32; 3]]) -> Adjacency {
         mut edges,
         face_counts,
         face_edges,
+        face_rows: face_counts_by_vertex,
+        edge_rows: edge_counts_by_vertex,
     } = number_edges(vertex_count, triangles);
 
     let mut on_boundary = vec![false; vertex_count];
@@ -197,8 +207,8 @@ pub(crate) fn build(vertex_count: usize, triangles: &[[u32; 3]]) -> Adjacency {
     let face_rows = |f: usize| triangles.get(f).copied().unwrap_or([u32::MAX; 3]);
     let edge_rows = |e: usize| edges.get(e).map_or([u32::MAX; 2], |edge| edge.vertices);
     Adjacency {
-        vertex_faces: Csr::by_rows(vertex_count, triangles.len(), face_rows),
-        vertex_edges: Csr::by_rows(vertex_count, edges.len(), edge_rows),
+        vertex_faces: Csr::counted(face_counts_by_vertex, triangles.len(), face_rows),
+        vertex_edges: Csr::counted(edge_counts_by_vertex, edges.len(), edge_rows),
         edges,
         face_edges,
         on_boundary,
