@@ -183,19 +183,6 @@ impl Adoption {
         self.stage as f64 / STAGES as f64
     }
 
-    /// The next run of a part of `len` integers (in whole groups of `unit`), `done`
-    /// of them taken, each below `limit`.
-    fn int_run(
-        &mut self,
-        done: usize,
-        len: usize,
-        unit: usize,
-        limit: u32,
-        what: &str,
-    ) -> Result<&[u32]> {
-        int_run(&self.ints, &mut self.int_at, [done, len, unit], limit, what)
-    }
-
     /// Adopts the next run (whole triples, all finite) of a part of `len` floats;
     /// true once it is whole.
     fn float_part(&mut self, part: FloatPart, len: usize, what: &str) -> Result<bool> {
@@ -245,15 +232,16 @@ impl Adoption {
         limit: u32,
         [offsets, items]: [&str; 2],
     ) -> Result<Option<Csr>> {
+        let (ints, at) = (&self.ints, &mut self.int_at);
         if self.row_offsets.len() < rows + 1 {
             let done = self.row_offsets.len();
-            let run = self.int_run(done, rows + 1, 1, u32::MAX, offsets)?.to_vec();
-            self.row_offsets.extend(run);
+            let run = int_run(ints, at, [done, rows + 1, 1], u32::MAX, offsets)?;
+            self.row_offsets.extend_from_slice(run);
             return Ok(None);
         }
         let done = self.row_items.len();
-        let run = self.int_run(done, len, 1, u32::MAX, items)?.to_vec();
-        self.row_items.extend(run);
+        let run = int_run(ints, at, [done, len, 1], u32::MAX, items)?;
+        self.row_items.extend_from_slice(run);
         if self.row_items.len() < len {
             return Ok(None);
         }
@@ -293,9 +281,9 @@ impl Adoption {
             }
             8 => {
                 let done = self.on_boundary.len();
-                let flags = self.int_run(done, v, 1, 2, "boundary flags")?;
-                let flags: Vec<bool> = flags.iter().map(|&b| b == 1).collect();
-                self.on_boundary.extend(flags);
+                let what = "boundary flags";
+                let flags = int_run(&self.ints, &mut self.int_at, [done, v, 1], 2, what)?;
+                self.on_boundary.extend(flags.iter().map(|&b| b == 1));
                 self.on_boundary.len() >= v
             }
             9 => {
