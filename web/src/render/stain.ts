@@ -64,14 +64,9 @@ export class TissueStain {
     const cells = new Int32Array(count);
     const counts = this.cellStart;
     const p = this.positions;
-    const [x0, y0, z0] = this.min;
-    const [nx, ny, nz] = this.dims;
-    const cell = this.cell;
-    const along = (value: number, n: number) => Math.min(n - 1, Math.max(0, Math.floor(value / cell)));
     for (let start = 0; start < count; start += INDEX_RUN) {
-      // As coord and cellIndex, inlined: this runs once per vertex.
       for (let v = start, end = Math.min(count, start + INDEX_RUN); v < end; v++) {
-        const k = along(p[3 * v] - x0, nx) + nx * (along(p[3 * v + 1] - y0, ny) + ny * along(p[3 * v + 2] - z0, nz));
+        const k = this.cellIndex(this.coord(p[3 * v], 0), this.coord(p[3 * v + 1], 1), this.coord(p[3 * v + 2], 2));
         cells[v] = k;
         counts[k + 1]++;
       }
