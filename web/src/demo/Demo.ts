@@ -238,9 +238,9 @@ export class Demo {
   /** The canvas columns (px from its left) between the HUD's measures and the GUI panel. */
   private freeColumns(w: number): [number, number] {
     const canvas = this.canvas.getBoundingClientRect();
-    const hud = document.getElementById("measures")?.getBoundingClientRect();
+    const hud = this.training.hud.measures.getBoundingClientRect();
     const gui = this.sidePanel?.getBoundingClientRect();
-    const left = hud && hud.width > 0 ? hud.right - canvas.left : 0;
+    const left = hud.width > 0 ? hud.right - canvas.left : 0;
     const right = gui && gui.width > 0 ? gui.left - canvas.left : w;
     return [Math.max(0, left), Math.min(w, right)];
   }

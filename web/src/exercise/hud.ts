@@ -30,6 +30,8 @@ const STATE_LABEL: Record<Wound["state"], string> = {
 
 export class Hud {
   readonly root: HTMLElement;
+  /** The panel of measures over the canvas's left side (the demo frames the organ clear of it). */
+  readonly measures: HTMLElement;
   private readonly actions: HudActions;
   private readonly toolButtons = new Map<ToolName, HTMLButtonElement>();
   private readonly lost: HTMLElement;
@@ -48,6 +50,7 @@ export class Hud {
     document.head.appendChild(style);
     this.root = el("div", { id: "hud" });
     const panel = el("section", { id: "measures", "aria-label": "exercise measures" });
+    this.measures = panel;
     this.lost = measure(panel, "blood lost");
     this.rate = measure(panel, "bleeding now");
     this.time = measure(panel, "since first cut");
