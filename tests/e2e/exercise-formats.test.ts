@@ -145,10 +145,18 @@ describe("a logged exercise replays to the same blood", () => {
       expect(parseLog(ex.log.text()).filter((l) => l.tool === "gravity")).toHaveLength(2);
       expect(summary.totals.actions).toEqual({ cut: 3, suction: 1, pressure: 1, remove: 1, clip: 1, cautery: 1 });
 
+      // The undone cut's blood went with it: it is not blood the trainee lost.
+      const ledger = ex.ledger();
+      expect(ledger.removed).toBeGreaterThan(0);
+      expect(summary.totals.lostMl).toBe(ledger.bled - ledger.removed);
+
       const replay = replayLog(surface, parseLog(ex.log.text()));
       expect(replay.logged).toEqual(summary.totals);
       expect(replay.totals).toEqual(summary.totals);
-      expect(replay.ledger).toEqual(ex.ledger());
+      expect(replay.ledger).toEqual(ledger);
+      // A version 1 log (written before) counted all that bled, and still replays as it did.
+      const v1 = ex.log.text().replace(`"version":${LOG_VERSION}`, '"version":1');
+      expect(replayLog(surface, parseLog(v1)).totals.lostMl).toBe(ledger.bled);
     } finally {
       bleeding.free();
       surface.free();

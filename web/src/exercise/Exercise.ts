@@ -12,7 +12,7 @@ import {
 } from "../core/stream.js";
 import type { Unit } from "../core/surface.js";
 import type { Vec3 } from "../core/types.js";
-import { ExerciseLog, GRAVITY_EPSILON2, LOG_VERSION, type Totals } from "./log.js";
+import { bloodLost, ExerciseLog, GRAVITY_EPSILON2, LOG_VERSION, type Totals } from "./log.js";
 import { flowFor, REFERENCE_CUT_MM, type BleedType } from "./presets.js";
 import type { ToolName } from "./tools.js";
 
@@ -273,7 +273,7 @@ export class Exercise {
   /** After the stage stepped: the measures, and the end when it comes. */
   afterStep(): void {
     if (this.finished || this.layers.length === 0) return;
-    this.totals.lostMl = this.ledger().bled;
+    this.totals.lostMl = bloodLost(this.ledger());
     const states = this.layers.map((b) => new Map(b.sources().map((s) => [s.id, s])));
     for (const w of this.wounds) this.measure(w, states[w.layer].get(w.source));
     // Haemostasis: no wound bleeds by itself any more (pressure held does not count).
@@ -306,7 +306,7 @@ export class Exercise {
     this.release();
     this.lift();
     if (this.layers.length > 0) {
-      this.totals.lostMl = this.ledger().bled;
+      this.totals.lostMl = bloodLost(this.ledger());
       const states = this.layers.map((b) => new Map(b.sources().map((s) => [s.id, s])));
       for (const w of this.wounds) this.measure(w, states[w.layer].get(w.source));
     }

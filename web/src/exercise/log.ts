@@ -35,14 +35,23 @@ import type { Unit } from "../core/surface.js";
 import type { Vec3 } from "../core/types.js";
 import type { BleedType } from "./presets.js";
 
-export const LOG_VERSION = 1;
+/** 2: `lostMl` leaves out the blood of undone cuts (version 1 counted it; both are read). */
+export const LOG_VERSION = 2;
+
+/**
+ * The blood the trainee lost, mL: what bled, less what went with cuts taken away (an
+ * undone cut never happened). A version 1 log counted all that bled.
+ */
+export function bloodLost(ledger: Ledger, version = LOG_VERSION): number {
+  return version >= 2 ? ledger.bled - ledger.removed : ledger.bled;
+}
 
 /** The view takes a new gravity when it moved by more than this (squared length). */
 export const GRAVITY_EPSILON2 = 1e-18;
 
 /** What an exercise adds up (mL, seconds, counts); the summary shows these. */
 export interface Totals {
-  /** mL bled from every wound (the ledger's `bled`). */
+  /** mL lost from the wounds (`bloodLost`: undone cuts' blood left out). */
   lostMl: number;
   /** mL the suction took. */
   suctionedMl: number;
@@ -198,6 +207,7 @@ export function parseLog(text: string): LogLine[] {
   });
   if (lines[0]?.tool !== "start") throw new LogError('log: the first line must be a "start" line');
   const version = (lines[0] as { version: number }).version;
-  if (version !== LOG_VERSION) throw new LogError(`log: version ${version}, this reader knows ${LOG_VERSION}`);
+  if (!(Number.isInteger(version) && version >= 1 && version <= LOG_VERSION))
+    throw new LogError(`log: version ${version}, this reader knows 1 to ${LOG_VERSION}`);
   return lines;
 }

@@ -5,7 +5,7 @@
 import { Bleeding, type BleedingOptions, type Ledger } from "../core/stream.js";
 import type { Surface } from "../core/surface.js";
 import type { Vec3 } from "../core/types.js";
-import { GRAVITY_EPSILON2, LogError, type LogLine, type Totals } from "./log.js";
+import { bloodLost, GRAVITY_EPSILON2, LogError, type LogLine, type Totals } from "./log.js";
 
 export interface LogReplay {
   /** The totals the replay adds up (the same fields as the log's "end" line). */
@@ -32,6 +32,7 @@ export function replayLog(surface: Surface, lines: readonly LogLine[]): LogRepla
   let down: Vec3 = [0, -1, 0];
   let time = 0;
   let logged: Totals | null = null;
+  let version = 1;
   const layer = (i: number, where: string): Layer => {
     const l = layers[i];
     if (!l) throw new LogError(`${where}: layer ${i} was never made`);
@@ -49,8 +50,10 @@ export function replayLog(surface: Surface, lines: readonly LogLine[]): LogRepla
       const where = `log line ${i + 1} (${line.tool})`;
       switch (line.tool) {
         case "start":
+          version = line.version;
+          return;
         case "end":
-          if (line.tool === "end") logged = line.totals;
+          logged = line.totals;
           return;
         case "layer": {
           if (line.layer !== layers.length)
@@ -122,7 +125,7 @@ export function replayLog(surface: Surface, lines: readonly LogLine[]): LogRepla
       }
     });
     const ledger = sumLedgers(layers.map((l) => l.bleeding.ledger()));
-    totals.lostMl = ledger.bled;
+    totals.lostMl = bloodLost(ledger, version);
     return { totals, ledger, time, logged };
   } finally {
     for (const l of layers) l.bleeding.free();
