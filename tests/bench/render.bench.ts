@@ -143,13 +143,58 @@ describe("one frame of BleedingView (1/60 s, one moving front, r = 2 mm)", () =>
 
 const FRONTS = [1, 5, 20] as const;
 const FRONT_GROOVE = 0.02;
+/** Rounds per front count: each a fresh groove of ours, then of the baseline; the best round of each is the figure. */
+const FRONT_ROUNDS = 5;
+const FRONT_FRAMES = 30;
+
+/** Mean CPU ms of `frames` frames of a fresh groove (its making not counted). */
+function roundMs(make: () => Groove, frames: number): number {
+  const g = make();
+  let ms = 0;
+  for (let i = 0; i < frames; i++) {
+    const t0 = process.cpuUsage();
+    g.view.update(FRAME);
+    const used = process.cpuUsage(t0);
+    ms += (used.user + used.system) / 1000;
+  }
+  free(g);
+  return ms / frames;
+}
+
+/**
+ * Best round of each, the two alternating round by round: the machine is shared, and a
+ * disturbance then falls on both sides alike instead of on one side's only run.
+ */
+const bestMs = new Map<string, number>();
+function keepBest(name: string, ms: number): void {
+  bestMs.set(name, Math.min(bestMs.get(name) ?? Infinity, ms));
+}
 
 describe("fronts side by side, 2 cm grooves (issue 9): sparse blocks vs today's tiles (baseline)", () => {
   for (const n of FRONTS) {
-    const ours = frameBench(FRONT_GROOVE, incremental, () => groove(FRONT_GROOVE, n), `ours ${n}`, 30);
-    const base = frameBench(FRONT_GROOVE, incremental, () => groove(FRONT_GROOVE, n, true), `baseline ${n}`, 30);
-    bench(`${n} front(s), sparse blocks`, ours.fn, ours.options);
-    bench(`${n} front(s), baseline: today's tile strategy`, base.fn, base.options);
+    bench(
+      `${n} front(s): one round (${FRONT_FRAMES} frames) of sparse blocks, then one of the baseline (today's tiles)`,
+      () => {
+        keepBest(
+          `ours ${n}`,
+          roundMs(() => groove(FRONT_GROOVE, n), FRONT_FRAMES),
+        );
+        keepBest(
+          `baseline ${n}`,
+          roundMs(() => groove(FRONT_GROOVE, n, true), FRONT_FRAMES),
+        );
+      },
+      {
+        time: 0,
+        iterations: FRONT_ROUNDS,
+        warmupTime: 0,
+        warmupIterations: 1,
+        setup: () => {
+          bestMs.delete(`ours ${n}`); // the warm-up round does not count
+          bestMs.delete(`baseline ${n}`);
+        },
+      },
+    );
   }
 });
 
@@ -299,13 +344,14 @@ describe("catching up: 20 s of 5 fronts' blood at once, drawn within the frame b
 
 afterAll(() => {
   const round = (x: number, d = 3) => Number(x.toFixed(d));
+  const best = (name: string) => bestMs.get(name) ?? Number.NaN;
   const byFronts = (prefix: string) =>
-    Object.fromEntries(FRONTS.map((n) => [String(n), round(meanMs(`${prefix} ${n}`))]));
+    Object.fromEntries(FRONTS.map((n) => [String(n), round(best(`${prefix} ${n}`))]));
   const msByBalls = Object.fromEntries([100, 1000, 10000].map((n) => [String(n), round(meanMs(`balls ${n}`))]));
   const values = {
     msByFronts: byFronts("ours"),
     baselineMsByFronts: byFronts("baseline"),
-    speedupAt20: round(meanMs("baseline 20") / meanMs("ours 20"), 2),
+    speedupAt20: round(best("baseline 20") / best("ours 20"), 2),
     msByBalls,
     ballsHeld: Object.fromEntries([...ballCount].map(([k, v]) => [String(k), v])),
     growth: round(meanMs("balls 10000") / meanMs("balls 100"), 2),
