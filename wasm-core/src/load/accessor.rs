@@ -8,7 +8,7 @@
 
 use super::buffers::Buffers;
 use crate::error::{Error, Result};
-use crate::surface::gathered;
+use crate::surface::{chunked, gathered};
 use glam::Vec3;
 use gltf::accessor::util::ItemIter;
 use gltf::accessor::{DataType, Dimensions, Item, Iter};
@@ -26,6 +26,19 @@ pub(super) fn positions(buffers: &mut Buffers, index: usize) -> Result<Vec<Vec3>
         return Ok(Vec::new());
     };
     let norm = acc.normalized();
+    if acc.data_type() == DataType::F32 {
+        if let Some((bytes, stride)) = direct(buffers, &acc, 12)? {
+            return Ok(elements(bytes, stride, acc.count(), |b: [u8; 12]| {
+                let [x0, x1, x2, x3, y0, y1, y2, y3, z0, z1, z2, z3] = b;
+                let f = f32::from_le_bytes;
+                Vec3::new(
+                    f([x0, x1, x2, x3]),
+                    f([y0, y1, y2, y3]),
+                    f([z0, z1, z2, z3]),
+                )
+            }));
+        }
+    }
     // gltf's `read_positions` only reads floats; integers are scaled as the extension says.
     Ok(match acc.data_type() {
         DataType::F32 => gathered(read::<[f32; 3]>(buffers, acc)?.map(Vec3::from)),
@@ -42,6 +55,19 @@ pub(super) fn indices(buffers: &mut Buffers, index: usize) -> Result<Vec<u32>> {
     let Some(acc) = check(buffers, index, Dimensions::Scalar)? else {
         return Ok(Vec::new());
     };
+    let (count, le) = (acc.count(), u32::from_le_bytes);
+    let read_direct = match acc.data_type() {
+        DataType::U32 => {
+            direct(buffers, &acc, 4)?.map(|(bytes, stride)| elements(bytes, stride, count, le))
+        }
+        DataType::U16 => direct(buffers, &acc, 2)?.map(|(bytes, stride)| {
+            elements(bytes, stride, count, |b| u32::from(u16::from_le_bytes(b)))
+        }),
+        _ => None,
+    };
+    if let Some(read) = read_direct {
+        return Ok(read);
+    }
     Ok(match acc.data_type() {
         DataType::U8 => gathered(read::<u8>(buffers, acc)?.map(u32::from)),
         DataType::U16 => gathered(read::<u16>(buffers, acc)?.map(u32::from)),
@@ -52,6 +78,57 @@ pub(super) fn indices(buffers: &mut Buffers, index: usize) -> Result<Vec<u32>> {
             )))
         }
     })
+}
+
+/// The bytes (from the first element on) and stride of a checked accessor read
+/// straight from its buffer view, when gltf would do no more (no sparse values):
+/// read here, element by element, in place of gltf's slower item iterator.
+fn direct<'s>(
+    buffers: &'s mut Buffers,
+    acc: &gltf::Accessor,
+    elem: u64,
+) -> Result<Option<(&'s [u8], usize)>> {
+    let json = buffers.doc.as_json().accessors.get(acc.index());
+    let Some((Some(view), None)) = json.map(|a| (a.buffer_view, a.sparse.as_ref())) else {
+        return Ok(None);
+    };
+    let offset = json.and_then(|a| a.byte_offset).unwrap_or_default().0;
+    let count = acc.count() as u64;
+    let what = "";
+    let (buffer, range, stride) = span(
+        buffers,
+        acc.index(),
+        what,
+        view.value(),
+        offset,
+        count,
+        elem,
+    )?;
+    Ok(Some((
+        buffers.bytes(buffer).get(range).unwrap_or_default(),
+        stride,
+    )))
+}
+
+/// `count` elements of `N` bytes, `stride` apart in `bytes`, each made by `make`
+/// (in chunks: see `surface::chunked`). Elements past the end (none, once checked) are skipped.
+fn elements<const N: usize, T>(
+    bytes: &[u8],
+    stride: usize,
+    count: usize,
+    make: impl Fn([u8; N]) -> T,
+) -> Vec<T> {
+    let mut out = Vec::with_capacity(count);
+    chunked(count, |range| {
+        for i in range {
+            let at = i * stride;
+            let element = bytes
+                .get(at..at + N)
+                .and_then(|b| <[u8; N]>::try_from(b).ok());
+            out.extend(element.map(&make));
+        }
+    });
+    out
 }
 
 /// Integer positions as f32, mapped to [-1, 1] / [0, 1] when `normalized`.

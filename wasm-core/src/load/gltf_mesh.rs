@@ -67,7 +67,7 @@ impl<'b, 'a> Meshes<'b, 'a> {
             }
             let triangles = triangles(mode, &order);
             check_size(soup.triangles.len() + triangles.len(), self.limits)?;
-            append(soup, &positions, &triangles, world);
+            append(soup, &positions, triangles, world);
             soup.stats.primitives += 1;
         }
         Ok(())
@@ -128,14 +128,16 @@ pub(super) fn triple<T: Copy>(chunk: &[T]) -> Option<[T; 3]> {
 /// uses them all keeps its numbering) in world space, and the triangles
 /// renumbered to them. A mirroring transform turns faces inside out; swapping
 /// two corners keeps them outward.
-fn append(soup: &mut TriangleSoup, positions: &[Vec3], triangles: &[[u32; 3]], world: DMat4) {
+fn append(soup: &mut TriangleSoup, positions: &[Vec3], triangles: Vec<[u32; 3]>, world: DMat4) {
     let flip = world.determinant() < 0.0;
     let scale = [world.x_axis, world.y_axis, world.z_axis]
         .map(|axis| axis.truncate().length())
         .into_iter()
         .fold(0.0, f64::max);
     let base = soup.positions.len() as u32;
-    let used = used_vertices(positions.len(), triangles);
+    let used = used_vertices(positions.len(), &triangles);
+    // Every vertex used: the ids stay (the sorted used ids are 0, 1, 2, ...).
+    let identity = used.len() == positions.len();
     soup.positions.reserve(used.len());
     chunked(used.len(), |range| {
         for &v in used.get(range).unwrap_or_default() {
@@ -150,7 +152,8 @@ fn append(soup: &mut TriangleSoup, positions: &[Vec3], triangles: &[[u32; 3]], w
     });
     // Accessor id → soup id: a table when the accessor is not much larger than the
     // primitive (one lookup per corner), else a search in the sorted used ids.
-    let table: Option<Vec<u32>> = (positions.len() <= 8 * triangles.len() + 1024).then(|| {
+    let small = positions.len() <= 8 * triangles.len() + 1024;
+    let table: Option<Vec<u32>> = (small && !identity).then(|| {
         let mut table = vec![0u32; positions.len()];
         for (i, &v) in used.iter().enumerate() {
             if let Some(slot) = table.get_mut(v as usize) {
@@ -161,10 +164,15 @@ fn append(soup: &mut TriangleSoup, positions: &[Vec3], triangles: &[[u32; 3]], w
     });
     let new_id = |v: u32| {
         base + match &table {
+            _ if identity => v,
             Some(table) => table.get(v as usize).copied().unwrap_or_default(),
             None => used.binary_search(&v).unwrap_or_default() as u32,
         }
     };
+    if identity && base == 0 && !flip && soup.triangles.is_empty() {
+        soup.triangles = triangles;
+        return;
+    }
     soup.triangles.reserve(triangles.len());
     chunked(triangles.len(), |range| {
         let part = triangles.get(range).unwrap_or_default();

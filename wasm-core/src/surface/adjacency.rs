@@ -1,6 +1,6 @@
 //! Edge–face adjacency and vertex → face / vertex → edge lists.
 
-use super::chunks::chunked;
+use super::chunks::{chunked, gathered};
 use super::{Edge, NO_FACE};
 
 /// Compressed rows: the items of row i are `items[offsets[i]..offsets[i + 1]]`.
@@ -66,7 +66,7 @@ pub(crate) struct Adjacency {
 /// vertex (a counting sort) and each bucket is scanned for the upper one, so the
 /// cost is the vertex degree, not a hash lookup per half-edge.
 /// Each edge comes with the faces beside it (the first two, in face order) and
-/// how many there are, found in the same pass.
+/// whether there are more, found in the same pass.
 fn number_edges(vertex_count: usize, triangles: &[[u32; 3]]) -> Numbered {
     let sides = |t: [u32; 3]| {
         [0, 1, 2].map(|k| {
@@ -74,6 +74,7 @@ fn number_edges(vertex_count: usize, triangles: &[[u32; 3]]) -> Numbered {
             (a.min(b), a.max(b))
         })
     };
+    let mut laps = super::phase::Laps::start();
     let mut offsets = vec![0u32; vertex_count + 1];
     // Each vertex's faces and edges, counted here for their rows.
     let mut face_rows = vec![0u32; vertex_count + 1];
@@ -98,31 +99,32 @@ fn number_edges(vertex_count: usize, triangles: &[[u32; 3]]) -> Numbered {
         total += *o;
         *o = total;
     }
+    // Per vertex: its bucket's start and (growing) end side by side, one read for both.
+    let mut buckets: Vec<(u32, u32)> = gathered(offsets.iter().map(|&o| (o, o)));
     // Per bucket: the upper vertex and edge id of each distinct edge found so far.
     let mut uppers = vec![(0u32, 0u32); total as usize];
-    let mut fill: Vec<u32> = offsets.clone();
     let mut edges: Vec<Edge> = Vec::with_capacity(triangles.len() * 3 / 2 + 3);
-    let mut face_counts: Vec<u32> = Vec::with_capacity(triangles.len() * 3 / 2 + 3);
     let mut ids = Vec::with_capacity(triangles.len());
     chunked(triangles.len(), |range| {
         let first = range.start;
         for (f, &t) in triangles.get(range).unwrap_or_default().iter().enumerate() {
             let f = (first + f) as u32;
             let ids_of = sides(t).map(|(lo, hi)| {
-                let start = offsets.get(lo as usize).copied().unwrap_or(0) as usize;
-                let Some(end) = fill.get_mut(lo as usize) else {
+                let Some((start, end)) = buckets.get_mut(lo as usize) else {
                     return u32::MAX;
                 };
-                let bucket = uppers.get(start..*end as usize).unwrap_or_default();
-                let id = match bucket.iter().find(|(upper, _)| *upper == hi) {
+                let bucket = uppers
+                    .get(*start as usize..*end as usize)
+                    .unwrap_or_default();
+                match bucket.iter().find(|(upper, _)| *upper == hi) {
                     Some(&(_, id)) => {
-                        if let (Some(edge), Some(count)) =
-                            (edges.get_mut(id as usize), face_counts.get_mut(id as usize))
-                        {
-                            if let Some(side) = edge.faces.get_mut(*count as usize) {
-                                *side = f;
+                        // A second face, or a third (or more): non-manifold, faces kept
+                        // until the edges are classified.
+                        if let Some(edge) = edges.get_mut(id as usize) {
+                            match edge.faces {
+                                [_, NO_FACE] => edge.faces[1] = f,
+                                _ => edge.non_manifold = true,
                             }
-                            *count += 1;
                         }
                         id
                     }
@@ -133,7 +135,6 @@ fn number_edges(vertex_count: usize, triangles: &[[u32; 3]]) -> Numbered {
                             faces: [f, NO_FACE],
                             non_manifold: false,
                         });
-                        face_counts.push(1);
                         count(&mut edge_rows, lo);
                         count(&mut edge_rows, hi);
                         if let Some(slot) = uppers.get_mut(*end as usize) {
@@ -142,15 +143,14 @@ fn number_edges(vertex_count: usize, triangles: &[[u32; 3]]) -> Numbered {
                         *end += 1;
                         id
                     }
-                };
-                id
+                }
             });
             ids.push(ids_of);
         }
     });
+    laps.lap("  edges numbered");
     Numbered {
         edges,
-        face_counts,
         face_edges: ids,
         face_rows,
         edge_rows,
@@ -158,8 +158,8 @@ fn number_edges(vertex_count: usize, triangles: &[[u32; 3]]) -> Numbered {
 }
 
 struct Numbered {
+    /// With the first two faces of each edge; `non_manifold` where it has more.
     edges: Vec<Edge>,
-    face_counts: Vec<u32>,
     face_edges: Vec<[u32; 3]>,
     /// Faces per vertex at `[v + 1]`, as `Csr::counted` takes them.
     face_rows: Vec<u32>,
@@ -171,31 +171,25 @@ struct Numbered {
 pub(crate) fn build(vertex_count: usize, triangles: &[[u32; 3]]) -> Adjacency {
     let Numbered {
         mut edges,
-        face_counts,
         face_edges,
         face_rows: face_counts_by_vertex,
         edge_rows: edge_counts_by_vertex,
     } = number_edges(vertex_count, triangles);
 
+    let mut laps = super::phase::Laps::start();
     let mut on_boundary = vec![false; vertex_count];
     let (mut boundary_edges, mut non_manifold_edges) = (0, 0);
     chunked(edges.len(), |range| {
-        let counts = face_counts.get(range.clone()).unwrap_or_default();
-        for (edge, &count) in edges
-            .get_mut(range)
-            .unwrap_or_default()
-            .iter_mut()
-            .zip(counts)
-        {
-            if count > 2 {
+        for edge in edges.get_mut(range).unwrap_or_default() {
+            let two_faces = edge.faces[1] != NO_FACE && !edge.non_manifold;
+            if edge.non_manifold {
                 // The walk treats a non-manifold edge as boundary.
                 edge.faces = [NO_FACE; 2];
-                edge.non_manifold = true;
                 non_manifold_edges += 1;
-            } else if count == 1 {
+            } else if edge.faces[1] == NO_FACE {
                 boundary_edges += 1;
             }
-            if count != 2 {
+            if !two_faces {
                 for v in edge.vertices {
                     if let Some(b) = on_boundary.get_mut(v as usize) {
                         *b = true;
@@ -206,9 +200,14 @@ pub(crate) fn build(vertex_count: usize, triangles: &[[u32; 3]]) -> Adjacency {
     });
     let face_rows = |f: usize| triangles.get(f).copied().unwrap_or([u32::MAX; 3]);
     let edge_rows = |e: usize| edges.get(e).map_or([u32::MAX; 2], |edge| edge.vertices);
+    laps.lap("  boundary");
+    let vertex_faces = Csr::counted(face_counts_by_vertex, triangles.len(), face_rows);
+    laps.lap("  vertex faces");
+    let vertex_edges = Csr::counted(edge_counts_by_vertex, edges.len(), edge_rows);
+    laps.lap("  vertex edges");
     Adjacency {
-        vertex_faces: Csr::counted(face_counts_by_vertex, triangles.len(), face_rows),
-        vertex_edges: Csr::counted(edge_counts_by_vertex, edges.len(), edge_rows),
+        vertex_faces,
+        vertex_edges,
         edges,
         face_edges,
         on_boundary,

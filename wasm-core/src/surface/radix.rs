@@ -1,6 +1,6 @@
-//! LSD radix sort of (key, value) pairs by key: the build's large sorts (weld
-//! cells, duplicate faces, Morton codes) in a few sequential passes instead of a
-//! comparison sort's random accesses. Stable: equal keys keep their order.
+//! LSD radix sort of items by a key: the weld's cell sort in a few sequential
+//! passes instead of a comparison sort's random accesses. Stable: equal keys
+//! keep their order.
 
 use super::chunks::chunked;
 
@@ -8,12 +8,24 @@ const DIGIT: u32 = 11;
 const BUCKETS: usize = 1 << DIGIT;
 
 /// Sorts `pairs` by their keys, of which only the low `key_bits` bits may be set.
+#[cfg(test)]
 pub(crate) fn sort_by_key(pairs: &mut Vec<(u64, u32)>, key_bits: u32) {
+    sort_by(pairs, |p| p.0, key_bits);
+}
+
+/// Sorts `pairs` by `key` of each, of which only the low `key_bits` bits may be set
+/// (items as small as can be: each pass moves every one).
+pub(crate) fn sort_by<T: Copy + Default>(
+    pairs: &mut Vec<T>,
+    key: impl Fn(T) -> u64,
+    key_bits: u32,
+) {
     let passes = key_bits.min(64).div_ceil(DIGIT) as usize;
     // Every digit's counts in one read of the pairs, not one read per pass.
     let mut counts = vec![[0usize; BUCKETS]; passes];
     chunked(pairs.len(), |range| {
-        for &(k, _) in pairs.get(range).unwrap_or_default() {
+        for &pair in pairs.get(range).unwrap_or_default() {
+            let k = key(pair);
             for (pass, count) in counts.iter_mut().enumerate() {
                 let digit = ((k >> (pass as u32 * DIGIT)) as usize) & (BUCKETS - 1);
                 if let Some(c) = count.get_mut(digit) {
@@ -22,7 +34,7 @@ pub(crate) fn sort_by_key(pairs: &mut Vec<(u64, u32)>, key_bits: u32) {
             }
         }
     });
-    let mut scratch = vec![(0u64, 0u32); pairs.len()];
+    let mut scratch = vec![T::default(); pairs.len()];
     for (pass, starts) in counts.iter_mut().enumerate() {
         // A digit every key shares moves nothing: skip the pass.
         if starts.contains(&pairs.len()) {
@@ -38,7 +50,7 @@ pub(crate) fn sort_by_key(pairs: &mut Vec<(u64, u32)>, key_bits: u32) {
         }
         chunked(pairs.len(), |range| {
             for &pair in pairs.get(range).unwrap_or_default() {
-                if let Some(at) = starts.get_mut(digit(pair.0)) {
+                if let Some(at) = starts.get_mut(digit(key(pair))) {
                     if let Some(slot) = scratch.get_mut(*at) {
                         *slot = pair;
                     }

@@ -4,8 +4,9 @@
 //!
 //! Greedy, in the order the points are given: each joins the nearest earlier
 //! welded vertex within the tolerance (ties to the earlier), or becomes one. The
-//! candidates come from a grid of cells `CELL_TOLERANCES` tolerances wide: a
-//! point's partners lie in the cells its tolerance box touches (one in most
+//! candidates come from a grid of cells at least `CELL_TOLERANCES` tolerances
+//! wide (2^11 across the model when that is wider and the points do not crowd):
+//! a point's partners lie in the cells its tolerance box touches (one in most
 //! cases, at most two per axis). The occupied cells are found by sorting the
 //! points' packed cell keys once (radix sort: sequential passes, not a hash
 //! lookup per point); a hash map remains for exact welding and for grids too
@@ -47,6 +48,14 @@ impl std::hash::Hash for Key {
 /// Wide cells: a point's tolerance box stays inside its own cell on every axis
 /// for (30/32)³ ≈ 82% of points. The result does not depend on the width.
 const CELL_TOLERANCES: f64 = 32.0;
+
+/// Bits per axis of the coarse grid tried first: three radix passes of 11 bits.
+/// Its cells are still at least `CELL_TOLERANCES` wide (else the fine grid is used).
+const COARSE_BITS: u32 = 11;
+
+/// The coarse grid is used unless its cells' squared point counts sum past this
+/// many per point (a model whose points cluster in a few coarse cells).
+const CROWDING: u64 = 16;
 
 /// Bits per axis of a packed cell key, at most.
 const AXIS_BITS: u32 = 21;
@@ -90,16 +99,31 @@ impl<'a> Welder<'a> {
         } else {
             0.0
         };
+        let fine = 1.0 / (tolerance * CELL_TOLERANCES);
         let mut welder = Self {
             points,
             origin,
             tolerance,
-            inverse: 1.0 / (tolerance * CELL_TOLERANCES),
+            inverse: fine,
             cells: Cells::Hashed(FastMap::default()),
             next: Vec::with_capacity(points.len()),
             positions: Vec::with_capacity(points.len()),
         };
-        welder.cells = match welder.packed_cells(top) {
+        // Coarse cells first (fewer radix passes, fewer points near a cell's side),
+        // unless they crowd: then the fine ones, and the hash map past those.
+        let extent = top - origin;
+        let largest = extent.x.max(extent.y).max(extent.z);
+        let coarse = f64::from((1u32 << COARSE_BITS) - 1) / largest;
+        let mut cells = None;
+        if tolerance > 0.0 && coarse < fine {
+            welder.inverse = coarse;
+            cells = welder.packed_cells(top, true);
+        }
+        if cells.is_none() {
+            welder.inverse = fine;
+            cells = welder.packed_cells(top, false);
+        }
+        welder.cells = match cells {
             Some(cells) => cells,
             None => Cells::Hashed(FastMap::with_capacity_and_hasher(
                 points.len(),
@@ -110,8 +134,10 @@ impl<'a> Welder<'a> {
     }
 
     /// The packed grid, when there is a tolerance and every cell a point's
-    /// tolerance box can touch packs into `AXIS_BITS` per axis.
-    fn packed_cells(&self, top: DVec3) -> Option<Cells> {
+    /// tolerance box can touch packs into `AXIS_BITS` per axis. `guarded`: none
+    /// too, when the cells crowd (the weld's work grows with the square of a
+    /// cell's points).
+    fn packed_cells(&self, top: DVec3, guarded: bool) -> Option<Cells> {
         if self.tolerance == 0.0 {
             return None;
         }
@@ -119,39 +145,23 @@ impl<'a> Welder<'a> {
         // Cells grow with the coordinates, so the box's top corner has the largest.
         let largest = self.cell(top).into_iter().fold(0, i64::max);
         let width = (64 - largest.max(1).unsigned_abs().leading_zeros()).min(AXIS_BITS);
-        let mut pairs = Vec::with_capacity(self.points.len());
-        let mut packs = true;
-        chunked(self.points.len(), |range| {
-            let first = range.start;
-            for (i, &p) in self
-                .points
-                .get(range)
-                .unwrap_or_default()
-                .iter()
-                .enumerate()
-            {
-                match pack(self.cell(p), width) {
-                    Some(key) => pairs.push((key, (first + i) as u32)),
-                    None => packs = false,
-                }
-            }
-        });
-        if !packs {
+        // Each point's key and index in one word where they fit (half the bytes
+        // for the sort to move), else as a pair.
+        let index_bits = 64 - (self.points.len() as u64).leading_zeros();
+        let ranked = if 3 * width + index_bits <= 64 {
+            let mask = (1u64 << index_bits) - 1;
+            let mut words = self.keys(width, |key, i| (key << index_bits) | i as u64)?;
+            radix::sort_by(&mut words, |w| w >> index_bits, 3 * width);
+            self.ranks(&words, |w| (w >> index_bits, (w & mask) as usize))
+        } else {
+            let mut pairs = self.keys(width, |key, i| (key, i as u32))?;
+            radix::sort_by(&mut pairs, |p| p.0, 3 * width);
+            self.ranks(&pairs, |(key, i)| (key, i as usize))
+        };
+        let (keys, rank, crowding) = ranked;
+        if guarded && crowding > CROWDING * self.points.len() as u64 {
             return None;
         }
-        radix::sort_by_key(&mut pairs, 3 * width);
-        let mut keys: Vec<u64> = Vec::new();
-        let mut rank = vec![0u32; self.points.len()];
-        chunked(pairs.len(), |range| {
-            for &(key, i) in pairs.get(range).unwrap_or_default() {
-                if keys.last() != Some(&key) {
-                    keys.push(key);
-                }
-                if let Some(r) = rank.get_mut(i as usize) {
-                    *r = keys.len() as u32 - 1;
-                }
-            }
-        });
         let heads = vec![END; keys.len()];
         Some(Cells::Packed {
             keys,
@@ -159,6 +169,52 @@ impl<'a> Welder<'a> {
             heads,
             width,
         })
+    }
+
+    /// Every point's packed cell key, made into an item with its index by `item`;
+    /// `None` when one does not pack.
+    fn keys<T>(&self, width: u32, item: impl Fn(u64, usize) -> T) -> Option<Vec<T>> {
+        let mut items = Vec::with_capacity(self.points.len());
+        let mut packs = true;
+        chunked(self.points.len(), |range| {
+            let first = range.start;
+            let points = self.points.get(range).unwrap_or_default();
+            for (i, &p) in points.iter().enumerate() {
+                match pack(self.cell(p), width) {
+                    Some(key) => items.push(item(key, first + i)),
+                    None => packs = false,
+                }
+            }
+        });
+        packs.then_some(items)
+    }
+
+    /// From items sorted by cell (`split` gives an item's key and point): the
+    /// distinct keys, each point's rank among them, and the sum over cells of
+    /// (points in the cell)², counted as each point joins its run.
+    fn ranks<T: Copy>(
+        &self,
+        sorted: &[T],
+        split: impl Fn(T) -> (u64, usize),
+    ) -> (Vec<u64>, Vec<u32>, u64) {
+        let mut keys: Vec<u64> = Vec::new();
+        let mut rank = vec![0u32; self.points.len()];
+        let (mut run, mut crowding) = (0u64, 0u64);
+        chunked(sorted.len(), |range| {
+            for &item in sorted.get(range).unwrap_or_default() {
+                let (key, i) = split(item);
+                if keys.last() != Some(&key) {
+                    keys.push(key);
+                    run = 0;
+                }
+                crowding += 2 * run + 1;
+                run += 1;
+                if let Some(r) = rank.get_mut(i) {
+                    *r = keys.len() as u32 - 1;
+                }
+            }
+        });
+        (keys, rank, crowding)
     }
 
     /// The welded id of point `i`: an existing vertex within the tolerance, or a new one.
@@ -333,7 +389,89 @@ fn pack(cell: Cell, width: u32) -> Option<u64> {
 
 #[cfg(test)]
 mod tests {
-    use super::rank_near;
+    use super::{rank_near, Cells, Welder};
+    use glam::DVec3;
+
+    /// The weld by its definition: each point joins the nearest earlier welded
+    /// vertex within the tolerance (ties to the earlier), else it is a new one.
+    fn brute_force(points: &[DVec3], tolerance: f64) -> Vec<u32> {
+        let mut welded: Vec<DVec3> = Vec::new();
+        let mut ids = Vec::new();
+        for &p in points {
+            let mut best: Option<(f64, u32)> = None;
+            for (id, &q) in welded.iter().enumerate() {
+                let d = p.distance_squared(q);
+                if d <= tolerance * tolerance && best.is_none_or(|(bd, _)| d < bd) {
+                    best = Some((d, id as u32));
+                }
+            }
+            ids.push(best.map_or_else(
+                || {
+                    welded.push(p);
+                    welded.len() as u32 - 1
+                },
+                |(_, id)| id,
+            ));
+        }
+        ids
+    }
+
+    /// Points around `centre` within `radius`, each repeated nearby (within about
+    /// a tolerance) now and then, as seams of a model are.
+    fn cloud(count: usize, centre: DVec3, radius: f64, tolerance: f64) -> Vec<DVec3> {
+        let mut s: u64 = 11;
+        let mut next = || {
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (s >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        let mut points: Vec<DVec3> = Vec::new();
+        while points.len() < count {
+            let p = centre + DVec3::new(next(), next(), next()) * radius;
+            points.push(p);
+            if next() > 0.4 {
+                points.push(p + DVec3::new(next(), next(), next()) * tolerance * 0.8);
+            }
+        }
+        points
+    }
+
+    fn weld(points: &[DVec3], tolerance: f64) -> (Vec<u32>, Option<u32>) {
+        let (mut min, mut max) = (DVec3::INFINITY, DVec3::NEG_INFINITY);
+        for &p in points {
+            (min, max) = (min.min(p), max.max(p));
+        }
+        let mut welder = Welder::new(points, [min, max], tolerance);
+        let ids = (0..points.len()).map(|i| welder.insert(i)).collect();
+        let width = match &welder.cells {
+            Cells::Packed { width, .. } => Some(*width),
+            Cells::Hashed(_) => None,
+        };
+        (ids, width)
+    }
+
+    #[test]
+    fn coarse_and_fine_grids_weld_as_the_definition_says() {
+        let tolerance = 1e-6;
+        // Spread points: the coarse grid (11 bits per axis).
+        let spread = cloud(3000, DVec3::ZERO, 1.0, tolerance);
+        let (ids, width) = weld(&spread, tolerance);
+        assert_eq!(width, Some(super::COARSE_BITS));
+        assert_eq!(ids, brute_force(&spread, tolerance));
+        // Some points did weld (ids are numbered in order: the largest + 1 is the count).
+        assert!(ids
+            .iter()
+            .max()
+            .is_some_and(|&m| m as usize + 1 < spread.len()));
+        // Crowded: all but one point in a ball 20 tolerances wide, far from the
+        // other: one coarse cell would hold them all, so the fine grid is used.
+        let mut crowded = cloud(3000, DVec3::splat(0.5), 10.0 * tolerance, tolerance);
+        crowded.push(DVec3::splat(-1.0));
+        let (ids, width) = weld(&crowded, tolerance);
+        assert!(width.is_some_and(|w| w > super::COARSE_BITS), "{width:?}");
+        assert_eq!(ids, brute_force(&crowded, tolerance));
+    }
 
     #[test]
     fn rank_near_finds_what_a_binary_search_finds_from_any_start() {
