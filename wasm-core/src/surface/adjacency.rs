@@ -1,6 +1,6 @@
 //! Edge–face adjacency and vertex → face / vertex → edge lists.
 
-use super::chunks::{chunked, gathered};
+use super::chunks::{chunked, gathered, running_totals};
 use super::{Edge, NO_FACE};
 
 /// Compressed rows: the items of row i are `items[offsets[i]..offsets[i + 1]]`.
@@ -19,11 +19,7 @@ impl Csr {
         count: usize,
         rows_of: impl Fn(usize) -> [u32; K],
     ) -> Csr {
-        let mut total = 0;
-        for o in offsets.iter_mut() {
-            total += *o;
-            *o = total;
-        }
+        let total = running_totals(&mut offsets);
         let mut fill = offsets.clone();
         let mut items = vec![0u32; total as usize];
         chunked(count, |range| {
@@ -94,11 +90,7 @@ fn number_edges(vertex_count: usize, triangles: &[[u32; 3]]) -> Numbered {
             }
         }
     });
-    let mut total = 0;
-    for o in offsets.iter_mut() {
-        total += *o;
-        *o = total;
-    }
+    let total = running_totals(&mut offsets);
     // Per vertex: its bucket's start and (growing) end side by side, one read for both.
     let mut buckets: Vec<(u32, u32)> = gathered(offsets.iter().map(|&o| (o, o)));
     // Per bucket: the upper vertex and edge id of each distinct edge found so far.

@@ -1,6 +1,6 @@
 //! Soup → surface: weld, drop degenerate and duplicate faces, compact vertices.
 
-use super::chunks::{chunked, try_chunked};
+use super::chunks::{chunked, running_totals, try_chunked};
 use super::tolerance::DEGENERATE_SINE;
 use super::weld::Welder;
 use super::SurfaceOptions;
@@ -74,6 +74,8 @@ pub(crate) fn weld_and_clean(soup: &TriangleSoup, options: &SurfaceOptions) -> R
     laps.lap("weld insert");
     let mut kept = Vec::with_capacity(soup.triangles.len());
     let mut dropped = 0;
+    // Kept faces by their lowest vertex, at `[v + 1]`, for `without_duplicates`.
+    let mut lowest = vec![0u32; welder.positions.len() + 1];
     chunked(soup.triangles.len(), |range| {
         for t in soup.triangles.get(range).unwrap_or_default() {
             let ids = t.map(|v| welded_id.get(v as usize).copied().unwrap_or(0));
@@ -90,11 +92,14 @@ pub(crate) fn weld_and_clean(soup: &TriangleSoup, options: &SurfaceOptions) -> R
                 continue;
             }
             kept.push(ids);
+            if let Some(count) = lowest.get_mut(a.min(b).min(c) as usize + 1) {
+                *count += 1;
+            }
         }
     });
     laps.lap("weld faces");
     let before = kept.len();
-    let mut kept = without_duplicates(kept, welder.positions.len());
+    let mut kept = without_duplicates(kept, lowest);
     dropped += (before - kept.len()) as u32;
     if kept.is_empty() {
         return Err(Error::invalid("every triangle of the model has zero area"));
@@ -154,26 +159,17 @@ fn reserve_memory(triangles: usize) {
 /// The triangles less any repeat of an earlier one (the same three vertices, either
 /// winding): a duplicate adds nothing the walk can use and would make its edges
 /// look non-manifold. Hash-free: a counting sort groups the faces by their lowest
-/// vertex, and only each (small) group is sorted by the other two.
-fn without_duplicates(triangles: Vec<[u32; 3]>, vertices: usize) -> Vec<[u32; 3]> {
+/// vertex, and only each (small) group is sorted by the other two. `offsets`
+/// holds, at `[v + 1]`, how many of the triangles have `v` as their lowest vertex
+/// (counted as the triangles were made).
+fn without_duplicates(triangles: Vec<[u32; 3]>, mut offsets: Vec<u32>) -> Vec<[u32; 3]> {
+    let vertices = offsets.len().saturating_sub(1);
     let sorted = |t: &[u32; 3]| {
         let mut k = *t;
         k.sort_unstable();
         k
     };
-    let mut offsets = vec![0u32; vertices + 1];
-    chunked(triangles.len(), |range| {
-        for t in triangles.get(range).unwrap_or_default() {
-            if let Some(o) = offsets.get_mut(sorted(t)[0] as usize + 1) {
-                *o += 1;
-            }
-        }
-    });
-    let mut total = 0;
-    for o in offsets.iter_mut() {
-        total += *o;
-        *o = total;
-    }
+    running_totals(&mut offsets);
     // Per group: (the two upper vertices, packed; the face), filled in face order.
     let mut groups = vec![(0u64, 0u32); triangles.len()];
     let mut fill = offsets.clone();

@@ -30,6 +30,19 @@ pub(crate) fn gathered<T>(mut iter: impl Iterator<Item = T>) -> Vec<T> {
     out
 }
 
+/// Each count replaced by the running total up to and including it (a row's
+/// counts at `[row + 1]` become its end offset); returns the total.
+pub(crate) fn running_totals(counts: &mut [u32]) -> u32 {
+    let mut total = 0u32;
+    chunked(counts.len(), |range| {
+        for c in counts.get_mut(range).unwrap_or_default() {
+            total = total.wrapping_add(*c);
+            *c = total;
+        }
+    });
+    total
+}
+
 /// `chunked` for a body that can fail: stops at the first error and returns it.
 pub(crate) fn try_chunked<E>(
     len: usize,
