@@ -63,14 +63,10 @@ pub(crate) fn weld_and_clean(soup: &TriangleSoup, options: &SurfaceOptions) -> R
     let diagonal = (max - min).length();
     let mut welder = Welder::new(&used, [min, max], options.weld_tolerance * diagonal);
     laps.lap("weld grid");
-    chunked(used_ids.len(), |range| {
-        for i in range {
-            let id = welder.insert(i);
-            if let Some(slot) = used_ids.get(i).and_then(|&v| welded_id.get_mut(v as usize)) {
-                *slot = id;
-            }
-        }
-    });
+    match welder.packed() {
+        true => weld_all::<true>(&mut welder, &used_ids, &mut welded_id),
+        false => weld_all::<false>(&mut welder, &used_ids, &mut welded_id),
+    }
     laps.lap("weld insert");
     let mut kept = Vec::with_capacity(soup.triangles.len());
     let mut dropped = 0;
@@ -141,6 +137,18 @@ pub(crate) fn weld_and_clean(soup: &TriangleSoup, options: &SurfaceOptions) -> R
         triangles: kept,
         dropped,
     })
+}
+
+/// Welds the used points in order, noting each one's welded id at its soup id.
+fn weld_all<const PACKED: bool>(welder: &mut Welder, used_ids: &[u32], welded_id: &mut [u32]) {
+    chunked(used_ids.len(), |range| {
+        for i in range {
+            let id = welder.insert_as::<PACKED>(i);
+            if let Some(slot) = used_ids.get(i).and_then(|&v| welded_id.get_mut(v as usize)) {
+                *slot = id;
+            }
+        }
+    });
 }
 
 /// Bytes per triangle the build below allocates, at least (measured on large models).

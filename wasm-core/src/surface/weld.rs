@@ -217,25 +217,43 @@ impl<'a> Welder<'a> {
         (keys, rank, crowding)
     }
 
-    /// The welded id of point `i`: an existing vertex within the tolerance, or a new one.
+    /// The cells are the packed grid: `insert_as::<true>` is the insert to use.
+    pub(crate) fn packed(&self) -> bool {
+        matches!(self.cells, Cells::Packed { .. })
+    }
+
+    /// `insert_as` for whichever cells there are.
+    #[cfg(test)]
+    pub(crate) fn insert(&mut self, i: usize) -> u32 {
+        match self.packed() {
+            true => self.insert_as::<true>(i),
+            false => self.insert_as::<false>(i),
+        }
+    }
+
+    /// The welded id of point `i`: an existing vertex within the tolerance, or a new
+    /// one. `PACKED` says which cells there are (`packed`): the insert loop for the
+    /// packed grid then holds no hash-map code, so V8 optimizes it sooner (a large
+    /// function runs longer in baseline code while it compiles).
     // Inlined into the insert loop: in WASM a call per point and cell shows in profiles.
     #[inline(always)]
-    pub(crate) fn insert(&mut self, i: usize) -> u32 {
+    pub(crate) fn insert_as<const PACKED: bool>(&mut self, i: usize) -> u32 {
         let p = self.points.get(i).copied().unwrap_or_default();
-        if let Some(found) = self.find(p, i) {
+        if let Some(found) = self.find::<PACKED>(p, i) {
             return found;
         }
         let id = self.positions.len() as u32;
         self.positions.push(p);
         let head = match &mut self.cells {
-            Cells::Packed { rank, heads, .. } => rank
+            Cells::Packed { rank, heads, .. } if PACKED => rank
                 .get(i)
                 .and_then(|&r| heads.get_mut(r as usize))
                 .map(|h| std::mem::replace(h, id)),
-            Cells::Hashed(map) => {
+            Cells::Hashed(map) if !PACKED => {
                 let cell = Self::cell_of(self.tolerance, self.origin, self.inverse, p);
                 Some(std::mem::replace(map.entry(Key(cell)).or_insert(END), id))
             }
+            _ => None,
         };
         self.next.push(head.unwrap_or(END));
         id
@@ -262,14 +280,14 @@ impl<'a> Welder<'a> {
     /// The most recent vertex of a cell: `own` when it is the cell of point `i`,
     /// else a neighbour of that cell (searched for near point `i`'s own rank).
     #[inline(always)]
-    fn head(&self, cell: Cell, i: usize, own: bool) -> u32 {
+    fn head<const PACKED: bool>(&self, cell: Cell, i: usize, own: bool) -> u32 {
         match &self.cells {
             Cells::Packed {
                 keys,
                 rank,
                 heads,
                 width,
-            } => {
+            } if PACKED => {
                 let from = rank.get(i).map(|&r| r as usize);
                 let r = match own {
                     true => from,
@@ -277,14 +295,20 @@ impl<'a> Welder<'a> {
                 };
                 r.and_then(|r| heads.get(r)).copied().unwrap_or(END)
             }
-            Cells::Hashed(map) => map.get(&Key(cell)).copied().unwrap_or(END),
+            Cells::Hashed(map) if !PACKED => map.get(&Key(cell)).copied().unwrap_or(END),
+            _ => END,
         }
     }
 
     /// The vertices of one cell, most recent first.
     #[inline(always)]
-    fn chain(&self, cell: Cell, i: usize, own: bool) -> impl Iterator<Item = u32> + '_ {
-        let mut at = self.head(cell, i, own);
+    fn chain<const PACKED: bool>(
+        &self,
+        cell: Cell,
+        i: usize,
+        own: bool,
+    ) -> impl Iterator<Item = u32> + '_ {
+        let mut at = self.head::<PACKED>(cell, i, own);
         std::iter::from_fn(move || {
             let id = at;
             (id != END).then(|| {
@@ -295,11 +319,11 @@ impl<'a> Welder<'a> {
     }
 
     #[inline(always)]
-    fn find(&self, p: DVec3, i: usize) -> Option<u32> {
+    fn find<const PACKED: bool>(&self, p: DVec3, i: usize) -> Option<u32> {
         let own = self.cell(p);
         if self.tolerance == 0.0 {
             // The earliest vertex at exactly this position (the chain's last).
-            return self.chain(own, i, true).last();
+            return self.chain::<PACKED>(own, i, true).last();
         }
         let [lo, hi] = [-self.tolerance, self.tolerance].map(|d| self.cell(p + DVec3::splat(d)));
         let limit = self.tolerance * self.tolerance;
@@ -319,7 +343,7 @@ impl<'a> Welder<'a> {
         };
         if same(lo, hi) {
             // The tolerance box lies in the point's own cell (most points).
-            self.chain(own, i, true).for_each(&mut consider);
+            self.chain::<PACKED>(own, i, true).for_each(&mut consider);
             return best.map(|(_, id)| id);
         }
         // Two cells per axis at most (a third only if rounding misplaces a bound).
@@ -331,7 +355,8 @@ impl<'a> Welder<'a> {
             for y in upto(1) {
                 for z in upto(2) {
                     let cell = [x, y, z];
-                    self.chain(cell, i, same(cell, own)).for_each(&mut consider);
+                    self.chain::<PACKED>(cell, i, same(cell, own))
+                        .for_each(&mut consider);
                 }
             }
         }
