@@ -92,7 +92,7 @@ fn number_edges(vertex_count: usize, triangles: &[[u32; 3]]) -> Numbered {
     });
     let total = running_totals(&mut offsets);
     // Per vertex: its bucket's start and (growing) end side by side, one read for both.
-    let mut buckets: Vec<(u32, u32)> = gathered(offsets.iter().map(|&o| (o, o)));
+    let mut buckets: Vec<(u32, u32)> = gathered(offsets.into_iter().map(|o| (o, o)));
     // Per bucket: the upper vertex and edge id of each distinct edge found so far.
     let mut uppers = vec![(0u32, 0u32); total as usize];
     let mut edges: Vec<Edge> = Vec::with_capacity(triangles.len() * 3 / 2 + 3);
