@@ -2,7 +2,9 @@
 //! traces, each timed on its own, and how the moves split between faces, edges and
 //! vertices.
 //!
-//!   cargo run --profile quick --example walk_profile -- MODEL.glb [TRACES]
+//!   cargo run --release --example walk_profile -- MODEL.glb [TRACES] [same]
+//!
+//! Times are CPU times of this thread, best of 3 (the machine is shared).
 
 use bloodstream_core::load::{self, no_files, LoadLimits};
 use bloodstream_core::options::JsOptions;
@@ -11,18 +13,32 @@ use bloodstream_core::traces::flat_traces;
 use bloodstream_core::walk::{Step, Walker};
 use glam::DVec3;
 
-fn random_points(count: usize, min: [f64; 3], max: [f64; 3]) -> Vec<f64> {
+/// The bench's starts (examples/bench.rs): a random point of a random face, or with
+/// `same`, all of them at the first one (everything in cache: the compute alone).
+fn bench_starts(surface: &Surface, count: usize, same: bool) -> Vec<f64> {
     let mut s: u64 = 7;
     let mut next = || {
         s = (s * 1103515245 + 12345) % 2147483648;
         s as f64 / 2147483648.0
     };
-    (0..count * 3)
-        .map(|i| {
-            let k = i % 3;
-            min[k] + next() * (max[k] - min[k])
-        })
-        .collect()
+    let faces = surface.face_count();
+    let mut points: Vec<f64> = Vec::with_capacity(count * 3);
+    for i in 0..count {
+        let face = ((next() * f64::from(faces)) as u32).min(faces.saturating_sub(1));
+        let (mut u, mut v) = (next(), next());
+        if u + v > 1.0 {
+            (u, v) = (1.0 - u, 1.0 - v);
+        }
+        let _jitter = (next(), next(), next());
+        let [a, b, c] = surface.corners(face);
+        let p = a * (1.0 - u - v) + b * u + c * v;
+        let p = match points.get(0..3) {
+            Some(first) if same && i > 0 => DVec3::new(first[0], first[1], first[2]),
+            _ => p,
+        };
+        points.extend(p.to_array());
+    }
+    points
 }
 
 /// Seconds this thread has run on a CPU (the machine is shared: wall time waits too).
@@ -51,8 +67,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let bytes = std::fs::read(path)?;
     let soup = load::load(&bytes, &no_files, &LoadLimits::default())?;
     let surface = Surface::new(&soup, &SurfaceOptions::default())?;
-    let info = surface.info();
-    let starts = random_points(traces, info.bbox.min, info.bbox.max);
+    let same = args.get(3).is_some_and(|a| a == "same");
+    let starts = bench_starts(&surface, traces, same);
     let options = JsOptions::parse("{}")?;
     let (walk, law, max_time) = (options.walk()?, options.speed()?, options.max_time()?);
     let at: Vec<DVec3> = starts

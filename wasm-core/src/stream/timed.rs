@@ -86,11 +86,15 @@ pub fn timed_walk(
     let before = Cell::new(Clock::default());
     let duration = Cell::new(0.0);
     let cut_duration = Cell::new(None);
+    // The length `keep` measured: a segment kept whole reaches `timed` unchanged.
+    let kept_length = Cell::new(0.0);
     let (mut length, mut time) = (0.0, 0.0);
     let keep = |segment: &Segment| {
         let mut c = clock.get();
         before.set(c);
-        let (keep, d) = c.keep(law, segment, max_time);
+        let length = segment.length();
+        kept_length.set(length);
+        let (keep, d) = c.keep(law, segment.slope, length, max_time);
         if matches!(keep, Keep::Part(..)) {
             cut_duration.set(Some(max_time - before.get().time));
         }
@@ -99,7 +103,10 @@ pub fn timed_walk(
         keep
     };
     let timed = |segment: &Segment, cut: Option<Stop>| {
-        let l = segment.length();
+        let l = match cut {
+            None => kept_length.get(),
+            Some(_) => segment.length(),
+        };
         let d = match cut {
             None => duration.get(),
             Some(stop) => {
@@ -151,16 +158,15 @@ impl Clock {
         duration
     }
 
-    /// All of `segment`, or the part covered before `max_time`; and the time all of
-    /// it takes.
-    fn keep(&mut self, law: &SpeedLaw, segment: &Segment, max_time: f64) -> (Keep, f64) {
+    /// All of a segment (of this slope and length), or the part covered before
+    /// `max_time`; and the time all of it takes.
+    fn keep(&mut self, law: &SpeedLaw, slope: f64, length: f64, max_time: f64) -> (Keep, f64) {
         let (start, entry) = (self.time, self.speed);
-        let length = segment.length();
-        let duration = self.step(law, segment.slope, length);
+        let duration = self.step(law, slope, length);
         if self.time <= max_time {
             return (Keep::Whole, duration);
         }
-        let terminal = law.terminal(segment.slope);
+        let terminal = law.terminal(slope);
         let covered = law.distance_after(entry, terminal, max_time - start);
         let fraction = if length > 0.0 { covered / length } else { 0.0 };
         (
