@@ -6,22 +6,24 @@
 //! With OUT_DIR, writes starts.f64 (the xyz of every start) and tracks.f64 (the flat
 //! tracks, as `traceMany` returns them), little-endian f64, for the WASM comparison.
 
-use bloodstream_core::load::{self, no_files, LoadLimits};
+use bloodstream_core::load::{self, no_files, LoadLimits, TriangleSoup};
 use bloodstream_core::options::JsOptions;
 use bloodstream_core::surface::{Surface, SurfaceOptions};
 use bloodstream_core::traces::{flat_traces, walk_order};
 use glam::DVec3;
 use std::time::Instant;
 
-/// Points on the surface (a random face, a random point of it), each coordinate
-/// moved by up to ±`spread`.
-fn points_near(surface: &Surface, count: usize, spread: f64, seed: u64) -> Vec<DVec3> {
+/// Points on the model (a random face, a random point of it), each coordinate moved by
+/// up to ±`spread`. Faces are drawn from the file's own list (`soup`, scaled to meters
+/// by `meters`), so the points do not depend on how the surface numbers its faces.
+fn points_near(soup: &TriangleSoup, meters: f64, count: usize, spread: f64, seed: u64) -> Vec<DVec3> {
     let mut s = seed;
     let mut next = || {
         s = (s * 1103515245 + 12345) % 2147483648;
         s as f64 / 2147483648.0
     };
-    let faces = surface.face_count();
+    let faces = soup.triangles.len() as u32;
+    let corner = |v: u32| soup.positions.get(v as usize).copied().unwrap_or_default() * meters;
     (0..count)
         .map(|_| {
             let face = ((next() * f64::from(faces)) as u32).min(faces.saturating_sub(1));
@@ -29,7 +31,8 @@ fn points_near(surface: &Surface, count: usize, spread: f64, seed: u64) -> Vec<D
             if u + v > 1.0 {
                 (u, v) = (1.0 - u, 1.0 - v);
             }
-            let [a, b, c] = surface.corners(face);
+            let triangle = soup.triangles.get(face as usize).copied().unwrap_or_default();
+            let [a, b, c] = triangle.map(corner);
             let jitter = DVec3::new(next(), next(), next()) * 2.0 - 1.0;
             a * (1.0 - u - v) + b * u + c * v + jitter * spread
         })
@@ -53,6 +56,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
 
     // Best of ROUNDS: the machine is shared, the least disturbed round is the figure.
     let (mut parse_ms, mut build_ms, mut surface) = (f64::INFINITY, f64::INFINITY, None);
+    let mut loaded = TriangleSoup::default();
     for _ in 0..ROUNDS {
         let t = Instant::now();
         let soup = load::load(&bytes, &no_files, &LoadLimits::default())?;
@@ -61,12 +65,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let built = Surface::new(&soup, &SurfaceOptions::default())?;
         build_ms = build_ms.min(ms(t));
         surface = Some(built);
+        loaded = soup;
     }
     let surface = surface.ok_or("no rounds")?;
     let info = surface.info();
 
     // The walk starts from random points on the mesh: a random point of a random face.
-    let starts: Vec<f64> = points_near(&surface, traces, 0.0, 7)
+    let meters = info.meters_per_unit;
+    let starts: Vec<f64> = points_near(&loaded, meters, traces, 0.0, 7)
         .into_iter()
         .flat_map(|p| p.to_array())
         .collect();
@@ -104,14 +110,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     // Queries as tests/bench/load.figures.ts asks them: closest points near the surface
     // (a random point of a random face, moved by up to ±2% of the model size per axis),
     // picking rays from one model size outside toward a random point of a random face.
-    let points = points_near(&surface, 20_000, 0.02 * surface.scale(), 5);
+    let points = points_near(&loaded, meters, 20_000, 0.02 * surface.scale(), 5);
     let t = Instant::now();
     for &p in &points {
         sink += surface.point_position(&surface.closest_point(p)).x;
     }
     let closest_qps = points.len() as f64 / (ms(t) / 1e3);
     let centre = (DVec3::from(info.bbox.min) + DVec3::from(info.bbox.max)) * 0.5;
-    let rays: Vec<(DVec3, DVec3)> = points_near(&surface, 20_000, 0.0, 9)
+    let rays: Vec<(DVec3, DVec3)> = points_near(&loaded, meters, 20_000, 0.0, 9)
         .into_iter()
         .map(|target| {
             let origin = target + (target - centre).normalize_or_zero() * surface.scale();

@@ -6,22 +6,24 @@
 //!
 //! Times are CPU times of this thread, best of 3 (the machine is shared).
 
-use bloodstream_core::load::{self, no_files, LoadLimits};
+use bloodstream_core::load::{self, no_files, LoadLimits, TriangleSoup};
 use bloodstream_core::options::JsOptions;
 use bloodstream_core::surface::{Surface, SurfaceOptions, SurfacePoint};
 use bloodstream_core::traces::flat_traces;
 use bloodstream_core::walk::{Step, Walker};
 use glam::DVec3;
 
-/// The bench's starts (examples/bench.rs): a random point of a random face, or with
+/// The bench's starts (examples/bench.rs): a random point of a random face of the file
+/// (not of the surface: independent of its numbering), or with
 /// `same`, all of them at the first one (everything in cache: the compute alone).
-fn bench_starts(surface: &Surface, count: usize, same: bool) -> Vec<f64> {
+fn bench_starts(soup: &TriangleSoup, meters: f64, count: usize, same: bool) -> Vec<f64> {
     let mut s: u64 = 7;
     let mut next = || {
         s = (s * 1103515245 + 12345) % 2147483648;
         s as f64 / 2147483648.0
     };
-    let faces = surface.face_count();
+    let faces = soup.triangles.len() as u32;
+    let corner = |v: u32| soup.positions.get(v as usize).copied().unwrap_or_default() * meters;
     let mut points: Vec<f64> = Vec::with_capacity(count * 3);
     for i in 0..count {
         let face = ((next() * f64::from(faces)) as u32).min(faces.saturating_sub(1));
@@ -30,7 +32,8 @@ fn bench_starts(surface: &Surface, count: usize, same: bool) -> Vec<f64> {
             (u, v) = (1.0 - u, 1.0 - v);
         }
         let _jitter = (next(), next(), next());
-        let [a, b, c] = surface.corners(face);
+        let triangle = soup.triangles.get(face as usize).copied().unwrap_or_default();
+        let [a, b, c] = triangle.map(corner);
         let p = a * (1.0 - u - v) + b * u + c * v;
         let p = match points.get(0..3) {
             Some(first) if same && i > 0 => DVec3::new(first[0], first[1], first[2]),
@@ -68,7 +71,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let soup = load::load(&bytes, &no_files, &LoadLimits::default())?;
     let surface = Surface::new(&soup, &SurfaceOptions::default())?;
     let same = args.get(3).is_some_and(|a| a == "same");
-    let starts = bench_starts(&surface, traces, same);
+    let starts = bench_starts(&soup, surface.info().meters_per_unit, traces, same);
     let options = JsOptions::parse("{}")?;
     let (walk, law, max_time) = (options.walk()?, options.speed()?, options.max_time()?);
     let at: Vec<DVec3> = starts
