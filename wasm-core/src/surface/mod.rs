@@ -16,7 +16,6 @@ mod phase;
 mod point;
 mod radix;
 mod ray;
-mod reorder;
 pub mod tolerance;
 mod triangle;
 mod weld;
@@ -189,10 +188,6 @@ impl Surface {
             positions.iter_mut().for_each(|p| *p *= meters);
             (min, max) = bounds(&positions);
         }
-        // Faces and vertices renumbered in spatial order, before anything is built on
-        // their ids (the walk's memory traffic): surface/reorder.rs.
-        let (positions, triangles) = reorder::spatial(positions, triangles, min, max);
-        laps.lap("reorder");
         let adjacency = adjacency::build(positions.len(), &triangles);
         laps.lap("adjacency");
         let corners =
