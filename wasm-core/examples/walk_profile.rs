@@ -32,7 +32,11 @@ fn bench_starts(soup: &TriangleSoup, meters: f64, count: usize, same: bool) -> V
             (u, v) = (1.0 - u, 1.0 - v);
         }
         let _jitter = (next(), next(), next());
-        let triangle = soup.triangles.get(face as usize).copied().unwrap_or_default();
+        let triangle = soup
+            .triangles
+            .get(face as usize)
+            .copied()
+            .unwrap_or_default();
         let [a, b, c] = triangle.map(corner);
         let p = a * (1.0 - u - v) + b * u + c * v;
         let p = match points.get(0..3) {
