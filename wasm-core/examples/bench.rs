@@ -101,7 +101,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .chunks_exact(3)
         .map(|c| DVec3::new(c[0], c[1], c[2]))
         .collect();
-    let order = walk_order(&surface, &start_points);
+    let order = walk_order(&start_points, walk.gravity);
     let (mut closest_s, mut sink) = (f64::INFINITY, 0.0);
     for _ in 0..WALK_ROUNDS {
         let t = Instant::now();

@@ -6,7 +6,7 @@ use crate::error::{Error, Result};
 use crate::speed::SpeedLaw;
 use crate::stream::timed_walk;
 use crate::surface::Surface;
-use crate::walk::WalkOptions;
+use crate::walk::{unit_direction, WalkOptions};
 use glam::DVec3;
 
 /// Numbers before each track's points: point count, stop code, steps, length, time.
@@ -46,7 +46,7 @@ pub fn flat_traces(
     let mut walked = Vec::new();
     let mut placed = vec![0..0; at.len()];
     let mut speeds = Vec::new();
-    for i in walk_order(surface, &at) {
+    for i in walk_order(&at, walk.gravity) {
         let (Some(&p), Some(slot)) = (at.get(i), placed.get_mut(i)) else {
             continue;
         };
@@ -81,33 +81,78 @@ pub fn flat_traces(
     Ok(flat)
 }
 
-/// The order `flat_traces` walks its starts in: along a space-filling curve, so that
-/// one walk finds in cache the faces the walk before it read (on a large mesh each
-/// step is otherwise a run of cache misses). Tracks are written in the callers' order.
-pub fn walk_order(surface: &Surface, starts: &[DVec3]) -> Vec<usize> {
+/// The order `flat_traces` walks its starts in: along a space-filling curve through
+/// their positions seen from above (projected along `gravity`), so that one walk finds
+/// in cache the faces the walk before it read (on a large mesh each step is otherwise
+/// a run of cache misses). Seen from above, a start below another on the same slope
+/// comes next to it: the upper walk runs down through where the lower one starts, and
+/// descents that meet share the rest. Tracks are written in the callers' order.
+pub fn walk_order(starts: &[DVec3], gravity: DVec3) -> Vec<usize> {
+    let down = unit_direction(gravity).unwrap_or(DVec3::NEG_Y);
+    let (across, along) = down.any_orthonormal_pair();
+    let seen = |p: &DVec3| (p.dot(across), p.dot(along));
+    let (mut min, mut max) = (
+        (f64::INFINITY, f64::INFINITY),
+        (f64::NEG_INFINITY, f64::NEG_INFINITY),
+    );
+    for (x, y) in starts.iter().map(seen) {
+        min = (min.0.min(x), min.1.min(y));
+        max = (max.0.max(x), max.1.max(y));
+    }
+    let cell = |v: f64, lo: f64, hi: f64| {
+        let size = hi - lo;
+        if size > 0.0 {
+            ((v - lo) / size).clamp(0.0, 1.0) * f64::from(u32::MAX)
+        } else {
+            0.0
+        }
+    };
     let mut keyed: Vec<(u64, usize)> = starts
         .iter()
         .enumerate()
-        .map(|(i, &p)| (morton_key(surface, p), i))
+        .map(|(i, p)| {
+            let (x, y) = seen(p);
+            (
+                spread(cell(x, min.0, max.0)) | spread(cell(y, min.1, max.1)) << 1,
+                i,
+            )
+        })
         .collect();
     keyed.sort_unstable();
     keyed.into_iter().map(|(_, i)| i).collect()
 }
 
-/// Position along a Z-order curve through the model's bounding box (21 bits an axis).
-fn morton_key(surface: &Surface, p: DVec3) -> u64 {
-    let bbox = &surface.info().bbox;
-    let (min, max) = (DVec3::from(bbox.min), DVec3::from(bbox.max));
-    let size = (max - min).max(DVec3::splat(f64::MIN_POSITIVE));
-    let cell = ((p - min) / size).clamp(DVec3::ZERO, DVec3::ONE) * 2_097_151.0;
-    let spread = |x: f64| {
-        // Bits of x (0..2^21) moved to every third place.
-        let mut v = x as u64 & 0x1f_ffff;
-        v = (v | v << 32) & 0x1f_0000_0000_ffff;
-        v = (v | v << 16) & 0x1f_0000_ff00_00ff;
-        v = (v | v << 8) & 0x100f_00f0_0f00_f00f;
-        v = (v | v << 4) & 0x10c3_0c30_c30c_30c3;
-        (v | v << 2) & 0x1249_2492_4924_9249
-    };
-    spread(cell.x) | spread(cell.y) << 1 | spread(cell.z) << 2
+/// The 32 bits of `x` (0..2^32) moved to every other place: a Z-order curve key.
+fn spread(x: f64) -> u64 {
+    let mut v = u64::from(x as u32);
+    v = (v | v << 16) & 0x0000_ffff_0000_ffff;
+    v = (v | v << 8) & 0x00ff_00ff_00ff_00ff;
+    v = (v | v << 4) & 0x0f0f_0f0f_0f0f_0f0f;
+    v = (v | v << 2) & 0x3333_3333_3333_3333;
+    (v | v << 1) & 0x5555_5555_5555_5555
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn walk_order_is_a_permutation_that_keeps_starts_above_one_another_together() {
+        // Five columns of starts, interleaved: each column shares x and z, at 4 heights.
+        let starts: Vec<DVec3> = (0..20)
+            .map(|i| DVec3::new(f64::from(i % 5) * 3.0, f64::from(i / 5), f64::from(i % 5)))
+            .collect();
+        let order = walk_order(&starts, DVec3::new(0.0, -9.81, 0.0));
+        let mut seen = order.clone();
+        seen.sort_unstable();
+        assert_eq!(seen, (0..20).collect::<Vec<_>>());
+        // Seen from above a column is one point: its starts come one after another.
+        let columns: Vec<usize> = order.iter().map(|i| i % 5).collect();
+        for run in columns.chunks(4) {
+            assert!(
+                run.iter().all(|&c| c == run[0]),
+                "columns split: {columns:?}"
+            );
+        }
+    }
 }
