@@ -3,18 +3,23 @@
 use super::triangle::closest_barycentric;
 use glam::DVec3;
 
+mod raw;
+#[cfg(test)]
+mod brute;
+
 const LEAF_SIZE: usize = 4;
 
-/// 32 bytes, aligned: two siblings share a cache line (traversal is bound by
-/// memory, not arithmetic). Boxes are f32, rounded outward, so they still hold
-/// every face they bound.
+/// A box and what it holds: a leaf's run of `order` (`count` > 0), or the
+/// `Pair` of children at index `first` (`count` 0). Boxes are f32, rounded
+/// outward, so they still hold every face they bound. Also the flat form of
+/// `raw`, where `first` indexes nodes and the second child follows the first.
 #[derive(Debug, Clone, Copy)]
-#[repr(C, align(32))]
+#[repr(C)]
 pub(crate) struct Node {
     lo: [f32; 3],
     hi: [f32; 3],
-    /// Leaf: first index into `order`; interior: index of the first child
-    /// (the second child follows it).
+    /// Leaf: first index into `order`; interior: index of its children's pair
+    /// (in `raw`: of the first child; the second follows it).
     pub first: u32,
     /// Faces in a leaf; 0 marks an interior node.
     pub count: u32,
@@ -38,6 +43,14 @@ impl Node {
         }
     }
 
+    /// No child (beside a root leaf): an empty box, never entered.
+    const NONE: Node = Node {
+        lo: [f32::INFINITY; 3],
+        hi: [f32::NEG_INFINITY; 3],
+        first: u32::MAX,
+        count: 0,
+    };
+
     pub(crate) fn min(&self) -> DVec3 {
         DVec3::from_array(self.lo.map(f64::from))
     }
@@ -46,6 +59,21 @@ impl Node {
         DVec3::from_array(self.hi.map(f64::from))
     }
 }
+
+/// Both children of an interior node in one 64-byte node aligned to a cache
+/// line: a visit reads one line and tests both boxes (traversal is bound by
+/// memory, not arithmetic; siblings stored one node each from index 1 on took
+/// two lines a pair).
+#[derive(Debug, Clone, Copy)]
+#[repr(C, align(64))]
+pub(crate) struct Pair(pub [Node; 2]);
+
+impl Pair {
+    const BLANK: Pair = Pair([Node::NONE; 2]);
+}
+
+/// The root of every query: the pair at index 0 (a lower bound of 0 is safe).
+pub(crate) const ROOT: (u32, u32) = (0, 0);
 
 /// The largest f32 not above `x`.
 fn f32_below(x: f64) -> f32 {
@@ -69,12 +97,15 @@ fn f32_above(x: f64) -> f32 {
 
 #[derive(Debug, Clone, Default)]
 pub(crate) struct Bvh {
-    nodes: Vec<Node>,
+    /// Pair 0 holds the root's children (or a root leaf beside `Node::NONE`);
+    /// every other pair comes after the pair that links to it.
+    pairs: Vec<Pair>,
     /// Face ids, grouped so that each leaf owns a contiguous run.
     order: Vec<u32>,
     /// The vertices of `order`'s faces, in its order: a leaf reads its corners
     /// from one run, not through a face id into the whole triangle array (one
-    /// cache miss less per face; queries are bound by memory).
+    /// cache miss less per face; queries are bound by memory). `order` itself
+    /// is read only for a face that wins.
     corners: Vec<[u32; 3]>,
 }
 
@@ -86,25 +117,30 @@ pub(crate) struct Hit {
 }
 
 impl Bvh {
-    pub(crate) fn node(&self, index: usize) -> Option<&Node> {
-        self.nodes.get(index)
+    /// The pair of children at `index`.
+    pub(crate) fn pair(&self, index: u32) -> Option<&[Node; 2]> {
+        self.pairs.get(index as usize).map(|p| &p.0)
     }
 
-    /// The faces of a leaf, with their vertices.
-    pub(crate) fn leaf(&self, node: &Node) -> impl Iterator<Item = (u32, [u32; 3])> + '_ {
-        let run = node.first as usize..node.first as usize + node.count as usize;
-        let faces = self.order.get(run.clone()).unwrap_or_default();
-        let corners = self.corners.get(run).unwrap_or_default();
-        faces.iter().copied().zip(corners.iter().copied())
+    /// A leaf's run (`first`, `count`): where it starts in `order` and its faces' vertices.
+    pub(crate) fn leaf(&self, first: u32, count: u32) -> (usize, &[[u32; 3]]) {
+        let start = first as usize;
+        let corners = self.corners.get(start..start + count as usize);
+        (start, corners.unwrap_or_default())
     }
 
-    fn with_corners(nodes: Vec<Node>, order: Vec<u32>, triangles: &[[u32; 3]]) -> Bvh {
+    /// The face at `order[index]` (`u32::MAX` past the end: never, `from_raw` checks runs).
+    pub(crate) fn face(&self, index: usize) -> u32 {
+        self.order.get(index).copied().unwrap_or(u32::MAX)
+    }
+
+    fn with_corners(pairs: Vec<Pair>, order: Vec<u32>, triangles: &[[u32; 3]]) -> Bvh {
         let corners = order
             .iter()
             .map(|&f| triangles.get(f as usize).copied().unwrap_or([0; 3]))
             .collect();
         Bvh {
-            nodes,
+            pairs,
             order,
             corners,
         }
@@ -130,70 +166,88 @@ impl Bvh {
                 (c.as_vec3().to_array(), f)
             })
             .collect();
-        let blank = Node::BLANK;
-        let mut nodes = vec![blank];
-        // Explicit stack: (node, start, end) ranges of `items` still to split.
-        let mut stack = vec![(0usize, 0usize, triangles.len())];
-        // Ranges and node ids below come from this loop itself, never from input.
+        let leaf = |start: usize, count: usize| Node {
+            first: start as u32,
+            count: count as u32,
+            ..Node::NONE
+        };
+        let mut pairs = vec![Pair::BLANK];
+        // Explicit stack: (pair, side, start, end): ranges of `items` still to
+        // split, each to become child `side` of `pair`. Pushed second side
+        // first, so that a pair's first child's pair follows it in memory.
+        let mut stack = Vec::new();
+        // Ranges and pair ids below come from this code itself, never from input.
         #[allow(clippy::indexing_slicing)]
-        while let Some((node, start, end)) = stack.pop() {
-            let count = end - start;
-            if count <= LEAF_SIZE {
-                nodes[node] = Node {
-                    first: start as u32,
-                    count: count as u32,
-                    ..blank
-                };
-                continue;
-            }
-            let axis = widest_axis(&items[start..end]);
-            let mid = start + count / 2;
-            items[start..end]
-                .select_nth_unstable_by(mid - start, |a, b| a.0[axis].total_cmp(&b.0[axis]));
-            let first = nodes.len();
-            nodes.push(blank);
-            nodes.push(blank);
-            nodes[node] = Node {
-                first: first as u32,
-                ..blank
+        {
+            let mut split = |start: usize, end: usize| {
+                let axis = widest_axis(&items[start..end]);
+                let mid = start + (end - start) / 2;
+                items[start..end]
+                    .select_nth_unstable_by(mid - start, |a, b| a.0[axis].total_cmp(&b.0[axis]));
+                mid
             };
-            stack.push((first, start, mid));
-            stack.push((first + 1, mid, end));
+            let n = triangles.len();
+            if n <= LEAF_SIZE {
+                pairs[0].0[0] = leaf(0, n);
+            } else {
+                let mid = split(0, n);
+                stack.push((0, 1, mid, n));
+                stack.push((0, 0, 0, mid));
+            }
+            while let Some((pair, side, start, end)) = stack.pop() {
+                let count = end - start;
+                if count <= LEAF_SIZE {
+                    pairs[pair].0[side] = leaf(start, count);
+                    continue;
+                }
+                let next = pairs.len();
+                pairs.push(Pair::BLANK);
+                pairs[pair].0[side] = Node {
+                    first: next as u32,
+                    ..Node::NONE
+                };
+                let mid = split(start, end);
+                stack.push((next, 1, mid, end));
+                stack.push((next, 0, start, mid));
+            }
         }
         let order: Vec<u32> = items.into_iter().map(|(_, f)| f).collect();
-        // Children come after their parent: boxes fill from the last node back.
-        let count = nodes.len();
+        // Pairs come after the pair that links to them: boxes fill from the last back.
+        let count = pairs.len();
         #[allow(clippy::indexing_slicing)]
         super::chunks::chunked(count, |range| {
             for i in range.map(|k| count - 1 - k) {
-                let node = nodes[i];
-                let (mut min, mut max) = (DVec3::INFINITY, DVec3::NEG_INFINITY);
-                if node.count > 0 {
-                    let start = node.first as usize;
-                    for &f in &order[start..start + node.count as usize] {
-                        for p in corners(f) {
-                            min = super::lower(min, p);
-                            max = super::upper(max, p);
+                for side in 0..2 {
+                    let node = pairs[i].0[side];
+                    let (mut min, mut max) = (DVec3::INFINITY, DVec3::NEG_INFINITY);
+                    if node.count > 0 {
+                        let start = node.first as usize;
+                        for &f in &order[start..start + node.count as usize] {
+                            for p in corners(f) {
+                                min = super::lower(min, p);
+                                max = super::upper(max, p);
+                            }
                         }
+                    } else if let Some(children) = pairs.get(node.first as usize) {
+                        for child in children.0 {
+                            min = super::lower(min, child.min());
+                            max = super::upper(max, child.max());
+                        }
+                    } else {
+                        continue;
                     }
-                } else {
-                    for child in [nodes[node.first as usize], nodes[node.first as usize + 1]] {
-                        min = super::lower(min, child.min());
-                        max = super::upper(max, child.max());
-                    }
+                    pairs[i].0[side] = Node::new(min, max, node.first, node.count);
                 }
-                nodes[i] = Node::new(min, max, node.first, node.count);
             }
         });
-        Bvh::with_corners(nodes, order, triangles)
+        Bvh::with_corners(pairs, order, triangles)
     }
 
     /// Closest face to `p`; `None` only when there are no faces or `p` is not finite.
     /// Near child first; each box's squared distance is computed once, kept on the
     /// stack with it, and compared again when popped (the best may have shrunk).
     pub(crate) fn closest(&self, p: DVec3, positions: &[DVec3]) -> Option<Hit> {
-        let root = self.nodes.first()?;
-        if !p.is_finite() {
+        if self.pairs.is_empty() || !p.is_finite() {
             return None;
         }
         let mut best = Hit {
@@ -201,23 +255,18 @@ impl Bvh {
             bary: DVec3::ZERO,
             distance_squared: f64::INFINITY,
         };
-        let reach = |index: usize| {
-            self.nodes
-                .get(index)
-                .map_or(f64::INFINITY, |n| box_distance_squared(p, n.min(), n.max()))
-        };
         let mut stack = super::ray::Stack::new();
-        stack.push(0, box_distance_squared(p, root.min(), root.max()));
-        while let Some((index, distance)) = stack.pop() {
+        stack.push(ROOT, 0.0);
+        while let Some(((first, count), distance)) = stack.pop() {
             if distance >= best.distance_squared {
                 continue;
             }
-            let Some(node) = self.nodes.get(index) else {
-                continue;
-            };
-            if node.count == 0 {
-                let (a, b) = (node.first as usize, node.first as usize + 1);
-                let (da, db) = (reach(a), reach(b));
+            if count == 0 {
+                let Some([a, b]) = self.pair(first) else {
+                    continue;
+                };
+                let da = box_distance_squared(p, a.min(), a.max());
+                let db = box_distance_squared(p, b.min(), b.max());
                 // The nearer is pushed last, popped first; the farther only if it can still win.
                 let (near, far) = if da < db {
                     ((a, da), (b, db))
@@ -225,14 +274,15 @@ impl Bvh {
                     ((b, db), (a, da))
                 };
                 if far.1 < best.distance_squared {
-                    stack.push(far.0, far.1);
+                    stack.push((far.0.first, far.0.count), far.1);
                 }
                 if near.1 < best.distance_squared {
-                    stack.push(near.0, near.1);
+                    stack.push((near.0.first, near.0.count), near.1);
                 }
                 continue;
             }
-            for (face, t) in self.leaf(node) {
+            let (start, faces) = self.leaf(first, count);
+            for (k, t) in faces.iter().enumerate() {
                 let [a, b, c] =
                     t.map(|v| positions.get(v as usize).copied().unwrap_or(DVec3::ZERO));
                 // No point of the face is nearer than its plane: most faces a query
@@ -247,7 +297,7 @@ impl Bvh {
                 let d = p.distance_squared(q);
                 if d < best.distance_squared {
                     best = Hit {
-                        face,
+                        face: self.face(start + k),
                         bary,
                         distance_squared: d,
                     };
@@ -287,47 +337,6 @@ fn widest_axis(items: &[([f32; 3], u32)]) -> usize {
 fn box_distance_squared(p: DVec3, min: DVec3, max: DVec3) -> f64 {
     let d = super::upper(super::upper(min - p, DVec3::ZERO), p - max);
     d.length_squared()
-}
-
-impl Bvh {
-    /// The nodes and face order, for `Surface::to_parts`.
-    pub(crate) fn raw(&self) -> (&[Node], &[u32]) {
-        (&self.nodes, &self.order)
-    }
-
-    /// A hierarchy from raw parts, checked so that every query ends: an interior
-    /// node's children come after it (no cycles) and exist, a leaf's run lies in
-    /// `order`, and `order` names faces below `faces`.
-    pub(crate) fn from_raw(
-        nodes: Vec<Node>,
-        order: Vec<u32>,
-        triangles: &[[u32; 3]],
-    ) -> crate::error::Result<Bvh> {
-        use crate::error::Error;
-        let faces = triangles.len() as u32;
-        if let Some(bad) = order.iter().find(|&&f| f >= faces) {
-            return Err(Error::invalid(format!(
-                "surface parts: the BVH names face {bad}, but there are {faces}"
-            )));
-        }
-        if nodes.is_empty() != (faces == 0) {
-            return Err(Error::invalid("surface parts: the BVH has no nodes"));
-        }
-        for (i, node) in nodes.iter().enumerate() {
-            let first = node.first as usize;
-            let fits = if node.count > 0 {
-                first + node.count as usize <= order.len()
-            } else {
-                first > i && first + 1 < nodes.len()
-            };
-            if !fits || !node.min().is_finite() || !node.max().is_finite() {
-                return Err(Error::invalid(format!(
-                    "surface parts: BVH node {i} is malformed (links out of order or range, or a non-finite box)"
-                )));
-            }
-        }
-        Ok(Bvh::with_corners(nodes, order, triangles))
-    }
 }
 
 #[cfg(test)]

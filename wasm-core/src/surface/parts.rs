@@ -49,7 +49,7 @@ impl Surface {
         xyz(&self.positions, &mut floats);
         xyz(&self.face_normals, &mut floats);
         xyz(&self.vertex_normals, &mut floats);
-        for n in nodes {
+        for n in &nodes {
             floats.extend(n.min().to_array());
             floats.extend(n.max().to_array());
         }

@@ -1,7 +1,7 @@
 //! Ray casts against the surface through its BVH: where a falling drop lands,
 //! what a click picks. Exact Möller–Trumbore per triangle, slab tests per box.
 
-use super::bvh::Bvh;
+use super::bvh::{Bvh, Node, ROOT};
 use super::{Surface, SurfacePoint};
 use glam::DVec3;
 
@@ -44,25 +44,24 @@ impl Bvh {
     ) -> Option<(u32, f64, DVec3)> {
         let inverse = direction.recip();
         let mut best: Option<(u32, f64, DVec3)> = None;
-        let entry = |index: usize, limit: f64| {
-            self.node(index)
-                .and_then(|n| slab_entry(origin, inverse, n.min(), n.max(), limit))
-        };
         // (node, where the ray enters its box): nearer boxes are visited first, so
         // the first hits found cut off the boxes behind them. A fixed array, no
         // allocation per ray: each level leaves at most one box behind.
         let mut stack = Stack::new();
-        if let Some(t) = entry(0, max_t) {
-            stack.push(0, t);
-        }
-        while let Some((index, enters)) = stack.pop() {
+        stack.push(ROOT, 0.0);
+        while let Some(((first, count), enters)) = stack.pop() {
             let limit = best.map_or(max_t, |(_, t, _)| t);
-            let Some(node) = self.node(index).filter(|_| enters <= limit) else {
+            if enters > limit {
                 continue;
-            };
-            if node.count == 0 {
-                let (a, b) = (node.first as usize, node.first as usize + 1);
-                match (entry(a, limit), entry(b, limit)) {
+            }
+            if count == 0 {
+                let Some([a, b]) = self.pair(first) else {
+                    continue;
+                };
+                let entry = |n: &Node| slab_entry(origin, inverse, n.min(), n.max(), limit);
+                let (ea, eb) = (entry(a), entry(b));
+                let (a, b) = ((a.first, a.count), (b.first, b.count));
+                match (ea, eb) {
                     (Some(ta), Some(tb)) if ta <= tb => {
                         stack.push(b, tb);
                         stack.push(a, ta);
@@ -77,12 +76,13 @@ impl Bvh {
                 }
                 continue;
             }
-            for (face, t) in self.leaf(node) {
+            let (start, faces) = self.leaf(first, count);
+            for (k, t) in faces.iter().enumerate() {
                 let [a, b, c] = t.map(|v| positions.get(v as usize).copied().unwrap_or_default());
                 if let Some((t, bary)) = intersect(origin, direction, a, b, c) {
                     let limit = best.map_or(max_t, |(_, t, _)| t);
                     if t <= limit && best.is_none_or(|(_, bt, _)| t < bt) {
-                        best = Some((face, t, bary));
+                        best = Some((self.face(start + k), t, bary));
                     }
                 }
             }
@@ -95,20 +95,20 @@ impl Bvh {
 /// the faces per level, so a u32 face count gives at most 33 levels and 34
 /// entries; a push past the end (impossible) is dropped rather than trapping.
 pub(crate) struct Stack {
-    items: [(usize, f64); 64],
+    items: [((u32, u32), f64); 64],
     len: usize,
 }
 
 impl Stack {
     pub(crate) fn new() -> Stack {
         Stack {
-            items: [(0, 0.0); 64],
+            items: [((0, 0), 0.0); 64],
             len: 0,
         }
     }
 
     #[inline]
-    pub(crate) fn push(&mut self, index: usize, key: f64) {
+    pub(crate) fn push(&mut self, index: (u32, u32), key: f64) {
         if let Some(slot) = self.items.get_mut(self.len) {
             *slot = (index, key);
             self.len += 1;
@@ -116,7 +116,7 @@ impl Stack {
     }
 
     #[inline]
-    pub(crate) fn pop(&mut self) -> Option<(usize, f64)> {
+    pub(crate) fn pop(&mut self) -> Option<((u32, u32), f64)> {
         self.len = self.len.checked_sub(1)?;
         self.items.get(self.len).copied()
     }
@@ -147,7 +147,7 @@ fn slab_entry(origin: DVec3, inverse: DVec3, min: DVec3, max: DVec3, limit: f64)
 /// Möller–Trumbore: t > 0 and the barycentrics of the hit, either side of the face.
 /// Rejects as soon as one coordinate falls outside, before computing the rest; the
 /// parallel test compares squares (no square roots per face).
-fn intersect(
+pub(crate) fn intersect(
     origin: DVec3,
     direction: DVec3,
     a: DVec3,

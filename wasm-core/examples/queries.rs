@@ -1,0 +1,112 @@
+//! Closest points and ray casts alone, as tests/bench/load.figures.ts asks them, for
+//! profiling the BVH (`perf record`) and comparing builds: one JSON line, with a digest
+//! of every answer (old and new builds must print the same digests).
+//!
+//!   cargo run --release --example queries -- MODEL.glb [ROUNDS]
+
+use bloodstream_core::load::{self, no_files, LoadLimits};
+use bloodstream_core::surface::{Surface, SurfaceOptions, SurfacePoint};
+use glam::DVec3;
+use std::time::Instant;
+
+/// Deterministic points in [0, 1), as the bench's generator.
+fn generator(seed: u64) -> impl FnMut() -> f64 {
+    let mut s = seed;
+    move || {
+        s = (s * 1103515245 + 12345) % 2147483648;
+        s as f64 / 2147483648.0
+    }
+}
+
+/// A random point of a random face, each coordinate moved by up to ±`spread`.
+fn points_near(surface: &Surface, count: usize, spread: f64, seed: u64) -> Vec<DVec3> {
+    let mut next = generator(seed);
+    let faces = surface.face_count();
+    (0..count)
+        .map(|_| {
+            let face = ((next() * f64::from(faces)) as u32).min(faces.saturating_sub(1));
+            let (mut u, mut v) = (next(), next());
+            if u + v > 1.0 {
+                (u, v) = (1.0 - u, 1.0 - v);
+            }
+            let [a, b, c] = surface.corners(face);
+            let jitter = DVec3::new(next(), next(), next()) * 2.0 - 1.0;
+            a * (1.0 - u - v) + b * u + c * v + jitter * spread
+        })
+        .collect()
+}
+
+/// Folds an answer into a digest (FNV-1a over its bits).
+fn digest(hash: &mut u64, values: &[u64]) {
+    for v in values {
+        *hash = (*hash ^ v).wrapping_mul(0x100_0000_01b3);
+    }
+}
+
+fn point_bits(p: &SurfacePoint) -> Vec<u64> {
+    match *p {
+        SurfacePoint::Vertex(v) => vec![0, u64::from(v)],
+        SurfacePoint::Edge { edge, t } => vec![1, u64::from(edge), t.to_bits()],
+        SurfacePoint::Face { face, bary } => {
+            vec![2, u64::from(face), bary.x.to_bits(), bary.y.to_bits(), bary.z.to_bits()]
+        }
+    }
+}
+
+/// Best-of-`rounds` queries per second of `run` over `count` queries, and its digest.
+fn timed(rounds: usize, count: usize, mut run: impl FnMut() -> u64) -> (f64, u64) {
+    let (mut best, mut hash) = (f64::INFINITY, 0);
+    for _ in 0..rounds {
+        let t = Instant::now();
+        hash = run();
+        best = best.min(t.elapsed().as_secs_f64());
+    }
+    (count as f64 / best, hash)
+}
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let args: Vec<String> = std::env::args().collect();
+    let path = args.get(1).ok_or("usage: queries MODEL [ROUNDS]")?;
+    let rounds: usize = args.get(2).map_or(Ok(5), |s| s.parse())?;
+    let soup = load::load(&std::fs::read(path)?, &no_files, &LoadLimits::default())?;
+    let surface = Surface::new(&soup, &SurfaceOptions::default())?;
+    let info = surface.info();
+    let (min, max) = (DVec3::from(info.bbox.min), DVec3::from(info.bbox.max));
+    let closest = |points: &[DVec3]| {
+        let mut hash = 0xcbf2_9ce4_8422_2325;
+        for &p in points {
+            digest(&mut hash, &point_bits(&surface.closest_point(p)));
+        }
+        hash
+    };
+    let near = points_near(&surface, 20_000, 0.02 * surface.scale(), 5);
+    let (near_qps, near_hash) = timed(rounds, near.len(), || closest(&near));
+    let mut next = generator(11);
+    let inside: Vec<DVec3> = (0..2_000)
+        .map(|_| min + (max - min) * DVec3::new(next(), next(), next()))
+        .collect();
+    let (box_qps, box_hash) = timed(rounds, inside.len(), || closest(&inside));
+    let centre = (min + max) * 0.5;
+    let rays: Vec<(DVec3, DVec3)> = points_near(&surface, 20_000, 0.0, 9)
+        .into_iter()
+        .map(|target| {
+            let origin = target + (target - centre).normalize_or_zero() * surface.scale();
+            (origin, target - origin)
+        })
+        .collect();
+    let (ray_qps, ray_hash) = timed(rounds, rays.len(), || {
+        let mut hash = 0xcbf2_9ce4_8422_2325;
+        for &(origin, direction) in &rays {
+            if let Some(hit) = surface.ray_cast(origin, direction, f64::INFINITY) {
+                digest(&mut hash, &point_bits(&hit.point));
+                digest(&mut hash, &[hit.distance.to_bits()]);
+            }
+        }
+        hash
+    });
+    println!(
+        "{{\"closestQps\":{near_qps:.0},\"closestInBoxQps\":{box_qps:.0},\"raycastQps\":{ray_qps:.0},\
+         \"digests\":\"{near_hash:016x} {box_hash:016x} {ray_hash:016x}\"}}"
+    );
+    Ok(())
+}

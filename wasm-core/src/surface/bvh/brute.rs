@@ -1,0 +1,155 @@
+//! The BVH's answers against a scan of every face with the same exact tests:
+//! the same face (up to exact ties), the same point, the same ray hit; also
+//! after a round trip through the flat parts.
+
+use super::*;
+use crate::surface::ray::intersect;
+
+/// A deterministic generator in [0, 1).
+struct Lcg(u64);
+
+impl Lcg {
+    fn next(&mut self) -> f64 {
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (self.0 >> 11) as f64 / (1u64 << 53) as f64
+    }
+    fn vec(&mut self, scale: f64) -> DVec3 {
+        DVec3::new(self.next(), self.next(), self.next()) * 2.0 * scale - scale
+    }
+}
+
+/// A bumpy lat-long sphere (slivers at the poles) far from the origin, plus
+/// loose random triangles through it: overlapping boxes, thin and large faces.
+fn mesh(offset: DVec3) -> (Vec<DVec3>, Vec<[u32; 3]>) {
+    let (rings, segments) = (24u32, 40u32);
+    let mut rng = Lcg(3);
+    let mut positions = Vec::new();
+    for i in 0..=rings {
+        for j in 0..segments {
+            let (t, f) = (
+                std::f64::consts::PI * i as f64 / rings as f64,
+                std::f64::consts::TAU * j as f64 / segments as f64,
+            );
+            let r = 1.0 + 0.05 * rng.next();
+            positions.push(offset + r * DVec3::new(t.sin() * f.cos(), t.cos(), t.sin() * f.sin()));
+        }
+    }
+    let mut triangles = Vec::new();
+    for i in 0..rings {
+        for j in 0..segments {
+            let v = |i: u32, j: u32| i * segments + j % segments;
+            triangles.push([v(i, j), v(i + 1, j), v(i + 1, j + 1)]);
+            triangles.push([v(i, j), v(i + 1, j + 1), v(i, j + 1)]);
+        }
+    }
+    for _ in 0..60 {
+        let base = positions.len() as u32;
+        let c = offset + rng.vec(1.2);
+        for _ in 0..3 {
+            positions.push(c + rng.vec(0.3));
+        }
+        triangles.push([base, base + 1, base + 2]);
+    }
+    (positions, triangles)
+}
+
+fn brute_closest(p: DVec3, positions: &[DVec3], triangles: &[[u32; 3]]) -> (f64, Vec<u32>) {
+    let distance = |t: &[u32; 3]| {
+        let [a, b, c] = t.map(|v| positions[v as usize]);
+        let bary = closest_barycentric(p, a, b, c);
+        p.distance_squared(a * bary.x + b * bary.y + c * bary.z)
+    };
+    let best = triangles.iter().map(distance).fold(f64::INFINITY, f64::min);
+    let ties = (0..triangles.len() as u32)
+        .filter(|&f| distance(&triangles[f as usize]) == best)
+        .collect();
+    (best, ties)
+}
+
+fn brute_ray(o: DVec3, d: DVec3, positions: &[DVec3], triangles: &[[u32; 3]]) -> Option<f64> {
+    let hits = triangles.iter().filter_map(|t| {
+        let [a, b, c] = t.map(|v| positions[v as usize]);
+        intersect(o, d, a, b, c).map(|(t, _)| t)
+    });
+    hits.reduce(f64::min)
+}
+
+fn check(bvh: &Bvh, positions: &[DVec3], triangles: &[[u32; 3]], offset: DVec3) {
+    let mut rng = Lcg(17);
+    for i in 0..400 {
+        // Near the surface, inside, outside and far away.
+        let scale = [0.1, 1.0, 1.5, 30.0][i % 4];
+        let p = offset + rng.vec(scale);
+        let hit = bvh.closest(p, positions).expect("a face");
+        let (best, ties) = brute_closest(p, positions, triangles);
+        assert_eq!(hit.distance_squared, best, "query {p}");
+        assert!(ties.contains(&hit.face), "query {p}: face {}", hit.face);
+        let [a, b, c] = triangles[hit.face as usize].map(|v| positions[v as usize]);
+        assert_eq!(hit.bary, closest_barycentric(p, a, b, c));
+
+        let (o, d) = (offset + rng.vec(3.0), rng.vec(1.0));
+        let found = bvh.ray(o, d, f64::INFINITY, positions);
+        let expected = brute_ray(o, d, positions, triangles);
+        assert_eq!(found.map(|(_, t, _)| t), expected, "ray {o} {d}");
+        if let Some((face, t, _)) = found {
+            let [a, b, c] = triangles[face as usize].map(|v| positions[v as usize]);
+            assert_eq!(intersect(o, d, a, b, c).map(|h| h.0), Some(t));
+        }
+        // A limit short of the nearest hit finds nothing.
+        if let Some(t) = expected {
+            assert!(bvh.ray(o, d, t * 0.999, positions).is_none_or(|h| h.1 < t));
+        }
+    }
+}
+
+#[test]
+fn closest_points_and_rays_match_a_scan_of_every_face() {
+    for offset in [DVec3::ZERO, DVec3::new(1e5, -3e4, 7e3)] {
+        let (positions, triangles) = mesh(offset);
+        let bvh = Bvh::build(&positions, &triangles);
+        check(&bvh, &positions, &triangles, offset);
+    }
+}
+
+#[test]
+fn the_flat_parts_give_back_the_same_hierarchy() {
+    let (positions, triangles) = mesh(DVec3::ZERO);
+    let bvh = Bvh::build(&positions, &triangles);
+    let (nodes, order) = bvh.raw();
+    let back = Bvh::from_raw(nodes.clone(), order.to_vec(), &triangles).expect("valid parts");
+    assert_eq!(back.raw().0.len(), nodes.len());
+    check(&back, &positions, &triangles, DVec3::ZERO);
+    for few in 1..=LEAF_SIZE {
+        let bvh = Bvh::build(&positions, &triangles[..few]);
+        let (nodes, order) = bvh.raw();
+        assert_eq!(nodes.len(), 1, "{few} faces are one leaf");
+        let back = Bvh::from_raw(nodes, order.to_vec(), &triangles[..few]).expect("valid parts");
+        let p = DVec3::new(0.3, 2.0, -0.1);
+        assert_eq!(
+            back.closest(p, &positions).map(|h| h.face),
+            bvh.closest(p, &positions).map(|h| h.face)
+        );
+    }
+}
+
+#[test]
+fn flat_parts_that_are_not_a_tree_are_refused() {
+    let (positions, triangles) = mesh(DVec3::ZERO);
+    let (mut nodes, order) = {
+        let bvh = Bvh::build(&positions, &triangles);
+        let (nodes, order) = bvh.raw();
+        (nodes, order.to_vec())
+    };
+    // The root's second child takes the first child's children as its own:
+    // children still after their parents, but two nodes reached twice.
+    let a = nodes[0].first as usize;
+    assert!(nodes[a].count == 0 && nodes[a + 1].count == 0, "two interior children");
+    let shared = nodes[a].first.max(nodes[a + 1].first);
+    nodes[a].first = shared;
+    nodes[a + 1].first = shared;
+    let error = Bvh::from_raw(nodes, order, &triangles).expect_err("not a tree");
+    assert!(format!("{error}").contains("reached twice"), "{error}");
+}
