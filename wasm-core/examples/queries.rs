@@ -48,7 +48,13 @@ fn point_bits(p: &SurfacePoint) -> Vec<u64> {
         SurfacePoint::Vertex(v) => vec![0, u64::from(v)],
         SurfacePoint::Edge { edge, t } => vec![1, u64::from(edge), t.to_bits()],
         SurfacePoint::Face { face, bary } => {
-            vec![2, u64::from(face), bary.x.to_bits(), bary.y.to_bits(), bary.z.to_bits()]
+            vec![
+                2,
+                u64::from(face),
+                bary.x.to_bits(),
+                bary.y.to_bits(),
+                bary.z.to_bits(),
+            ]
         }
     }
 }

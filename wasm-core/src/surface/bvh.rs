@@ -3,11 +3,14 @@
 use super::triangle::closest_barycentric;
 use glam::DVec3;
 
-mod raw;
 #[cfg(test)]
 mod brute;
+mod raw;
 
-const LEAF_SIZE: usize = 4;
+/// Up to 8 faces a leaf: on the bench sphere a closest point then opens 54 pairs
+/// and tests 134 faces, against 72 and 98 with 4; the plane and edge bounds
+/// reject most faces before the exact test, so fewer levels win.
+const LEAF_SIZE: usize = 8;
 
 /// A box and what it holds: a leaf's run of `order` (`count` > 0), or the
 /// `Pair` of children at index `first` (`count` 0). Boxes are f32, rounded
@@ -292,6 +295,10 @@ impl Bvh {
                 if nn > 0.0 && height * height >= best.distance_squared * nn {
                     continue;
                 }
+                // Nor nearer than the line of an edge it lies beyond (in its plane).
+                if nn > 0.0 && beyond_an_edge(p, [a, b, c], n, height, nn, best.distance_squared) {
+                    continue;
+                }
                 let bary = closest_barycentric(p, a, b, c);
                 let q = a * bary.x + b * bary.y + c * bary.z;
                 let d = p.distance_squared(q);
@@ -332,6 +339,33 @@ fn widest_axis(items: &[([f32; 3], u32)]) -> usize {
     } else {
         2
     }
+}
+
+/// Is face abc (normal `n`, |n|² = `nn`, `height` = n·(p − a)) farther from `p`
+/// than `best` (squared) by its distance to the line of an edge that `p`
+/// projects beyond? The squared distance is at least (height² + w²/|e|²)/|n|²
+/// with w = n·(e × (p − start)) < 0: compared without divisions, and with a
+/// margin (relative 1e-6, plus (1e-10 of the edge's length)²) so that near-ties
+/// at the scale of rounding are left to the exact test, as before.
+#[inline]
+fn beyond_an_edge(
+    p: DVec3,
+    [a, b, c]: [DVec3; 3],
+    n: DVec3,
+    height: f64,
+    nn: f64,
+    best: f64,
+) -> bool {
+    let h2 = height * height;
+    [(a, b), (b, c), (c, a)].into_iter().any(|(from, to)| {
+        let e = to - from;
+        let w = n.dot(e.cross(p - from));
+        // NaN fails (no bound).
+        w < 0.0 && {
+            let ee = e.length_squared();
+            h2 * ee + w * w > (best * (1.0 + 1e-6) + 1e-20 * ee) * nn * ee
+        }
+    })
 }
 
 fn box_distance_squared(p: DVec3, min: DVec3, max: DVec3) -> f64 {

@@ -146,7 +146,10 @@ fn flat_parts_that_are_not_a_tree_are_refused() {
     // The root's second child takes the first child's children as its own:
     // children still after their parents, but two nodes reached twice.
     let a = nodes[0].first as usize;
-    assert!(nodes[a].count == 0 && nodes[a + 1].count == 0, "two interior children");
+    assert!(
+        nodes[a].count == 0 && nodes[a + 1].count == 0,
+        "two interior children"
+    );
     let shared = nodes[a].first.max(nodes[a + 1].first);
     nodes[a].first = shared;
     nodes[a + 1].first = shared;
