@@ -2,7 +2,7 @@
 //! profiling the BVH (`perf record`) and comparing builds: one JSON line, with a digest
 //! of every answer (old and new builds must print the same digests).
 //!
-//!   cargo run --release --example queries -- MODEL.glb [ROUNDS]
+//!   cargo run --release --example queries -- MODEL.glb [ROUNDS [ANSWERS_OUT]]
 
 use bloodstream_core::load::{self, no_files, LoadLimits};
 use bloodstream_core::surface::{Surface, SurfaceOptions, SurfacePoint};
@@ -110,6 +110,19 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         }
         hash
     });
+    // With a third argument: every near answer, one line each (point, position,
+    // distance to the query), to compare two builds answer by answer.
+    if let Some(path) = args.get(3) {
+        let lines: Vec<String> = near
+            .iter()
+            .map(|&p| {
+                let point = surface.closest_point(p);
+                let q = surface.point_position(&point);
+                format!("{point:?} {} {} {} {}", q.x, q.y, q.z, p.distance(q))
+            })
+            .collect();
+        std::fs::write(path, lines.join("\n"))?;
+    }
     println!(
         "{{\"closestQps\":{near_qps:.0},\"closestInBoxQps\":{box_qps:.0},\"raycastQps\":{ray_qps:.0},\
          \"digests\":\"{near_hash:016x} {box_hash:016x} {ray_hash:016x}\"}}"
