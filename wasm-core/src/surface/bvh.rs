@@ -138,10 +138,11 @@ impl Bvh {
     }
 
     fn with_corners(pairs: Vec<Pair>, order: Vec<u32>, triangles: &[[u32; 3]]) -> Bvh {
-        let corners = order
-            .iter()
-            .map(|&f| triangles.get(f as usize).copied().unwrap_or([0; 3]))
-            .collect();
+        let corners = super::chunks::gathered(
+            order
+                .iter()
+                .map(|&f| triangles.get(f as usize).copied().unwrap_or([0; 3])),
+        );
         Bvh {
             pairs,
             order,
@@ -163,12 +164,11 @@ impl Bvh {
         // Centroids relative to the first corner of face 0, in f32: they only
         // steer the splits (any split is correct), and stay precise far from the origin.
         let origin = corners(0)[0];
-        let mut items: Vec<([f32; 3], u32)> = (0..triangles.len() as u32)
-            .map(|f| {
-                let c = corners(f).iter().sum::<DVec3>() / 3.0 - origin;
-                (c.as_vec3().to_array(), f)
-            })
-            .collect();
+        let items = (0..triangles.len() as u32).map(|f| {
+            let c = corners(f).iter().sum::<DVec3>() / 3.0 - origin;
+            (c.as_vec3().to_array(), f)
+        });
+        let mut items: Vec<([f32; 3], u32)> = super::chunks::gathered(items);
         let leaf = |start: usize, count: usize| Node {
             first: start as u32,
             count: count as u32,
@@ -182,13 +182,7 @@ impl Bvh {
         // Ranges and pair ids below come from this code itself, never from input.
         #[allow(clippy::indexing_slicing)]
         {
-            let mut split = |start: usize, end: usize| {
-                let axis = widest_axis(&items[start..end]);
-                let mid = start + (end - start) / 2;
-                items[start..end]
-                    .select_nth_unstable_by(mid - start, |a, b| a.0[axis].total_cmp(&b.0[axis]));
-                mid
-            };
+            let mut split = |start: usize, end: usize| start + halve(&mut items[start..end]);
             let n = triangles.len();
             if n <= LEAF_SIZE {
                 pairs[0].0[0] = leaf(0, n);
@@ -214,7 +208,7 @@ impl Bvh {
                 stack.push((next, 0, start, mid));
             }
         }
-        let order: Vec<u32> = items.into_iter().map(|(_, f)| f).collect();
+        let order: Vec<u32> = super::chunks::gathered(items.into_iter().map(|(_, f)| f));
         // Pairs come after the pair that links to them: boxes fill from the last back.
         let count = pairs.len();
         #[allow(clippy::indexing_slicing)]
@@ -313,6 +307,20 @@ impl Bvh {
         }
         (best.face != u32::MAX).then_some(best)
     }
+}
+
+/// Halves a node's items at the median centroid along their widest axis and
+/// returns where the second half starts. A function of its own, called once per
+/// node: on a cold WASM load its later calls run optimized (see `chunks`).
+#[inline(never)]
+fn halve(items: &mut [([f32; 3], u32)]) -> usize {
+    let axis = widest_axis(items);
+    let mid = items.len() / 2;
+    let key = |item: &([f32; 3], u32)| item.0.get(axis).copied().unwrap_or(0.0);
+    if mid < items.len() {
+        items.select_nth_unstable_by(mid, |a, b| key(a).total_cmp(&key(b)));
+    }
+    mid
 }
 
 /// The axis along which the centroids spread most (a function of its own: called
