@@ -71,9 +71,11 @@ async function watchLongTasks(page: Page): Promise<void> {
     new PerformanceObserver((list) => {
       for (const e of list.getEntries()) w.longTasks.push([e.startTime, e.duration]);
     }).observe({ type: "longtask" });
-    // The frame's own start time (rAF's argument: before any of its callbacks ran).
+    // The frame's start (rAF's argument: before any of its callbacks ran) and when this
+    // callback runs: the argument alone can lie before the task that runs the frame (a
+    // frame that waited for a long one before it), and that task would count as script.
     const tick = (frameStart: number) => {
-      w.frameTimes.push(frameStart);
+      w.frameTimes.push(frameStart, performance.now());
       requestAnimationFrame(tick);
     };
     requestAnimationFrame(tick);
