@@ -13,41 +13,8 @@ use bloodstream_core::traces::{flat_traces, walk_order};
 use glam::DVec3;
 use std::time::Instant;
 
-/// Points on the model (a random face, a random point of it), each coordinate moved by
-/// up to ±`spread`. Faces are drawn from the file's own list (`soup`, scaled to meters
-/// by `meters`), so the points do not depend on how the surface numbers its faces.
-fn points_near(
-    soup: &TriangleSoup,
-    meters: f64,
-    count: usize,
-    spread: f64,
-    seed: u64,
-) -> Vec<DVec3> {
-    let mut s = seed;
-    let mut next = || {
-        s = (s * 1103515245 + 12345) % 2147483648;
-        s as f64 / 2147483648.0
-    };
-    let faces = soup.triangles.len() as u32;
-    let corner = |v: u32| soup.positions.get(v as usize).copied().unwrap_or_default() * meters;
-    (0..count)
-        .map(|_| {
-            let face = ((next() * f64::from(faces)) as u32).min(faces.saturating_sub(1));
-            let (mut u, mut v) = (next(), next());
-            if u + v > 1.0 {
-                (u, v) = (1.0 - u, 1.0 - v);
-            }
-            let triangle = soup
-                .triangles
-                .get(face as usize)
-                .copied()
-                .unwrap_or_default();
-            let [a, b, c] = triangle.map(corner);
-            let jitter = DVec3::new(next(), next(), next()) * 2.0 - 1.0;
-            a * (1.0 - u - v) + b * u + c * v + jitter * spread
-        })
-        .collect()
-}
+mod common;
+use common::points_near;
 
 const ROUNDS: usize = 3;
 const WALK_ROUNDS: usize = 2;

@@ -9,32 +9,8 @@ use bloodstream_core::surface::{Surface, SurfaceOptions, SurfacePoint};
 use glam::DVec3;
 use std::time::Instant;
 
-/// Deterministic points in [0, 1), as the bench's generator.
-fn generator(seed: u64) -> impl FnMut() -> f64 {
-    let mut s = seed;
-    move || {
-        s = (s * 1103515245 + 12345) % 2147483648;
-        s as f64 / 2147483648.0
-    }
-}
-
-/// A random point of a random face, each coordinate moved by up to ±`spread`.
-fn points_near(surface: &Surface, count: usize, spread: f64, seed: u64) -> Vec<DVec3> {
-    let mut next = generator(seed);
-    let faces = surface.face_count();
-    (0..count)
-        .map(|_| {
-            let face = ((next() * f64::from(faces)) as u32).min(faces.saturating_sub(1));
-            let (mut u, mut v) = (next(), next());
-            if u + v > 1.0 {
-                (u, v) = (1.0 - u, 1.0 - v);
-            }
-            let [a, b, c] = surface.corners(face);
-            let jitter = DVec3::new(next(), next(), next()) * 2.0 - 1.0;
-            a * (1.0 - u - v) + b * u + c * v + jitter * spread
-        })
-        .collect()
-}
+mod common;
+use common::{generator, points_near};
 
 /// Folds an answer into a digest (FNV-1a over its bits).
 fn digest(hash: &mut u64, values: &[u64]) {
@@ -85,7 +61,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         }
         hash
     };
-    let near = points_near(&surface, 20_000, 0.02 * surface.scale(), 5);
+    let near = points_near(
+        &soup,
+        info.meters_per_unit,
+        20_000,
+        0.02 * surface.scale(),
+        5,
+    );
     let (near_qps, near_hash) = timed(rounds, near.len(), || closest(&near));
     let mut next = generator(11);
     let inside: Vec<DVec3> = (0..2_000)
@@ -93,7 +75,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .collect();
     let (box_qps, box_hash) = timed(rounds, inside.len(), || closest(&inside));
     let centre = (min + max) * 0.5;
-    let rays: Vec<(DVec3, DVec3)> = points_near(&surface, 20_000, 0.0, 9)
+    let rays: Vec<(DVec3, DVec3)> = points_near(&soup, info.meters_per_unit, 20_000, 0.0, 9)
         .into_iter()
         .map(|target| {
             let origin = target + (target - centre).normalize_or_zero() * surface.scale();

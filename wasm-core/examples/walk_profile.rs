@@ -13,39 +13,15 @@ use bloodstream_core::traces::flat_traces;
 use bloodstream_core::walk::{Step, Walker};
 use glam::DVec3;
 
-/// The bench's starts (examples/bench.rs): a random point of a random face of the file
-/// (not of the surface: independent of its numbering), or with
-/// `same`, all of them at the first one (everything in cache: the compute alone).
+mod common;
+
+/// The bench's starts (examples/bench.rs: the same points), or with `same`, all of them
+/// at the first one (everything in cache: the compute alone).
 fn bench_starts(soup: &TriangleSoup, meters: f64, count: usize, same: bool) -> Vec<f64> {
-    let mut s: u64 = 7;
-    let mut next = || {
-        s = (s * 1103515245 + 12345) % 2147483648;
-        s as f64 / 2147483648.0
-    };
-    let faces = soup.triangles.len() as u32;
-    let corner = |v: u32| soup.positions.get(v as usize).copied().unwrap_or_default() * meters;
-    let mut points: Vec<f64> = Vec::with_capacity(count * 3);
-    for i in 0..count {
-        let face = ((next() * f64::from(faces)) as u32).min(faces.saturating_sub(1));
-        let (mut u, mut v) = (next(), next());
-        if u + v > 1.0 {
-            (u, v) = (1.0 - u, 1.0 - v);
-        }
-        let _jitter = (next(), next(), next());
-        let triangle = soup
-            .triangles
-            .get(face as usize)
-            .copied()
-            .unwrap_or_default();
-        let [a, b, c] = triangle.map(corner);
-        let p = a * (1.0 - u - v) + b * u + c * v;
-        let p = match points.get(0..3) {
-            Some(first) if same && i > 0 => DVec3::new(first[0], first[1], first[2]),
-            _ => p,
-        };
-        points.extend(p.to_array());
-    }
-    points
+    let points = common::points_near(soup, meters, count, 0.0, 7);
+    let first = points.first().copied().unwrap_or_default();
+    let chosen = points.iter().map(|&p| if same { first } else { p });
+    chosen.flat_map(|p| p.to_array()).collect()
 }
 
 /// Seconds this thread has run on a CPU (the machine is shared: wall time waits too).
