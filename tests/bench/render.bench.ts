@@ -68,6 +68,14 @@ const long = describeGroove(LONG);
  * whatever else runs; the table vitest prints is wall time.
  */
 const timings = new Map<string, { ms: number; frames: number }>();
+
+/** CPU ms (user + system) that `run` takes. */
+function cpuMs(run: () => void): number {
+  const t0 = process.cpuUsage();
+  run();
+  const used = process.cpuUsage(t0);
+  return (used.user + used.system) / 1000;
+}
 function meanMs(name: string): number {
   const t = timings.get(name);
   return t && t.frames > 0 ? t.ms / t.frames : Number.NaN;
@@ -84,11 +92,9 @@ function frameBench(
   let current: Groove | null = null;
   return {
     fn: () => {
-      const t0 = process.cpuUsage();
-      frame(current!);
-      const used = process.cpuUsage(t0);
+      const ms = cpuMs(() => frame(current!));
       const t = timings.get(name) ?? { ms: 0, frames: 0 };
-      t.ms += (used.user + used.system) / 1000;
+      t.ms += ms;
       t.frames++;
       timings.set(name, t);
     },
@@ -151,12 +157,7 @@ const FRONT_FRAMES = 30;
 function roundMs(make: () => Groove, frames: number): number {
   const g = make();
   let ms = 0;
-  for (let i = 0; i < frames; i++) {
-    const t0 = process.cpuUsage();
-    g.view.update(FRAME);
-    const used = process.cpuUsage(t0);
-    ms += (used.user + used.system) / 1000;
-  }
+  for (let i = 0; i < frames; i++) ms += cpuMs(() => incremental(g));
   free(g);
   return ms / frames;
 }
@@ -315,10 +316,10 @@ describe("catching up: 20 s of 5 fronts' blood at once, drawn within the frame b
       let updates = 0;
       let longest = 0;
       do {
-        const t0 = process.cpuUsage();
-        view.update(FRAME);
-        const used = process.cpuUsage(t0);
-        longest = Math.max(longest, (used.user + used.system) / 1000);
+        longest = Math.max(
+          longest,
+          cpuMs(() => view.update(FRAME)),
+        );
         updates++;
       } while ((view.backlog().queued > 0 || view.backlog().pendingTiles > 0) && updates < 10000);
       Object.assign(catchUp, { balls: view.stats().balls, updates, longestMs: longest });
