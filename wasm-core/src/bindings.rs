@@ -327,15 +327,30 @@ fn triples<'v>(values: &'v [f64], what: &str) -> JsResult<std::slice::ChunksExac
 /// point count, stop code, steps, length and time, the xyz of every point, the
 /// speed of every segment. No JSON per point.
 #[wasm_bindgen(js_name = traceMany)]
-pub fn trace_many(surface: &RawSurface, starts: &[f64], options_json: &str) -> JsResult<Vec<f64>> {
+pub fn trace_many(
+    surface: &RawSurface,
+    starts: &[f64],
+    options_json: &str,
+) -> JsResult<js_sys::Float64Array> {
     let options = JsOptions::parse(options_json)?;
-    Ok(crate::traces::flat_traces(
+    let tracks = crate::traces::traces(
         &surface.inner,
         starts,
         &options.walk()?,
         &options.speed()?,
         options.max_time()?,
-    )?)
+    )?;
+    // Each track is copied once, from WASM memory into its place in the JS array
+    // (lengths fit u32: all of WASM memory holds fewer than 2^32 numbers).
+    let length = |n: usize| u32::try_from(n).map_err(|_| Error::argument("tracks too long"));
+    let flat = js_sys::Float64Array::new_with_length(length(tracks.iter().map(Vec::len).sum())?);
+    let mut at = 0;
+    for track in &tracks {
+        let end = at + length(track.len())?;
+        flat.subarray(at, end).copy_from(track);
+        at = end;
+    }
+    Ok(flat)
 }
 
 fn finite_point(x: f64, y: f64, z: f64) -> JsResult<DVec3> {

@@ -21,6 +21,51 @@ pub fn flat_traces(
     law: &SpeedLaw,
     max_time: f64,
 ) -> Result<Vec<f64>> {
+    Ok(traces(surface, starts, walk, law, max_time)?.concat())
+}
+
+/// `flat_traces`, each track in a vector of its own (in the callers' order): the
+/// binding copies them straight into one JS array, so WASM memory never holds the
+/// flat whole twice (nor grows a 40 MB buffer by copying it).
+pub fn traces(
+    surface: &Surface,
+    starts: &[f64],
+    walk: &WalkOptions,
+    law: &SpeedLaw,
+    max_time: f64,
+) -> Result<Vec<Vec<f64>>> {
+    let at = start_points(starts)?;
+    let mut tracks = vec![Vec::new(); at.len()];
+    let (mut points, mut speeds) = (Vec::new(), Vec::new());
+    for i in walk_order(&at, walk.gravity) {
+        let (Some(&p), Some(track)) = (at.get(i), tracks.get_mut(i)) else {
+            continue;
+        };
+        points.clear();
+        speeds.clear();
+        let ends = timed_walk(surface, p, walk, law, max_time, |point, speed| {
+            points.extend(point.to_array());
+            speeds.push(speed);
+        })?;
+        let header = [
+            (speeds.len() + 1) as f64,
+            stop_code(Some(ends.stop)),
+            f64::from(ends.steps),
+            ends.length,
+            ends.time,
+        ];
+        // Written once, at its final size (the walk's points went to reused scratch).
+        track.reserve_exact(TRACK_HEADER + 3 + points.len() + speeds.len());
+        track.extend_from_slice(&header);
+        track.extend(ends.start.to_array());
+        track.extend_from_slice(&points);
+        track.extend_from_slice(&speeds);
+    }
+    Ok(tracks)
+}
+
+/// The xyz triples of `starts`, each checked finite.
+fn start_points(starts: &[f64]) -> Result<Vec<DVec3>> {
     if !starts.len().is_multiple_of(3) {
         return Err(Error::argument(format!(
             "starts length {} is not a multiple of 3",
@@ -41,44 +86,7 @@ pub fn flat_traces(
         }
         at.push(p);
     }
-    // Tracks go into one buffer as they are walked (in walk order, each written once,
-    // its points straight from the walk), then are copied out in the callers' order.
-    let mut walked = Vec::new();
-    let mut placed = vec![0..0; at.len()];
-    let mut speeds = Vec::new();
-    for i in walk_order(&at, walk.gravity) {
-        let (Some(&p), Some(slot)) = (at.get(i), placed.get_mut(i)) else {
-            continue;
-        };
-        let begin = walked.len();
-        // Header and start, filled in when the walk is done.
-        walked.resize(begin + TRACK_HEADER + 3, 0.0);
-        speeds.clear();
-        let ends = timed_walk(surface, p, walk, law, max_time, |point, speed| {
-            walked.extend(point.to_array());
-            speeds.push(speed);
-        })?;
-        walked.extend_from_slice(&speeds);
-        let header = [
-            (speeds.len() + 1) as f64,
-            stop_code(Some(ends.stop)),
-            f64::from(ends.steps),
-            ends.length,
-            ends.time,
-            ends.start.x,
-            ends.start.y,
-            ends.start.z,
-        ];
-        if let Some(head) = walked.get_mut(begin..begin + header.len()) {
-            head.copy_from_slice(&header);
-        }
-        *slot = begin..walked.len();
-    }
-    let mut flat = Vec::with_capacity(walked.len());
-    for range in placed {
-        flat.extend_from_slice(walked.get(range).unwrap_or_default());
-    }
-    Ok(flat)
+    Ok(at)
 }
 
 /// The order `flat_traces` walks its starts in: along a space-filling curve through
