@@ -53,10 +53,3 @@ export async function threeStack(bytes: Buffer): Promise<{ geometry: THREE.Buffe
   const geometry = mergeVertices(found);
   return { geometry, bvh: new MeshBVH(geometry) };
 }
-
-/** Milliseconds `run` takes (once: these are long, whole-batch runs). */
-export function timeMs(run: () => void): number {
-  const t0 = performance.now();
-  run();
-  return performance.now() - t0;
-}

@@ -7,7 +7,8 @@ import * as THREE from "three";
 import { beforeAll, describe, expect, it } from "vitest";
 import type { MeshBVH } from "three-mesh-bvh";
 import { initNode, Surface } from "../../web/src/core/node.js";
-import { native, SPHERE_PATH, sphereBytes, threeStack, timeMs } from "./core-fixture.js";
+import { native, SPHERE_PATH, sphereBytes, threeStack } from "./core-fixture.js";
+import { timeMs } from "./timing.js";
 import { recordResults } from "./results.js";
 
 const COLD = fileURLToPath(new URL("./load-cold.mjs", import.meta.url));

@@ -15,6 +15,7 @@ import { MeshBuffers, polygonize } from "../../web/src/render/polygonize.js";
 import { heightField } from "../meshes.js";
 import { BaselineBleedingView } from "./baseline/BleedingView.js";
 import { recordResults } from "./results.js";
+import { cpuMs } from "./timing.js";
 
 await initNode();
 
@@ -69,13 +70,6 @@ const long = describeGroove(LONG);
  */
 const timings = new Map<string, { ms: number; frames: number }>();
 
-/** CPU ms (user + system) that `run` takes. */
-function cpuMs(run: () => void): number {
-  const t0 = process.cpuUsage();
-  run();
-  const used = process.cpuUsage(t0);
-  return (used.user + used.system) / 1000;
-}
 function meanMs(name: string): number {
   const t = timings.get(name);
   return t && t.frames > 0 ? t.ms / t.frames : Number.NaN;

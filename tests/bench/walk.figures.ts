@@ -1,10 +1,14 @@
 // The "walk" section: the native bench's 2,000 traces (closest point + whole descent)
 // run again in WASM through traceMany on the very same starts; the tracks must be
-// identical to the last bit, and crossings (walk steps) per second are compared.
+// identical to the last bit, and crossings (walk steps) per second are compared, the
+// native walk (the bench binary, `--walk-only`) and the WASM one taking turns.
+import { spawnSync } from "node:child_process";
+import { fileURLToPath } from "node:url";
 import { describe, expect, it } from "vitest";
 import { initNode, Surface, traceMany } from "../../web/src/core/node.js";
-import { f64File, native, sphereBytes, timeMs, type NativeFigures } from "./core-fixture.js";
+import { f64File, native, SPHERE_PATH, sphereBytes, type NativeFigures } from "./core-fixture.js";
 import { recordResults } from "./results.js";
+import { cpuMs, timeMs } from "./timing.js";
 
 /**
  * Tracks compared number by number: point counts, stops, steps and every point must be
@@ -33,6 +37,23 @@ function compareTracks(
   return { identicalTracks: identical, speedsMaxRelDiff: worst };
 }
 
+const NATIVE_BENCH = fileURLToPath(new URL("../../wasm-core/target/release/examples/bench", import.meta.url));
+/** Rounds of native and WASM walks, alternating: both see the same machine, minute by minute. */
+const ROUNDS = 3;
+
+/** The native bench's walk of the same starts (`--walk-only`: loads once, best of its rounds). */
+interface NativeWalk {
+  crossings: number;
+  walkMs: number;
+  walkCpuMs: number;
+}
+
+function nativeWalk(traces: number): NativeWalk {
+  const run = spawnSync(NATIVE_BENCH, [SPHERE_PATH, String(traces), "--walk-only"], { encoding: "utf8" });
+  if (run.status !== 0) throw new Error(`native bench --walk-only failed: ${run.stderr}`);
+  return JSON.parse(run.stdout) as NativeWalk;
+}
+
 /** Sum of the steps of every track in a traceMany array. */
 function crossings(flat: Float64Array): number {
   let total = 0;
@@ -53,24 +74,40 @@ describe("walk figures", () => {
     const expected = f64File("tracks.f64");
     const surface = Surface.fromBytes(sphereBytes());
     let tracks: Float64Array = new Float64Array();
-    // Best of two, as the native bench.
-    const ms = Math.min(...[0, 1].map(() => timeMs(() => (tracks = traceMany(surface, starts)))));
+    // CPU times compared (the machine is shared: wall time counts whatever else runs).
+    const best = { cpu: Infinity, wall: Infinity, nativeCpu: Infinity, nativeWall: Infinity };
+    for (let round = 0; round < ROUNDS; round++) {
+      const nativeRun = nativeWalk(starts.length / 3);
+      expect(nativeRun.crossings).toBe(figures.crossings);
+      best.nativeCpu = Math.min(best.nativeCpu, nativeRun.walkCpuMs);
+      best.nativeWall = Math.min(best.nativeWall, nativeRun.walkMs);
+      let wall = 0;
+      best.cpu = Math.min(
+        best.cpu,
+        cpuMs(() => (wall = timeMs(() => (tracks = traceMany(surface, starts))))),
+      );
+      best.wall = Math.min(best.wall, wall);
+    }
     surface.free();
     const { identicalTracks, speedsMaxRelDiff } = compareTracks(tracks, expected);
     const steps = crossings(tracks);
-    expect(steps).toBeGreaterThan(0);
-    const wasmCrossingsPerSec = Math.round(steps / (ms / 1000));
+    expect(steps).toBe(figures.crossings);
+    const perSec = (ms: number) => Math.round(steps / (ms / 1000));
+    const [wasmCrossingsPerSec, nativeCrossingsPerSec] = [perSec(best.cpu), perSec(best.nativeCpu)];
     const walk = {
       triangles: figures.triangles,
       traces: starts.length / 3,
       crossings: steps,
-      nativeCrossingsPerSec: figures.nativeCrossingsPerSec,
+      nativeCrossingsPerSec,
       // The native traces' time less their closest points (timed alone, same starts,
       // same order): the walk itself.
       nativeClosestMs: walkOnly.nativeClosestMs,
       nativeWalkOnlyCrossingsPerSec: walkOnly.nativeWalkOnlyCrossingsPerSec,
       wasmCrossingsPerSec,
-      ratio: +(wasmCrossingsPerSec / figures.nativeCrossingsPerSec).toFixed(2),
+      ratio: +(wasmCrossingsPerSec / nativeCrossingsPerSec).toFixed(2),
+      timing: `CPU time, best of ${ROUNDS} rounds, native and WASM alternating`,
+      nativeWallCrossingsPerSec: perSec(best.nativeWall),
+      wasmWallCrossingsPerSec: perSec(best.wall),
       identicalTracks,
       speedsMaxRelDiff,
     };

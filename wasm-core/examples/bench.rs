@@ -3,6 +3,7 @@
 //!
 //!   cargo run --release --example bench -- MODEL.glb TRACES [OUT_DIR]
 //!
+//! With `--walk-only` for OUT_DIR, it loads once and prints only the walk's time.
 //! With OUT_DIR, writes starts.f64 (the xyz of every start) and tracks.f64 (the flat
 //! tracks, as `traceMany` returns them), little-endian f64, for the WASM comparison.
 
@@ -18,6 +19,8 @@ use common::points_near;
 
 const ROUNDS: usize = 3;
 const WALK_ROUNDS: usize = 2;
+/// Third argument: load once and time the walk only (one JSON line, no files).
+const WALK_ONLY: &str = "--walk-only";
 
 fn ms(since: Instant) -> f64 {
     since.elapsed().as_secs_f64() * 1e3
@@ -30,11 +33,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .ok_or("usage: bench MODEL TRACES [TRACKS_OUT]")?;
     let traces: usize = args.get(2).map_or(Ok(2000), |s| s.parse())?;
     let bytes = std::fs::read(path)?;
+    let walk_only = args.get(3).is_some_and(|a| a == WALK_ONLY);
 
     // Best of ROUNDS: the machine is shared, the least disturbed round is the figure.
     let (mut parse_ms, mut build_ms, mut surface) = (f64::INFINITY, f64::INFINITY, None);
     let mut loaded = TriangleSoup::default();
-    for _ in 0..ROUNDS {
+    for _ in 0..if walk_only { 1 } else { ROUNDS } {
         let t = Instant::now();
         let soup = load::load(&bytes, &no_files, &LoadLimits::default())?;
         parse_ms = parse_ms.min(ms(t));
@@ -54,21 +58,25 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .flat_map(|p| p.to_array())
         .collect();
     let options = JsOptions::parse("{}")?;
-    let (walk, law, max_time) = (options.walk()?, options.speed()?, options.max_time()?);
-    let (mut walk_s, mut flat) = (f64::INFINITY, Vec::new());
-    for _ in 0..WALK_ROUNDS {
-        let t = Instant::now();
-        flat = flat_traces(&surface, &starts, &walk, &law, max_time)?;
-        walk_s = walk_s.min(ms(t) / 1e3);
-    }
+    let traced = timed_traces(&surface, &starts, &options)?;
+    let (walk_s, flat) = (traced.wall_s, traced.flat);
     let crossings = crossings(&flat);
+    if walk_only {
+        // The walk alone, for tests/bench/walk.figures.ts to alternate with the WASM walk.
+        println!(
+            "{{\"crossings\":{crossings},\"walkMs\":{:.1},\"walkCpuMs\":{:.1}}}",
+            walk_s * 1e3,
+            traced.cpu_s * 1e3
+        );
+        return Ok(());
+    }
     // The closest points alone (the same starts, the same order as the traces walk
     // them): what of the traces' time is finding where to start, not walking.
     let start_points: Vec<DVec3> = starts
         .chunks_exact(3)
         .map(|c| DVec3::new(c[0], c[1], c[2]))
         .collect();
-    let order = walk_order(&start_points, walk.gravity);
+    let order = walk_order(&start_points, options.walk()?.gravity);
     let (mut closest_s, mut sink) = (f64::INFINITY, 0.0);
     for _ in 0..WALK_ROUNDS {
         let t = Instant::now();
@@ -120,6 +128,34 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         crossings as f64 / (walk_s - closest_s).max(f64::MIN_POSITIVE),
     );
     Ok(())
+}
+
+/// How long the traces of `starts` took, best of `WALK_ROUNDS` (seconds), and the tracks.
+struct TimedTraces {
+    wall_s: f64,
+    /// This thread's CPU time (what walk.figures.ts compares: the machine is shared).
+    cpu_s: f64,
+    flat: Vec<f64>,
+}
+
+fn timed_traces(
+    surface: &Surface,
+    starts: &[f64],
+    options: &JsOptions,
+) -> Result<TimedTraces, Box<dyn std::error::Error>> {
+    let (walk, law, max_time) = (options.walk()?, options.speed()?, options.max_time()?);
+    let (mut wall_s, mut cpu_s, mut flat) = (f64::INFINITY, f64::INFINITY, Vec::new());
+    for _ in 0..WALK_ROUNDS {
+        let (t, cpu) = (Instant::now(), common::cpu_s());
+        flat = flat_traces(surface, starts, &walk, &law, max_time)?;
+        cpu_s = cpu_s.min(common::cpu_s() - cpu);
+        wall_s = wall_s.min(ms(t) / 1e3);
+    }
+    Ok(TimedTraces {
+        wall_s,
+        cpu_s,
+        flat,
+    })
 }
 
 /// Sum of the steps (face/edge crossings) of every track in a flat trace array.

@@ -24,21 +24,13 @@ fn bench_starts(soup: &TriangleSoup, meters: f64, count: usize, same: bool) -> V
     chosen.flat_map(|p| p.to_array()).collect()
 }
 
-/// Seconds this thread has run on a CPU (the machine is shared: wall time waits too).
-fn cpu_s() -> f64 {
-    std::fs::read_to_string("/proc/thread-self/schedstat")
-        .ok()
-        .and_then(|s| s.split_whitespace().next()?.parse::<f64>().ok())
-        .map_or(0.0, |ns| ns / 1e9)
-}
-
 /// Best of three CPU times of `run`.
 fn best_of_3(mut run: impl FnMut()) -> f64 {
     (0..3)
         .map(|_| {
-            let t = cpu_s();
+            let t = common::cpu_s();
             run();
-            cpu_s() - t
+            common::cpu_s() - t
         })
         .fold(f64::INFINITY, f64::min)
 }

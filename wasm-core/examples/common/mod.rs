@@ -43,3 +43,12 @@ pub fn points_near(
         })
         .collect()
 }
+
+/// Seconds this thread has run on a CPU (the machine is shared: wall time waits too).
+#[allow(dead_code)] // each example is its own crate; queries times by the wall
+pub fn cpu_s() -> f64 {
+    std::fs::read_to_string("/proc/thread-self/schedstat")
+        .ok()
+        .and_then(|s| s.split_whitespace().next()?.parse::<f64>().ok())
+        .map_or(0.0, |ns| ns / 1e9)
+}
