@@ -181,15 +181,17 @@ impl RawSurface {
     /// bytes, or undefined. `options_json`: `JsSurfaceOptions`.
     #[wasm_bindgen(js_name = fromBytes)]
     pub fn from_bytes(
-        bytes: &[u8],
+        bytes: Vec<u8>,
         resolve: &js_sys::Function,
         options_json: &str,
     ) -> JsResult<RawSurface> {
         let options = JsSurfaceOptions::parse(options_json)?;
         let resolver = |request: BufferRequest| call_resolver(resolve, request);
-        let soup = load::load(bytes, &resolver, &options.limits()?)?;
+        let soup = load::load(&bytes, &resolver, &options.limits()?)?;
+        // The file's bytes are done with: the build reuses their memory.
+        drop(bytes);
         Ok(RawSurface {
-            inner: Rc::new(Surface::new(&soup, &options.surface()?)?),
+            inner: Rc::new(Surface::from_soup(soup, &options.surface()?)?),
         })
     }
 

@@ -8,8 +8,11 @@
 use super::buffers::Buffers;
 use super::{gltf_mesh, gltf_scene, LoadLimits, Resolver, TriangleSoup};
 use crate::error::{Error, Result};
+use glam::DMat4;
 use gltf::binary::{ChunkType, Error as GlbError};
+use gltf::json::validation::Checked::Valid;
 use gltf::json::Root;
+use gltf::mesh::Semantic;
 use serde_json::Value;
 use std::borrow::Cow;
 
@@ -26,10 +29,51 @@ pub(super) fn load(bytes: &[u8], resolver: Resolver, limits: &LoadLimits) -> Res
     let mut buffers = Buffers::new(&doc, bin.as_deref(), resolver);
     let mut meshes = gltf_mesh::Meshes::new(&mut buffers, limits);
     let mut soup = TriangleSoup::default();
-    for (mesh, world) in gltf_scene::instances(&doc)? {
+    let instances = gltf_scene::instances(&doc)?;
+    if let Some(bin) = bin.as_deref() {
+        let triangles = declared_triangles(&doc, &instances, bin.len());
+        crate::surface::reserve_memory(triangles.min(limits.max_triangles));
+    }
+    for (mesh, world) in instances {
         meshes.add(&mesh, world, &mut soup)?;
     }
     Ok(soup)
+}
+
+/// The triangles the instances' primitives declare (index or vertex counts / 3), to
+/// reserve memory before they are read: counts no BIN chunk of `bin_len` bytes could
+/// hold are left out (they fail when read).
+fn declared_triangles(
+    doc: &gltf::Document,
+    instances: &[(gltf::Mesh, DMat4)],
+    bin_len: usize,
+) -> usize {
+    let accessors = &doc.as_json().accessors;
+    let count = |a: usize| {
+        let n = accessors.get(a).map_or(0, |a| a.count.0);
+        usize::try_from(n)
+            .ok()
+            .filter(|&n| n <= bin_len)
+            .unwrap_or(0)
+    };
+    let position = Valid(Semantic::Positions);
+    let primitive = |p: &gltf::json::mesh::Primitive| match p.indices {
+        Some(i) => count(i.value()),
+        None => p.attributes.get(&position).map_or(0, |a| count(a.value())),
+    };
+    let meshes = &doc.as_json().meshes;
+    let mesh = |m: &gltf::Mesh| {
+        let primitives = meshes.get(m.index()).map(|m| m.primitives.iter());
+        primitives
+            .into_iter()
+            .flatten()
+            .map(|p| primitive(p) / 3)
+            .fold(0, usize::saturating_add)
+    };
+    instances
+        .iter()
+        .map(|(m, _)| mesh(m))
+        .fold(0, usize::saturating_add)
 }
 
 /// An external buffer file a glTF names, for hosts that fetch files first.

@@ -53,7 +53,9 @@ impl<'b, 'a> Meshes<'b, 'a> {
             let position = prim.attributes.get(&Valid(Semantic::Positions));
             let position =
                 position.ok_or_else(|| Error::invalid(format!("{} has no POSITION", what())))?;
+            let mut laps = crate::surface::Laps::start();
             let positions = self.positions(position.value())?;
+            laps.lap("  positions");
             let order = match prim.indices {
                 Some(i) => self.indices(i.value())?,
                 None => Rc::new((0..positions.len() as u32).collect()),
@@ -65,9 +67,12 @@ impl<'b, 'a> Meshes<'b, 'a> {
                     positions.len()
                 )));
             }
+            laps.lap("  indices");
             let triangles = triangles(mode, &order);
+            laps.lap("  triangles");
             check_size(soup.triangles.len() + triangles.len(), self.limits)?;
             append(soup, &positions, triangles, world);
+            laps.lap("  append");
             soup.stats.primitives += 1;
         }
         Ok(())

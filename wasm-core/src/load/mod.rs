@@ -101,13 +101,17 @@ impl Default for LoadLimits {
 
 /// Reads any supported model. `resolver` is asked for external glTF buffers.
 pub fn load(bytes: &[u8], resolver: Resolver, limits: &LoadLimits) -> Result<TriangleSoup> {
+    let mut laps = crate::surface::Laps::start();
     let soup = match detect_format(bytes)? {
         Format::Glb | Format::GltfJson => gltf::load(bytes, resolver, limits)?,
         Format::StlBinary | Format::StlAscii => stl::load(bytes)?,
         Format::Obj => obj::load(bytes)?,
     };
+    laps.lap("read");
     check_size(soup.triangles.len(), limits)?;
-    validate(soup)
+    let soup = validate(soup);
+    laps.lap("validate");
+    soup
 }
 
 /// Refuses a model past `limits.max_triangles`, naming the option that raises it.

@@ -151,17 +151,26 @@ fn weld_all<const PACKED: bool>(welder: &mut Welder, used_ids: &[u32], welded_id
     });
 }
 
-/// Bytes per triangle the build below allocates, at least (measured on large models).
-const BUILD_BYTES_PER_TRIANGLE: usize = 160;
+/// WASM memory a load of a model needs at its peak, per triangle, at least
+/// (measured on large models: file, soup and surface together).
+const LOAD_BYTES_PER_TRIANGLE: usize = 200;
 
-/// Grows WASM memory once for the whole build: freed at once, the block stays with
-/// the allocator for the build's vectors. Else memory grows dozens of times, each
-/// grow costing milliseconds in V8. (Native allocators need no such help.)
-fn reserve_memory(triangles: usize) {
-    if cfg!(target_arch = "wasm32") {
-        let bytes = triangles.saturating_mul(BUILD_BYTES_PER_TRIANGLE);
-        drop(std::hint::black_box(Vec::<u8>::with_capacity(bytes)));
+/// Grows WASM memory once for a whole load of `triangles`: to what its peak needs in
+/// all, unless it holds that already. The block, freed at once, stays with the
+/// allocator for the load's vectors. Else memory grows dozens of times, each grow
+/// costing milliseconds in V8 (and a garbage collection for the external memory).
+/// Native allocators need no such help.
+pub(crate) fn reserve_memory(triangles: usize) {
+    #[cfg(target_arch = "wasm32")]
+    {
+        let held = core::arch::wasm32::memory_size(0).saturating_mul(1 << 16);
+        let bytes = triangles.saturating_mul(LOAD_BYTES_PER_TRIANGLE);
+        if bytes > held {
+            drop(std::hint::black_box(Vec::<u8>::with_capacity(bytes - held)));
+        }
     }
+    #[cfg(not(target_arch = "wasm32"))]
+    let _ = triangles;
 }
 
 /// The triangles less any repeat of an earlier one (the same three vertices, either

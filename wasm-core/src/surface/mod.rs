@@ -6,6 +6,7 @@
 
 mod adjacency;
 mod build;
+pub(crate) use build::reserve_memory;
 mod bvh;
 mod chunks;
 pub(crate) use chunks::{chunked, first_bad, gathered};
@@ -13,6 +14,7 @@ mod fasthash;
 mod parts;
 pub use parts::{Adoption, SurfaceParts};
 mod phase;
+pub(crate) use phase::Laps;
 mod point;
 mod radix;
 mod ray;
@@ -177,9 +179,31 @@ pub struct Surface {
 
 impl Surface {
     pub fn new(soup: &TriangleSoup, options: &SurfaceOptions) -> Result<Surface> {
-        let mut laps = phase::Laps::start();
         let faces = build::weld_and_clean(soup, options)?;
-        laps.lap("weld + clean");
+        Self::from_faces(
+            faces,
+            soup.stats.skipped_primitives,
+            soup.stored_precision,
+            options,
+        )
+    }
+
+    /// `new`, the soup dropped once welded: the rest of the build reuses its memory
+    /// (fresh WASM memory costs a page fault per 4 KiB at first touch).
+    pub fn from_soup(soup: TriangleSoup, options: &SurfaceOptions) -> Result<Surface> {
+        let faces = build::weld_and_clean(&soup, options)?;
+        let (skipped, stored_precision) = (soup.stats.skipped_primitives, soup.stored_precision);
+        drop(soup);
+        Self::from_faces(faces, skipped, stored_precision, options)
+    }
+
+    fn from_faces(
+        faces: build::Faces,
+        skipped_primitives: u32,
+        stored_precision: f64,
+        options: &SurfaceOptions,
+    ) -> Result<Surface> {
+        let mut laps = phase::Laps::start();
         let (mut positions, triangles) = (faces.positions, faces.triangles);
         let (mut min, mut max) = bounds(&positions);
         let (unit, guessed) = options.units.resolve((max - min).length());
@@ -226,7 +250,7 @@ impl Surface {
             boundary_edges: adjacency.boundary_edges,
             non_manifold_edges: adjacency.non_manifold_edges,
             degenerate_triangles: faces.dropped,
-            skipped_primitives: soup.stats.skipped_primitives,
+            skipped_primitives,
             bbox: BoundingBox {
                 min: min.to_array(),
                 max: max.to_array(),
@@ -234,7 +258,7 @@ impl Surface {
             units: unit,
             units_guessed: guessed,
             meters_per_unit: meters,
-            warnings: precision_warning(soup.stored_precision * meters, (max - min).length())
+            warnings: precision_warning(stored_precision * meters, (max - min).length())
                 .into_iter()
                 .collect(),
         };

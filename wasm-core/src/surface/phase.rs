@@ -1,11 +1,11 @@
-//! Phase timers for profiling the build (the `profile` feature, native only):
-//! each `lap` prints the time since the previous one to stderr. Without the
-//! feature they compile to nothing.
+//! Phase timers for profiling the build (the `profile` feature): each `lap` prints
+//! the time since the previous one (stderr natively, the console in WASM, timed by
+//! `performance.now`). Without the feature they compile to nothing.
 
-#[cfg(feature = "profile")]
+#[cfg(all(feature = "profile", not(target_arch = "wasm32")))]
 pub(crate) struct Laps(std::time::Instant);
 
-#[cfg(feature = "profile")]
+#[cfg(all(feature = "profile", not(target_arch = "wasm32")))]
 impl Laps {
     pub(crate) fn start() -> Self {
         Self(std::time::Instant::now())
@@ -16,6 +16,37 @@ impl Laps {
             self.0.elapsed().as_secs_f64() * 1e3
         );
         self.0 = std::time::Instant::now();
+    }
+}
+
+#[cfg(all(feature = "profile", target_arch = "wasm32"))]
+mod js {
+    use wasm_bindgen::prelude::*;
+    #[wasm_bindgen]
+    extern "C" {
+        #[wasm_bindgen(js_namespace = performance)]
+        pub fn now() -> f64;
+        #[wasm_bindgen(js_namespace = console)]
+        pub fn log(line: &str);
+    }
+}
+
+#[cfg(all(feature = "profile", target_arch = "wasm32"))]
+pub(crate) struct Laps(f64);
+
+#[cfg(all(feature = "profile", target_arch = "wasm32"))]
+impl Laps {
+    pub(crate) fn start() -> Self {
+        Self(js::now())
+    }
+    pub(crate) fn lap(&mut self, phase: &str) {
+        let now = js::now();
+        let mib = core::arch::wasm32::memory_size(0) as f64 / 16.0;
+        js::log(&format!(
+            "phase {phase}: {:.1} ms ({mib:.0} MiB)",
+            now - self.0
+        ));
+        self.0 = js::now();
     }
 }
 
