@@ -60,18 +60,31 @@ impl<'b, 'a> Meshes<'b, 'a> {
                 Some(i) => self.indices(i.value())?,
                 None => Rc::new((0..positions.len() as u32).collect()),
             };
-            if let Some((_, bad)) = first_bad(&order, |v| v as usize >= positions.len()) {
+            laps.lap("  indices");
+            // A list's triangles, the vertices they use and the range check in one pass.
+            let listed = match mode {
+                Mode::Triangles => triangle_list(&order, positions.len()),
+                _ => None,
+            };
+            let in_range =
+                listed.is_some() || first_bad(&order, |v| v as usize >= positions.len()).is_none();
+            if !in_range {
+                let bad =
+                    first_bad(&order, |v| v as usize >= positions.len()).map_or(0, |(_, v)| v);
                 return Err(Error::invalid(format!(
                     "{}: index {bad} out of range (primitive has {} vertices)",
                     what(),
                     positions.len()
                 )));
             }
-            laps.lap("  indices");
-            let triangles = triangles(mode, &order);
+            let (triangles, used) = match listed {
+                Some((triangles, used)) => (triangles, Some(used)),
+                None => (triangles(mode, &order), None),
+            };
             laps.lap("  triangles");
             check_size(soup.triangles.len() + triangles.len(), self.limits)?;
-            append(soup, &positions, triangles, world);
+            let used = used.unwrap_or_else(|| used_vertices(positions.len(), &triangles));
+            append(soup, &positions, triangles, &used, world);
             laps.lap("  append");
             soup.stats.primitives += 1;
         }
@@ -124,6 +137,34 @@ fn triangles(mode: Mode, order: &[u32]) -> Vec<[u32; 3]> {
     }
 }
 
+/// A TRIANGLES primitive's corner triples and the vertices they use (sorted), when
+/// every index is below `vertices` and the accessor is not much larger than the
+/// primitive (else `None`: `triangles` and `used_vertices` do it in two passes).
+fn triangle_list(order: &[u32], vertices: usize) -> Option<(Vec<[u32; 3]>, Vec<u32>)> {
+    if vertices > 8 * (order.len() / 3) + 1024 {
+        return None;
+    }
+    let mut flags = vec![false; vertices];
+    let mut triangles = Vec::with_capacity(order.len() / 3);
+    let mut in_range = true;
+    chunked(order.len() / 3, |range| {
+        let part = order
+            .get(range.start * 3..range.end * 3)
+            .unwrap_or_default();
+        for t in part.chunks_exact(3).filter_map(triple) {
+            for v in t {
+                match flags.get_mut(v as usize) {
+                    Some(flag) => *flag = true,
+                    None => in_range = false,
+                }
+            }
+            triangles.push(t);
+        }
+    });
+    let ids = flags.iter().enumerate().filter(|(_, &u)| u);
+    in_range.then(|| (triangles, gathered(ids.map(|(v, _)| v as u32))))
+}
+
 /// A chunk of three as an array.
 pub(super) fn triple<T: Copy>(chunk: &[T]) -> Option<[T; 3]> {
     chunk.try_into().ok()
@@ -133,14 +174,20 @@ pub(super) fn triple<T: Copy>(chunk: &[T]) -> Option<[T; 3]> {
 /// uses them all keeps its numbering) in world space, and the triangles
 /// renumbered to them. A mirroring transform turns faces inside out; swapping
 /// two corners keeps them outward.
-fn append(soup: &mut TriangleSoup, positions: &[Vec3], triangles: Vec<[u32; 3]>, world: DMat4) {
+/// `used`: the vertex ids `triangles` use, sorted (`used_vertices`).
+fn append(
+    soup: &mut TriangleSoup,
+    positions: &[Vec3],
+    triangles: Vec<[u32; 3]>,
+    used: &[u32],
+    world: DMat4,
+) {
     let flip = world.determinant() < 0.0;
     let scale = [world.x_axis, world.y_axis, world.z_axis]
         .map(|axis| axis.truncate().length())
         .into_iter()
         .fold(0.0, f64::max);
     let base = soup.positions.len() as u32;
-    let used = used_vertices(positions.len(), &triangles);
     // Every vertex used: the ids stay (the sorted used ids are 0, 1, 2, ...).
     let identity = used.len() == positions.len();
     soup.positions.reserve(used.len());

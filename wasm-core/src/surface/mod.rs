@@ -231,18 +231,19 @@ impl Surface {
                 }
             }
         });
-        // Inconsistent winding can cancel a vertex's sum; fall back to any face normal.
-        let mut vertex_normals = Vec::with_capacity(vertex_sums.len());
-        chunks::chunked(vertex_sums.len(), |range| {
+        // Inconsistent winding can cancel a vertex's sum; fall back to any face normal
+        // (looked up only then: a random read per vertex otherwise). Normalized in place.
+        let mut vertex_normals = vertex_sums;
+        chunks::chunked(vertex_normals.len(), |range| {
             let first = range.start;
-            let sums = vertex_sums.get(range).unwrap_or_default().iter();
-            vertex_normals.extend(sums.enumerate().map(|(i, sum)| {
-                let faces = adjacency.vertex_faces.row((first + i) as u32);
-                let fallback = faces.first().and_then(|&f| face_normals.get(f as usize));
-                sum.try_normalize()
-                    .or(fallback.copied())
-                    .unwrap_or(DVec3::Y)
-            }));
+            let sums = vertex_normals.get_mut(range).unwrap_or_default().iter_mut();
+            for (i, sum) in sums.enumerate() {
+                *sum = sum.try_normalize().unwrap_or_else(|| {
+                    let faces = adjacency.vertex_faces.row((first + i) as u32);
+                    let fallback = faces.first().and_then(|&f| face_normals.get(f as usize));
+                    fallback.copied().unwrap_or(DVec3::Y)
+                });
+            }
         });
         let info = SurfaceInfo {
             triangles: triangles.len() as u32,
