@@ -177,7 +177,7 @@ pub(crate) fn reserve_memory(triangles: usize) {
 /// The triangles less any repeat of an earlier one (the same three vertices, either
 /// winding): a duplicate adds nothing the walk can use and would make its edges
 /// look non-manifold. Hash-free: a counting sort groups the faces by their lowest
-/// vertex, and only each (small) group is sorted by the other two. `offsets`
+/// vertex, and only each (small) group is compared by the other two. `offsets`
 /// holds, at `[v + 1]`, how many of the triangles have `v` as their lowest vertex
 /// (counted as the triangles were made).
 fn without_duplicates(triangles: Vec<[u32; 3]>, mut offsets: Vec<u32>) -> Vec<[u32; 3]> {
@@ -187,42 +187,50 @@ fn without_duplicates(triangles: Vec<[u32; 3]>, mut offsets: Vec<u32>) -> Vec<[u
         k.sort_unstable();
         k
     };
+    // The two upper vertices of a face, packed: its key within its group.
+    let key = |f: u32| {
+        let [_, b, c] = sorted(triangles.get(f as usize).unwrap_or(&[0; 3]));
+        (u64::from(b) << 32) | u64::from(c)
+    };
     running_totals(&mut offsets);
-    // Per group: (the two upper vertices, packed; the face), filled in face order.
-    let mut groups = vec![(0u64, 0u32); triangles.len()];
-    let mut fill = offsets.clone();
+    // Each group's faces, in face order (4 bytes a face: the keys are read again
+    // from the faces, only for groups of two or more). `offsets[v]` is the fill
+    // cursor of group v, and ends as its end: group v starts where v - 1 ends.
+    let mut groups = vec![0u32; triangles.len()];
     chunked(triangles.len(), |range| {
         let first = range.start;
         for (i, t) in triangles.get(range).unwrap_or_default().iter().enumerate() {
-            let [a, b, c] = sorted(t);
-            if let Some(at) = fill.get_mut(a as usize) {
+            let [a, _, _] = sorted(t);
+            if let Some(at) = offsets.get_mut(a as usize) {
                 if let Some(slot) = groups.get_mut(*at as usize) {
-                    *slot = ((u64::from(b) << 32) | u64::from(c), (first + i) as u32);
+                    *slot = (first + i) as u32;
                 }
                 *at += 1;
             }
         }
     });
     let mut repeats = Vec::new();
+    let mut large: Vec<(u64, u32)> = Vec::new();
     chunked(vertices, |range| {
         for v in range {
-            let (Some(&start), Some(&end)) = (offsets.get(v), offsets.get(v + 1)) else {
+            let start = match v {
+                0 => Some(0),
+                _ => offsets.get(v - 1).copied(),
+            };
+            let (Some(start), Some(&end)) = (start, offsets.get(v)) else {
                 continue;
             };
-            let Some(group) = groups.get_mut(start as usize..end as usize) else {
+            let Some(group) = groups.get(start as usize..end as usize) else {
                 continue;
             };
-            if group.len() < 2 {
-                continue;
-            }
-            // By key, then face: the first of each key is the earliest face.
-            sort_small(group);
-            for pair in group.windows(2) {
-                if let &[(k0, _), (k1, later)] = pair {
-                    if k0 == k1 {
-                        repeats.push(later);
+            match group {
+                [] | [_] => {}
+                &[f, g] => {
+                    if key(f) == key(g) {
+                        repeats.push(g);
                     }
                 }
+                _ => repeats_of(group, key, &mut large, &mut repeats),
             }
         }
     });
@@ -242,18 +250,37 @@ fn without_duplicates(triangles: Vec<[u32; 3]>, mut offsets: Vec<u32>) -> Vec<[u
         .collect()
 }
 
-/// Sorts a group of faces, most of which hold two or three: an insertion sort in
-/// line for those (a call per group to the library sort shows in WASM profiles).
-fn sort_small(group: &mut [(u64, u32)]) {
-    if group.len() > 8 {
-        group.sort_unstable();
+/// The faces of a group (in face order) that repeat the key of an earlier one,
+/// pushed to `repeats`. Small groups compare each face with the earlier ones;
+/// larger ones sort (key, face) pairs in `scratch`.
+fn repeats_of(
+    group: &[u32],
+    key: impl Fn(u32) -> u64,
+    scratch: &mut Vec<(u64, u32)>,
+    repeats: &mut Vec<u32>,
+) {
+    if group.len() <= 8 {
+        let mut keys = [0u64; 8];
+        for (j, &f) in group.iter().enumerate() {
+            let k = key(f);
+            if keys.get(..j).is_some_and(|earlier| earlier.contains(&k)) {
+                repeats.push(f);
+            }
+            if let Some(slot) = keys.get_mut(j) {
+                *slot = k;
+            }
+        }
         return;
     }
-    for i in 1..group.len() {
-        let mut j = i;
-        while j > 0 && group.get(j - 1) > group.get(j) {
-            group.swap(j - 1, j);
-            j -= 1;
+    scratch.clear();
+    scratch.extend(group.iter().map(|&f| (key(f), f)));
+    // By key, then face: the first of each key is the earliest face.
+    scratch.sort_unstable();
+    for pair in scratch.windows(2) {
+        if let &[(k0, _), (k1, later)] = pair {
+            if k0 == k1 {
+                repeats.push(later);
+            }
         }
     }
 }

@@ -108,6 +108,36 @@ fn duplicate_faces_are_dropped_so_the_edge_stays_manifold() {
     assert_eq!(s.info().boundary_edges, 4);
 }
 
+/// A fan of `n` triangles around vertex 0 (its lowest vertex in every face).
+fn fan(n: u32) -> (Vec<DVec3>, Vec<[u32; 3]>) {
+    let mut positions = vec![v(0.0, 0.0, 0.0)];
+    for i in 0..=n {
+        let a = f64::from(i) * 0.1;
+        positions.push(v(a.cos(), 0.0, a.sin()));
+    }
+    (positions, (1..=n).map(|i| [0, i, i + 1]).collect())
+}
+
+#[test]
+fn duplicates_around_a_busy_vertex_are_dropped_and_the_first_copy_kept() {
+    // Groups of 5 (compared face by face) and of 14 (sorted) around vertex 0.
+    for n in [2u32, 11] {
+        let (positions, mut triangles) = fan(n);
+        triangles.insert(1, [0, 2, 1]); // face 0 again, other winding: dropped
+        triangles.push([2, 0, 3]); // face 1 again, rotated: dropped
+        triangles.push([1, 0, 2]); // face 0 a third time: dropped
+        let s = surface(&soup(&positions, &triangles));
+        assert_eq!(s.info().triangles, n, "fan of {n}");
+        assert_eq!(s.info().degenerate_triangles, 3, "fan of {n}");
+        assert_eq!(s.info().non_manifold_edges, 0, "fan of {n}");
+        // The kept faces are the fan's, in order, with their own winding.
+        let kept: Vec<[u32; 3]> = (0..n).map(|f| s.triangle(f)).collect();
+        let first = kept.first().copied();
+        assert_eq!(first.map(|t| s.position(t[1])), Some(v(1.0, 0.0, 0.0)));
+        assert!(kept.iter().all(|t| t[0] == 0));
+    }
+}
+
 #[test]
 fn every_triangle_degenerate_is_an_invalid_model() {
     let positions = [v(0.0, 0.0, 0.0), v(1.0, 0.0, 0.0), v(2.0, 0.0, 0.0)];
