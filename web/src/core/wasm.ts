@@ -11,10 +11,22 @@ let memory: WebAssembly.Memory | undefined;
  * glue; in node pass the bytes (see `./node.ts`).
  */
 export function initCore(wasm?: BufferSource | URL | Response): Promise<void> {
-  ready ??= init(wasm === undefined ? undefined : { module_or_path: wasm }).then((exports) => {
+  ready ??= start(wasm).then((exports) => {
     memory = exports.memory;
   });
   return ready;
+}
+
+/**
+ * Bytes are compiled here (off the main thread) and instantiated by `initSync`: the
+ * glue's own path tests `typeof Response` and `Request` first, which in node loads its
+ * whole fetch implementation (some 25 ms of a cold start).
+ */
+async function start(wasm?: BufferSource | URL | Response): Promise<raw.InitOutput> {
+  if (wasm instanceof ArrayBuffer || ArrayBuffer.isView(wasm)) {
+    return raw.initSync({ module: await WebAssembly.compile(wasm) });
+  }
+  return init(wasm === undefined ? undefined : { module_or_path: wasm });
 }
 
 /** Bytes of WASM memory in use (it grows, never shrinks): for memory checks. */
