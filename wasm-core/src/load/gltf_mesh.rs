@@ -207,11 +207,14 @@ fn append(
     let small = positions.len() <= 8 * triangles.len() + 1024;
     let table: Option<Vec<u32>> = (small && !identity).then(|| {
         let mut table = vec![0u32; positions.len()];
-        for (i, &v) in used.iter().enumerate() {
-            if let Some(slot) = table.get_mut(v as usize) {
-                *slot = i as u32;
+        chunked(used.len(), |range| {
+            let first = range.start;
+            for (i, &v) in used.get(range).unwrap_or_default().iter().enumerate() {
+                if let Some(slot) = table.get_mut(v as usize) {
+                    *slot = (first + i) as u32;
+                }
             }
-        }
+        });
         table
     });
     let new_id = |v: u32| {
@@ -221,21 +224,31 @@ fn append(
             None => used.binary_search(&v).unwrap_or_default() as u32,
         }
     };
-    if identity && base == 0 && !flip && soup.triangles.is_empty() {
+    let renumbered = |t: &[u32; 3]| {
+        let [a, b, c] = t.map(new_id);
+        if flip {
+            [a, c, b]
+        } else {
+            [a, b, c]
+        }
+    };
+    if soup.triangles.is_empty() {
+        // The first primitive's triangles become the soup's, renumbered in place.
+        let mut triangles = triangles;
+        if !identity || base != 0 || flip {
+            chunked(triangles.len(), |range| {
+                for t in triangles.get_mut(range).unwrap_or_default() {
+                    *t = renumbered(t);
+                }
+            });
+        }
         soup.triangles = triangles;
         return;
     }
     soup.triangles.reserve(triangles.len());
     chunked(triangles.len(), |range| {
         let part = triangles.get(range).unwrap_or_default();
-        soup.triangles.extend(part.iter().map(|t| {
-            let [a, b, c] = t.map(new_id);
-            if flip {
-                [a, c, b]
-            } else {
-                [a, b, c]
-            }
-        }));
+        soup.triangles.extend(part.iter().map(renumbered));
     });
 }
 
