@@ -80,6 +80,50 @@ pub(super) fn indices(buffers: &mut Buffers, index: usize) -> Result<Vec<u32>> {
     })
 }
 
+/// A TRIANGLES primitive's indices (u16 or u32 in a plain buffer view) read straight
+/// into corner triples, trailing indices dropped; `None` when gltf's reader is
+/// needed (`indices`, which also says what is wrong with a bad accessor).
+pub(super) fn index_triples(buffers: &mut Buffers, index: usize) -> Result<Option<Vec<[u32; 3]>>> {
+    let Some(acc) = check(buffers, index, Dimensions::Scalar)? else {
+        return Ok(Some(Vec::new()));
+    };
+    let triples = acc.count() / 3;
+    Ok(match acc.data_type() {
+        DataType::U32 => direct(buffers, &acc, 4)?
+            .map(|(bytes, stride)| corner_triples(bytes, stride, triples, u32::from_le_bytes)),
+        DataType::U16 => direct(buffers, &acc, 2)?.map(|(bytes, stride)| {
+            corner_triples(bytes, stride, triples, |b| u32::from(u16::from_le_bytes(b)))
+        }),
+        _ => None,
+    })
+}
+
+/// `triples` triples of `N`-byte indices, `stride` apart in `bytes` (checked), made
+/// by `make`, in chunks.
+fn corner_triples<const N: usize>(
+    bytes: &[u8],
+    stride: usize,
+    triples: usize,
+    make: impl Fn([u8; N]) -> u32,
+) -> Vec<[u32; 3]> {
+    let index = |at: usize| {
+        let element = bytes.get(at..at + N);
+        element.and_then(|b| <[u8; N]>::try_from(b).ok()).map(&make)
+    };
+    let mut out = Vec::with_capacity(triples);
+    chunked(triples, |range| {
+        for t in range {
+            let at = 3 * t * stride;
+            if let (Some(a), Some(b), Some(c)) =
+                (index(at), index(at + stride), index(at + 2 * stride))
+            {
+                out.push([a, b, c]);
+            }
+        }
+    });
+    out
+}
+
 /// The bytes (from the first element on) and stride of a checked accessor read
 /// straight from its buffer view, when gltf would do no more (no sparse values):
 /// read here, element by element, in place of gltf's slower item iterator.

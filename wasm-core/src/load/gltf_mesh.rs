@@ -56,39 +56,49 @@ impl<'b, 'a> Meshes<'b, 'a> {
             let mut laps = crate::surface::Laps::start();
             let positions = self.positions(position.value())?;
             laps.lap("  positions");
-            let order = match prim.indices {
-                Some(i) => self.indices(i.value())?,
-                None => Rc::new((0..positions.len() as u32).collect()),
-            };
-            laps.lap("  indices");
-            // A list's triangles, the vertices they use and the range check in one pass.
-            let listed = match mode {
-                Mode::Triangles => triangle_list(&order, positions.len()),
+            // A list's triangles straight from the file where they can be read so.
+            let direct = match (mode, prim.indices) {
+                (Mode::Triangles, Some(i)) => accessor::index_triples(self.buffers, i.value())?,
                 _ => None,
             };
-            let in_range =
-                listed.is_some() || first_bad(&order, |v| v as usize >= positions.len()).is_none();
-            if !in_range {
-                let bad =
-                    first_bad(&order, |v| v as usize >= positions.len()).map_or(0, |(_, v)| v);
-                return Err(Error::invalid(format!(
-                    "{}: index {bad} out of range (primitive has {} vertices)",
-                    what(),
-                    positions.len()
-                )));
-            }
+            let listed = direct.and_then(|triples| used_by(triples, positions.len()));
+            laps.lap("  indices");
             let (triangles, used) = match listed {
-                Some((triangles, used)) => (triangles, Some(used)),
-                None => (triangles(mode, &order), None),
+                Some(listed) => listed,
+                None => self.triangles_of(prim, mode, &positions, what)?,
             };
             laps.lap("  triangles");
             check_size(soup.triangles.len() + triangles.len(), self.limits)?;
-            let used = used.unwrap_or_else(|| used_vertices(positions.len(), &triangles));
             append(soup, &positions, triangles, &used, world);
             laps.lap("  append");
             soup.stats.primitives += 1;
         }
         Ok(())
+    }
+
+    /// A primitive's triangles and the vertices they use (sorted), by way of its
+    /// index list (gltf's reader, cached per accessor), checked against `positions`.
+    fn triangles_of(
+        &mut self,
+        prim: &gltf::json::mesh::Primitive,
+        mode: Mode,
+        positions: &[Vec3],
+        what: impl Fn() -> String,
+    ) -> Result<(Vec<[u32; 3]>, Vec<u32>)> {
+        let order = match prim.indices {
+            Some(i) => self.indices(i.value())?,
+            None => Rc::new((0..positions.len() as u32).collect()),
+        };
+        if let Some((_, bad)) = first_bad(&order, |v| v as usize >= positions.len()) {
+            return Err(Error::invalid(format!(
+                "{}: index {bad} out of range (primitive has {} vertices)",
+                what(),
+                positions.len()
+            )));
+        }
+        let triangles = triangles(mode, &order);
+        let used = used_vertices(positions.len(), &triangles);
+        Ok((triangles, used))
     }
 
     fn positions(&mut self, accessor: usize) -> Result<Rc<Vec<Vec3>>> {
@@ -137,28 +147,21 @@ fn triangles(mode: Mode, order: &[u32]) -> Vec<[u32; 3]> {
     }
 }
 
-/// A TRIANGLES primitive's corner triples and the vertices they use (sorted), when
-/// every index is below `vertices` and the accessor is not much larger than the
-/// primitive (else `None`: `triangles` and `used_vertices` do it in two passes).
-fn triangle_list(order: &[u32], vertices: usize) -> Option<(Vec<[u32; 3]>, Vec<u32>)> {
-    if vertices > 8 * (order.len() / 3) + 1024 {
+/// Triangles with the vertices they use (sorted), in one pass, when every index is
+/// below `vertices` and the accessor is not much larger than the primitive (else
+/// `None`: `Meshes::triangles_of` checks and collects them the long way).
+fn used_by(triangles: Vec<[u32; 3]>, vertices: usize) -> Option<(Vec<[u32; 3]>, Vec<u32>)> {
+    if vertices > 8 * triangles.len() + 1024 {
         return None;
     }
     let mut flags = vec![false; vertices];
-    let mut triangles = Vec::with_capacity(order.len() / 3);
     let mut in_range = true;
-    chunked(order.len() / 3, |range| {
-        let part = order
-            .get(range.start * 3..range.end * 3)
-            .unwrap_or_default();
-        for t in part.chunks_exact(3).filter_map(triple) {
-            for v in t {
-                match flags.get_mut(v as usize) {
-                    Some(flag) => *flag = true,
-                    None => in_range = false,
-                }
+    chunked(triangles.len(), |range| {
+        for &v in triangles.get(range).unwrap_or_default().iter().flatten() {
+            match flags.get_mut(v as usize) {
+                Some(flag) => *flag = true,
+                None => in_range = false,
             }
-            triangles.push(t);
         }
     });
     let ids = flags.iter().enumerate().filter(|(_, &u)| u);
