@@ -102,14 +102,18 @@ impl Default for LoadLimits {
 /// Reads any supported model. `resolver` is asked for external glTF buffers.
 pub fn load(bytes: &[u8], resolver: Resolver, limits: &LoadLimits) -> Result<TriangleSoup> {
     let mut laps = crate::surface::Laps::start();
-    let soup = match detect_format(bytes)? {
+    let format = detect_format(bytes)?;
+    let soup = match format {
         Format::Glb | Format::GltfJson => gltf::load(bytes, resolver, limits)?,
         Format::StlBinary | Format::StlAscii => stl::load(bytes)?,
         Format::Obj => obj::load(bytes)?,
     };
     laps.lap("read");
     check_size(soup.triangles.len(), limits)?;
-    let soup = validate(soup);
+    // The glTF reader checks each primitive's indices and renumbers them into the
+    // soup's vertices: they need no second look.
+    let indexed = matches!(format, Format::Glb | Format::GltfJson);
+    let soup = validate(soup, !indexed);
     laps.lap("validate");
     soup
 }
@@ -156,7 +160,7 @@ pub fn from_arrays(positions: &[f32], indices: &[u32]) -> Result<TriangleSoup> {
         },
         stored_precision: stored_precision(positions.chunks_exact(3), 1.0),
     };
-    validate(soup)
+    validate(soup, true)
 }
 
 /// The coarsest f32 spacing among xyz triples, times `scale`.
@@ -204,8 +208,9 @@ pub fn detect_format(bytes: &[u8]) -> Result<Format> {
     Err(Error::format(message))
 }
 
-/// The checks every format shares: triangles exist, indices in range, positions finite.
-fn validate(soup: TriangleSoup) -> Result<TriangleSoup> {
+/// The checks every format shares: triangles exist, indices in range (unless the
+/// reader has made sure: `check_indices` false), positions finite.
+fn validate(soup: TriangleSoup, check_indices: bool) -> Result<TriangleSoup> {
     if soup.triangles.is_empty() {
         let mut message = String::from("model has no triangles");
         let skipped = soup.stats.skipped_primitives;
@@ -222,6 +227,9 @@ fn validate(soup: TriangleSoup) -> Result<TriangleSoup> {
         return Err(Error::invalid(format!(
             "position {i} is not finite ({what})"
         )));
+    }
+    if !check_indices {
+        return Ok(soup);
     }
     let n = soup.positions.len();
     let out = |v: u32| v as usize >= n;
