@@ -93,8 +93,9 @@ fn number_edges(vertex_count: usize, triangles: &[[u32; 3]]) -> Numbered {
     let total = running_totals(&mut offsets);
     // Per vertex: its bucket's start and (growing) end side by side, one read for both.
     let mut buckets: Vec<(u32, u32)> = gathered(offsets.into_iter().map(|o| (o, o)));
-    // Per bucket: the upper vertex and edge id of each distinct edge found so far.
-    let mut uppers = vec![(0u32, 0u32); total as usize];
+    // Per bucket: the id of each distinct edge found so far (its upper vertex is in
+    // `edges`, most often still in cache: 4 bytes a half-edge here, not 8).
+    let mut uppers = vec![0u32; total as usize];
     let mut edges: Vec<Edge> = Vec::with_capacity(triangles.len() * 3 / 2 + 3);
     let mut ids = Vec::with_capacity(triangles.len());
     chunked(triangles.len(), |range| {
@@ -108,8 +109,9 @@ fn number_edges(vertex_count: usize, triangles: &[[u32; 3]]) -> Numbered {
                 let bucket = uppers
                     .get(*start as usize..*end as usize)
                     .unwrap_or_default();
-                match bucket.iter().find(|(upper, _)| *upper == hi) {
-                    Some(&(_, id)) => {
+                let upper = |id: u32| edges.get(id as usize).map(|e| e.vertices[1]);
+                match bucket.iter().find(|&&id| upper(id) == Some(hi)) {
+                    Some(&id) => {
                         // A second face, or a third (or more): non-manifold, faces kept
                         // until the edges are classified.
                         if let Some(edge) = edges.get_mut(id as usize) {
@@ -130,7 +132,7 @@ fn number_edges(vertex_count: usize, triangles: &[[u32; 3]]) -> Numbered {
                         count(&mut edge_rows, lo);
                         count(&mut edge_rows, hi);
                         if let Some(slot) = uppers.get_mut(*end as usize) {
-                            *slot = (hi, id);
+                            *slot = id;
                         }
                         *end += 1;
                         id
