@@ -20,20 +20,30 @@ impl Csr {
         rows_of: impl Fn(usize) -> [u32; K],
     ) -> Csr {
         let total = running_totals(&mut offsets);
-        let mut fill = offsets.clone();
+        let rows = offsets.len().saturating_sub(1);
         let mut items = vec![0u32; total as usize];
+        // Each row's start is its fill cursor and ends as the row's end (no copy of
+        // the offsets): shifted by one row, the ends are the starts again.
         chunked(count, |range| {
             for i in range {
                 for row in rows_of(i) {
-                    if let Some(slot) = fill.get_mut(row as usize) {
-                        if let Some(target) = items.get_mut(*slot as usize) {
-                            *target = i as u32;
-                        }
-                        *slot += 1;
+                    let Some(slot) = offsets
+                        .get_mut(row as usize)
+                        .filter(|_| (row as usize) < rows)
+                    else {
+                        continue;
+                    };
+                    if let Some(target) = items.get_mut(*slot as usize) {
+                        *target = i as u32;
                     }
+                    *slot += 1;
                 }
             }
         });
+        offsets.rotate_right(1);
+        if let Some(first) = offsets.first_mut() {
+            *first = 0;
+        }
         Csr { offsets, items }
     }
 
