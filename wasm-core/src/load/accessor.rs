@@ -111,6 +111,19 @@ fn corner_triples<const N: usize>(
         element.and_then(|b| <[u8; N]>::try_from(b).ok()).map(&make)
     };
     let mut out = Vec::with_capacity(triples);
+    if stride == N {
+        // Packed (the usual case): whole triples, no bounds check per index.
+        chunked(triples, |range| {
+            let part = bytes.get(range.start * 3 * N..range.end * 3 * N);
+            for t in part.unwrap_or_default().chunks_exact(3 * N) {
+                let (a, rest) = t.split_at(N);
+                let (b, c) = rest.split_at(N);
+                let index = |b: &[u8]| <[u8; N]>::try_from(b).map_or(0, &make);
+                out.push([index(a), index(b), index(c)]);
+            }
+        });
+        return out;
+    }
     chunked(triples, |range| {
         for t in range {
             let at = 3 * t * stride;
