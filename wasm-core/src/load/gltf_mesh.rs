@@ -67,7 +67,6 @@ impl<'b, 'a> Meshes<'b, 'a> {
                 Some(listed) => listed,
                 None => self.triangles_of(prim, mode, &positions, what)?,
             };
-            laps.lap("  triangles");
             check_size(soup.triangles.len() + triangles.len(), self.limits)?;
             append(soup, &positions, triangles, &used, world);
             laps.lap("  append");
