@@ -197,20 +197,25 @@ impl<'a> Welder<'a> {
         sorted: &[T],
         split: impl Fn(T) -> (u64, usize),
     ) -> (Vec<u64>, Vec<u32>, u64) {
-        let mut keys: Vec<u64> = Vec::new();
+        // At most a key per point: reserved once (untouched capacity costs nothing).
+        let mut keys: Vec<u64> = Vec::with_capacity(sorted.len());
         let mut rank = vec![0u32; self.points.len()];
         let (mut run, mut crowding) = (0u64, 0u64);
+        // The current key and its rank, kept in locals rather than read back from `keys`.
+        let (mut last, mut current) = (None, 0u32);
         chunked(sorted.len(), |range| {
             for &item in sorted.get(range).unwrap_or_default() {
                 let (key, i) = split(item);
-                if keys.last() != Some(&key) {
+                if last != Some(key) {
+                    current = keys.len() as u32;
                     keys.push(key);
+                    last = Some(key);
                     run = 0;
                 }
                 crowding += 2 * run + 1;
                 run += 1;
                 if let Some(r) = rank.get_mut(i) {
-                    *r = keys.len() as u32 - 1;
+                    *r = current;
                 }
             }
         });
