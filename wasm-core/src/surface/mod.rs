@@ -212,6 +212,11 @@ impl Surface {
             positions.iter_mut().for_each(|p| *p *= meters);
             (min, max) = bounds(&positions);
         }
+        // The BVH first: its build's scratch fits in what the weld freed, and the
+        // adjacency and normals come after it (a lower peak: 200 -> 175 MB of WASM
+        // memory on the 1M-triangle organ, each 4 KiB a page fault at first touch).
+        let bvh = Bvh::build(&positions, &triangles);
+        laps.lap("bvh");
         let adjacency = adjacency::build(positions.len(), &triangles);
         laps.lap("adjacency");
         let corners =
@@ -264,8 +269,6 @@ impl Surface {
                 .collect(),
         };
         laps.lap("normals + info");
-        let bvh = Bvh::build(&positions, &triangles);
-        laps.lap("bvh");
         Ok(Surface {
             bvh,
             scale: (max - min).length(),
