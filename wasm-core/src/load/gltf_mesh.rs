@@ -53,24 +53,51 @@ impl<'b, 'a> Meshes<'b, 'a> {
             let position = prim.attributes.get(&Valid(Semantic::Positions));
             let position =
                 position.ok_or_else(|| Error::invalid(format!("{} has no POSITION", what())))?;
+            let mut laps = crate::surface::Laps::start();
             let positions = self.positions(position.value())?;
-            let order = match prim.indices {
-                Some(i) => self.indices(i.value())?,
-                None => Rc::new((0..positions.len() as u32).collect()),
+            laps.lap("  positions");
+            // A list's triangles straight from the file where they can be read so.
+            let direct = match (mode, prim.indices) {
+                (Mode::Triangles, Some(i)) => accessor::index_triples(self.buffers, i.value())?,
+                _ => None,
             };
-            if let Some((_, bad)) = first_bad(&order, |v| v as usize >= positions.len()) {
-                return Err(Error::invalid(format!(
-                    "{}: index {bad} out of range (primitive has {} vertices)",
-                    what(),
-                    positions.len()
-                )));
-            }
-            let triangles = triangles(mode, &order);
+            let listed = direct.and_then(|triples| used_by(triples, positions.len()));
+            laps.lap("  indices");
+            let (triangles, used) = match listed {
+                Some(listed) => listed,
+                None => self.triangles_of(prim, mode, &positions, what)?,
+            };
             check_size(soup.triangles.len() + triangles.len(), self.limits)?;
-            append(soup, &positions, triangles, world);
+            append(soup, &positions, triangles, &used, world);
+            laps.lap("  append");
             soup.stats.primitives += 1;
         }
         Ok(())
+    }
+
+    /// A primitive's triangles and the vertices they use (sorted), by way of its
+    /// index list (gltf's reader, cached per accessor), checked against `positions`.
+    fn triangles_of(
+        &mut self,
+        prim: &gltf::json::mesh::Primitive,
+        mode: Mode,
+        positions: &[Vec3],
+        what: impl Fn() -> String,
+    ) -> Result<(Vec<[u32; 3]>, Vec<u32>)> {
+        let order = match prim.indices {
+            Some(i) => self.indices(i.value())?,
+            None => Rc::new((0..positions.len() as u32).collect()),
+        };
+        if let Some((_, bad)) = first_bad(&order, |v| v as usize >= positions.len()) {
+            return Err(Error::invalid(format!(
+                "{}: index {bad} out of range (primitive has {} vertices)",
+                what(),
+                positions.len()
+            )));
+        }
+        let triangles = triangles(mode, &order);
+        let used = used_vertices(positions.len(), &triangles);
+        Ok((triangles, used))
     }
 
     fn positions(&mut self, accessor: usize) -> Result<Rc<Vec<Vec3>>> {
@@ -119,6 +146,27 @@ fn triangles(mode: Mode, order: &[u32]) -> Vec<[u32; 3]> {
     }
 }
 
+/// Triangles with the vertices they use (sorted), in one pass, when every index is
+/// below `vertices` and the accessor is not much larger than the primitive (else
+/// `None`: `Meshes::triangles_of` checks and collects them the long way).
+fn used_by(triangles: Vec<[u32; 3]>, vertices: usize) -> Option<(Vec<[u32; 3]>, Vec<u32>)> {
+    if vertices > 8 * triangles.len() + 1024 {
+        return None;
+    }
+    let mut flags = vec![false; vertices];
+    let mut in_range = true;
+    chunked(triangles.len(), |range| {
+        for &v in triangles.get(range).unwrap_or_default().iter().flatten() {
+            match flags.get_mut(v as usize) {
+                Some(flag) => *flag = true,
+                None => in_range = false,
+            }
+        }
+    });
+    let ids = flags.iter().enumerate().filter(|(_, &u)| u);
+    in_range.then(|| (triangles, gathered(ids.map(|(v, _)| v as u32))))
+}
+
 /// A chunk of three as an array.
 pub(super) fn triple<T: Copy>(chunk: &[T]) -> Option<[T; 3]> {
     chunk.try_into().ok()
@@ -128,14 +176,20 @@ pub(super) fn triple<T: Copy>(chunk: &[T]) -> Option<[T; 3]> {
 /// uses them all keeps its numbering) in world space, and the triangles
 /// renumbered to them. A mirroring transform turns faces inside out; swapping
 /// two corners keeps them outward.
-fn append(soup: &mut TriangleSoup, positions: &[Vec3], triangles: Vec<[u32; 3]>, world: DMat4) {
+/// `used`: the vertex ids `triangles` use, sorted (`used_vertices`).
+fn append(
+    soup: &mut TriangleSoup,
+    positions: &[Vec3],
+    triangles: Vec<[u32; 3]>,
+    used: &[u32],
+    world: DMat4,
+) {
     let flip = world.determinant() < 0.0;
     let scale = [world.x_axis, world.y_axis, world.z_axis]
         .map(|axis| axis.truncate().length())
         .into_iter()
         .fold(0.0, f64::max);
     let base = soup.positions.len() as u32;
-    let used = used_vertices(positions.len(), &triangles);
     // Every vertex used: the ids stay (the sorted used ids are 0, 1, 2, ...).
     let identity = used.len() == positions.len();
     soup.positions.reserve(used.len());
@@ -155,11 +209,14 @@ fn append(soup: &mut TriangleSoup, positions: &[Vec3], triangles: Vec<[u32; 3]>,
     let small = positions.len() <= 8 * triangles.len() + 1024;
     let table: Option<Vec<u32>> = (small && !identity).then(|| {
         let mut table = vec![0u32; positions.len()];
-        for (i, &v) in used.iter().enumerate() {
-            if let Some(slot) = table.get_mut(v as usize) {
-                *slot = i as u32;
+        chunked(used.len(), |range| {
+            let first = range.start;
+            for (i, &v) in used.get(range).unwrap_or_default().iter().enumerate() {
+                if let Some(slot) = table.get_mut(v as usize) {
+                    *slot = (first + i) as u32;
+                }
             }
-        }
+        });
         table
     });
     let new_id = |v: u32| {
@@ -169,21 +226,31 @@ fn append(soup: &mut TriangleSoup, positions: &[Vec3], triangles: Vec<[u32; 3]>,
             None => used.binary_search(&v).unwrap_or_default() as u32,
         }
     };
-    if identity && base == 0 && !flip && soup.triangles.is_empty() {
+    let renumbered = |t: &[u32; 3]| {
+        let [a, b, c] = t.map(new_id);
+        if flip {
+            [a, c, b]
+        } else {
+            [a, b, c]
+        }
+    };
+    if soup.triangles.is_empty() {
+        // The first primitive's triangles become the soup's, renumbered in place.
+        let mut triangles = triangles;
+        if !identity || base != 0 || flip {
+            chunked(triangles.len(), |range| {
+                for t in triangles.get_mut(range).unwrap_or_default() {
+                    *t = renumbered(t);
+                }
+            });
+        }
         soup.triangles = triangles;
         return;
     }
     soup.triangles.reserve(triangles.len());
     chunked(triangles.len(), |range| {
         let part = triangles.get(range).unwrap_or_default();
-        soup.triangles.extend(part.iter().map(|t| {
-            let [a, b, c] = t.map(new_id);
-            if flip {
-                [a, c, b]
-            } else {
-                [a, b, c]
-            }
-        }));
+        soup.triangles.extend(part.iter().map(renumbered));
     });
 }
 

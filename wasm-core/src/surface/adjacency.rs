@@ -20,20 +20,30 @@ impl Csr {
         rows_of: impl Fn(usize) -> [u32; K],
     ) -> Csr {
         let total = running_totals(&mut offsets);
-        let mut fill = offsets.clone();
+        let rows = offsets.len().saturating_sub(1);
         let mut items = vec![0u32; total as usize];
+        // Each row's start is its fill cursor and ends as the row's end (no copy of
+        // the offsets): shifted by one row, the ends are the starts again.
         chunked(count, |range| {
             for i in range {
                 for row in rows_of(i) {
-                    if let Some(slot) = fill.get_mut(row as usize) {
-                        if let Some(target) = items.get_mut(*slot as usize) {
-                            *target = i as u32;
-                        }
-                        *slot += 1;
+                    let Some(slot) = offsets
+                        .get_mut(row as usize)
+                        .filter(|_| (row as usize) < rows)
+                    else {
+                        continue;
+                    };
+                    if let Some(target) = items.get_mut(*slot as usize) {
+                        *target = i as u32;
                     }
+                    *slot += 1;
                 }
             }
         });
+        offsets.rotate_right(1);
+        if let Some(first) = offsets.first_mut() {
+            *first = 0;
+        }
         Csr { offsets, items }
     }
 
@@ -93,8 +103,9 @@ fn number_edges(vertex_count: usize, triangles: &[[u32; 3]]) -> Numbered {
     let total = running_totals(&mut offsets);
     // Per vertex: its bucket's start and (growing) end side by side, one read for both.
     let mut buckets: Vec<(u32, u32)> = gathered(offsets.into_iter().map(|o| (o, o)));
-    // Per bucket: the upper vertex and edge id of each distinct edge found so far.
-    let mut uppers = vec![(0u32, 0u32); total as usize];
+    // Per bucket: the id of each distinct edge found so far (its upper vertex is in
+    // `edges`, most often still in cache: 4 bytes a half-edge here, not 8).
+    let mut uppers = vec![0u32; total as usize];
     let mut edges: Vec<Edge> = Vec::with_capacity(triangles.len() * 3 / 2 + 3);
     let mut ids = Vec::with_capacity(triangles.len());
     chunked(triangles.len(), |range| {
@@ -108,8 +119,9 @@ fn number_edges(vertex_count: usize, triangles: &[[u32; 3]]) -> Numbered {
                 let bucket = uppers
                     .get(*start as usize..*end as usize)
                     .unwrap_or_default();
-                match bucket.iter().find(|(upper, _)| *upper == hi) {
-                    Some(&(_, id)) => {
+                let upper = |id: u32| edges.get(id as usize).map(|e| e.vertices[1]);
+                match bucket.iter().find(|&&id| upper(id) == Some(hi)) {
+                    Some(&id) => {
                         // A second face, or a third (or more): non-manifold, faces kept
                         // until the edges are classified.
                         if let Some(edge) = edges.get_mut(id as usize) {
@@ -130,7 +142,7 @@ fn number_edges(vertex_count: usize, triangles: &[[u32; 3]]) -> Numbered {
                         count(&mut edge_rows, lo);
                         count(&mut edge_rows, hi);
                         if let Some(slot) = uppers.get_mut(*end as usize) {
-                            *slot = (hi, id);
+                            *slot = id;
                         }
                         *end += 1;
                         id

@@ -6,6 +6,7 @@
 
 mod adjacency;
 mod build;
+pub(crate) use build::reserve_memory;
 mod bvh;
 mod chunks;
 pub(crate) use chunks::{chunked, first_bad, gathered};
@@ -13,6 +14,7 @@ mod fasthash;
 mod parts;
 pub use parts::{Adoption, SurfaceParts};
 mod phase;
+pub(crate) use phase::Laps;
 mod point;
 mod radix;
 mod ray;
@@ -177,9 +179,31 @@ pub struct Surface {
 
 impl Surface {
     pub fn new(soup: &TriangleSoup, options: &SurfaceOptions) -> Result<Surface> {
-        let mut laps = phase::Laps::start();
         let faces = build::weld_and_clean(soup, options)?;
-        laps.lap("weld + clean");
+        Self::from_faces(
+            faces,
+            soup.stats.skipped_primitives,
+            soup.stored_precision,
+            options,
+        )
+    }
+
+    /// `new`, the soup dropped once welded: the rest of the build reuses its memory
+    /// (fresh WASM memory costs a page fault per 4 KiB at first touch).
+    pub fn from_soup(soup: TriangleSoup, options: &SurfaceOptions) -> Result<Surface> {
+        let faces = build::weld_and_clean(&soup, options)?;
+        let (skipped, stored_precision) = (soup.stats.skipped_primitives, soup.stored_precision);
+        drop(soup);
+        Self::from_faces(faces, skipped, stored_precision, options)
+    }
+
+    fn from_faces(
+        faces: build::Faces,
+        skipped_primitives: u32,
+        stored_precision: f64,
+        options: &SurfaceOptions,
+    ) -> Result<Surface> {
+        let mut laps = phase::Laps::start();
         let (mut positions, triangles) = (faces.positions, faces.triangles);
         let (mut min, mut max) = bounds(&positions);
         let (unit, guessed) = options.units.resolve((max - min).length());
@@ -188,6 +212,11 @@ impl Surface {
             positions.iter_mut().for_each(|p| *p *= meters);
             (min, max) = bounds(&positions);
         }
+        // The BVH first: its build's scratch fits in what the weld freed, and the
+        // adjacency and normals come after it (a lower peak: 200 -> 175 MB of WASM
+        // memory on the 1M-triangle organ, each 4 KiB a page fault at first touch).
+        let bvh = Bvh::build(&positions, &triangles);
+        laps.lap("bvh");
         let adjacency = adjacency::build(positions.len(), &triangles);
         laps.lap("adjacency");
         let corners =
@@ -207,18 +236,19 @@ impl Surface {
                 }
             }
         });
-        // Inconsistent winding can cancel a vertex's sum; fall back to any face normal.
-        let mut vertex_normals = Vec::with_capacity(vertex_sums.len());
-        chunks::chunked(vertex_sums.len(), |range| {
+        // Inconsistent winding can cancel a vertex's sum; fall back to any face normal
+        // (looked up only then: a random read per vertex otherwise). Normalized in place.
+        let mut vertex_normals = vertex_sums;
+        chunks::chunked(vertex_normals.len(), |range| {
             let first = range.start;
-            let sums = vertex_sums.get(range).unwrap_or_default().iter();
-            vertex_normals.extend(sums.enumerate().map(|(i, sum)| {
-                let faces = adjacency.vertex_faces.row((first + i) as u32);
-                let fallback = faces.first().and_then(|&f| face_normals.get(f as usize));
-                sum.try_normalize()
-                    .or(fallback.copied())
-                    .unwrap_or(DVec3::Y)
-            }));
+            let sums = vertex_normals.get_mut(range).unwrap_or_default().iter_mut();
+            for (i, sum) in sums.enumerate() {
+                *sum = sum.try_normalize().unwrap_or_else(|| {
+                    let faces = adjacency.vertex_faces.row((first + i) as u32);
+                    let fallback = faces.first().and_then(|&f| face_normals.get(f as usize));
+                    fallback.copied().unwrap_or(DVec3::Y)
+                });
+            }
         });
         let info = SurfaceInfo {
             triangles: triangles.len() as u32,
@@ -226,7 +256,7 @@ impl Surface {
             boundary_edges: adjacency.boundary_edges,
             non_manifold_edges: adjacency.non_manifold_edges,
             degenerate_triangles: faces.dropped,
-            skipped_primitives: soup.stats.skipped_primitives,
+            skipped_primitives,
             bbox: BoundingBox {
                 min: min.to_array(),
                 max: max.to_array(),
@@ -234,13 +264,11 @@ impl Surface {
             units: unit,
             units_guessed: guessed,
             meters_per_unit: meters,
-            warnings: precision_warning(soup.stored_precision * meters, (max - min).length())
+            warnings: precision_warning(stored_precision * meters, (max - min).length())
                 .into_iter()
                 .collect(),
         };
         laps.lap("normals + info");
-        let bvh = Bvh::build(&positions, &triangles);
-        laps.lap("bvh");
         Ok(Surface {
             bvh,
             scale: (max - min).length(),
