@@ -35,13 +35,24 @@ fn point_bits(p: &SurfacePoint) -> Vec<u64> {
     }
 }
 
-/// Best-of-`rounds` queries per second of `run` over `count` queries, and its digest.
+/// Seconds this thread has run on a CPU (Linux: /proc/thread-self/schedstat), so that
+/// time taken by other processes on a shared machine does not count; elsewhere `None`.
+fn cpu_seconds() -> Option<f64> {
+    let stat = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    let ns: f64 = stat.split_whitespace().next()?.parse().ok()?;
+    Some(ns * 1e-9)
+}
+
+/// Best-of-`rounds` queries per second of `run` over `count` queries (on-CPU time
+/// where the system reports it, else wall time), and its digest.
 fn timed(rounds: usize, count: usize, mut run: impl FnMut() -> u64) -> (f64, u64) {
     let (mut best, mut hash) = (f64::INFINITY, 0);
     for _ in 0..rounds {
-        let t = Instant::now();
+        let (t, cpu) = (Instant::now(), cpu_seconds());
         hash = run();
-        best = best.min(t.elapsed().as_secs_f64());
+        let wall = t.elapsed().as_secs_f64();
+        let spent = cpu.zip(cpu_seconds()).map_or(wall, |(a, b)| b - a);
+        best = best.min(spent);
     }
     (count as f64 / best, hash)
 }
@@ -84,11 +95,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .collect();
     let (ray_qps, ray_hash) = timed(rounds, rays.len(), || {
         let mut hash = 0xcbf2_9ce4_8422_2325;
-        for &(origin, direction) in &rays {
-            if let Some(hit) = surface.ray_cast(origin, direction, f64::INFINITY) {
-                digest(&mut hash, &point_bits(&hit.point));
-                digest(&mut hash, &[hit.distance.to_bits()]);
-            }
+        for hit in rays
+            .iter()
+            .filter_map(|&(o, d)| surface.ray_cast(o, d, f64::INFINITY))
+        {
+            digest(&mut hash, &point_bits(&hit.point));
+            digest(&mut hash, &[hit.distance.to_bits()]);
         }
         hash
     });

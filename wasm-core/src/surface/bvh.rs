@@ -5,7 +5,10 @@ use glam::DVec3;
 
 #[cfg(test)]
 mod brute;
+mod leaf;
 mod raw;
+
+use leaf::Leaf;
 
 /// Up to 8 faces a leaf: on the bench sphere a closest point then opens 54 pairs
 /// and tests 134 faces, against 72 and 98 with 4; the plane and edge bounds
@@ -79,7 +82,7 @@ impl Pair {
 pub(crate) const ROOT: (u32, u32) = (0, 0);
 
 /// The largest f32 not above `x`.
-fn f32_below(x: f64) -> f32 {
+pub(crate) fn f32_below(x: f64) -> f32 {
     let f = x as f32;
     if f64::from(f) > x {
         f.next_down()
@@ -89,7 +92,7 @@ fn f32_below(x: f64) -> f32 {
 }
 
 /// The smallest f32 not below `x`.
-fn f32_above(x: f64) -> f32 {
+pub(crate) fn f32_above(x: f64) -> f32 {
     let f = x as f32;
     if f64::from(f) < x {
         f.next_up()
@@ -103,6 +106,9 @@ pub(crate) struct Bvh {
     /// Pair 0 holds the root's children (or a root leaf beside `Node::NONE`);
     /// every other pair comes after the pair that links to it.
     pairs: Vec<Pair>,
+    /// The leaves, by the id a leaf node's `first` holds in `pairs` (in `raw`
+    /// and during the build it is the start of its run of `order`).
+    leaves: Vec<Leaf>,
     /// Face ids, grouped so that each leaf owns a contiguous run.
     order: Vec<u32>,
     /// The vertices of `order`'s faces, in its order: a leaf reads its corners
@@ -125,11 +131,12 @@ impl Bvh {
         self.pairs.get(index as usize).map(|p| &p.0)
     }
 
-    /// A leaf's run (`first`, `count`): where it starts in `order` and its faces' vertices.
-    pub(crate) fn leaf(&self, first: u32, count: u32) -> (usize, &[[u32; 3]]) {
-        let start = first as usize;
-        let corners = self.corners.get(start..start + count as usize);
-        (start, corners.unwrap_or_default())
+    /// Leaf `id`: its run and frame, and its faces' vertices.
+    pub(crate) fn leaf(&self, id: u32) -> Option<(&Leaf, &[[u32; 3]])> {
+        let leaf = self.leaves.get(id as usize)?;
+        let start = leaf.start as usize;
+        let corners = self.corners.get(start..start + leaf.count as usize)?;
+        Some((leaf, corners))
     }
 
     /// The face at `order[index]` (`u32::MAX` past the end: never, `from_raw` checks runs).
@@ -137,14 +144,38 @@ impl Bvh {
         self.order.get(index).copied().unwrap_or(u32::MAX)
     }
 
-    fn with_corners(pairs: Vec<Pair>, order: Vec<u32>, triangles: &[[u32; 3]]) -> Bvh {
-        let corners = super::chunks::gathered(
+    /// The hierarchy from its pairs (leaf nodes' `first`: the start of their run)
+    /// and face order: corners gathered, leaves framed and renamed by id.
+    fn with_corners(
+        mut pairs: Vec<Pair>,
+        order: Vec<u32>,
+        positions: &[DVec3],
+        triangles: &[[u32; 3]],
+    ) -> Bvh {
+        let corners: Vec<[u32; 3]> = super::chunks::gathered(
             order
                 .iter()
                 .map(|&f| triangles.get(f as usize).copied().unwrap_or([0; 3])),
         );
+        let at = |v: u32| positions.get(v as usize).copied().unwrap_or(DVec3::ZERO);
+        let mut leaves = Vec::with_capacity(order.len() / 4 + 1);
+        let mut faces = Vec::with_capacity(LEAF_SIZE);
+        let count = pairs.len();
+        super::chunks::chunked(count, |range| {
+            for pair in pairs.get_mut(range).unwrap_or_default() {
+                for node in pair.0.iter_mut().filter(|n| n.count > 0) {
+                    let (start, n) = (node.first as usize, node.count as usize);
+                    faces.clear();
+                    let run = corners.get(start..start + n).unwrap_or_default();
+                    faces.extend(run.iter().map(|t| t.map(at)));
+                    node.first = leaves.len() as u32;
+                    leaves.push(Leaf::new(start as u32, n as u32, &faces));
+                }
+            }
+        });
         Bvh {
             pairs,
+            leaves,
             order,
             corners,
         }
@@ -237,7 +268,7 @@ impl Bvh {
                 }
             }
         });
-        Bvh::with_corners(pairs, order, triangles)
+        Bvh::with_corners(pairs, order, positions, triangles)
     }
 
     /// Closest face to `p`; `None` only when there are no faces or `p` is not finite.
@@ -278,7 +309,13 @@ impl Bvh {
                 }
                 continue;
             }
-            let (start, faces) = self.leaf(first, count);
+            let Some((leaf, faces)) = self.leaf(first) else {
+                continue;
+            };
+            if leaf.distance_squared_below(p) >= best.distance_squared {
+                continue;
+            }
+            let start = leaf.start as usize;
             for (k, t) in faces.iter().enumerate() {
                 let [a, b, c] =
                     t.map(|v| positions.get(v as usize).copied().unwrap_or(DVec3::ZERO));

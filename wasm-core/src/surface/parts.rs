@@ -315,7 +315,12 @@ impl Adoption {
             _ => {
                 let (links, order) = self.bvh_ints.split_at(2 * n);
                 let nodes = nodes(&self.bvh_floats, links);
-                self.bvh = Some(Bvh::from_raw(nodes, order.to_vec(), &self.triangles)?);
+                self.bvh = Some(Bvh::from_raw(
+                    nodes,
+                    order.to_vec(),
+                    &self.positions,
+                    &self.triangles,
+                )?);
                 (self.bvh_floats, self.bvh_ints) = (Vec::new(), Vec::new());
                 let left = self.ints.len() - self.int_at;
                 if left > 0 {

@@ -76,7 +76,12 @@ impl Bvh {
                 }
                 continue;
             }
-            let (start, faces) = self.leaf(first, count);
+            // (The leaf's turned box is not tested: a ray that reaches a leaf's
+            // box mostly meets its faces, and the test cost more than it saved.)
+            let Some((leaf, faces)) = self.leaf(first) else {
+                continue;
+            };
+            let start = leaf.start as usize;
             for (k, t) in faces.iter().enumerate() {
                 let [a, b, c] = t.map(|v| positions.get(v as usize).copied().unwrap_or_default());
                 if let Some((t, bary)) = intersect(origin, direction, a, b, c) {

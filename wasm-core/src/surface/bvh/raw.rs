@@ -3,6 +3,7 @@
 //! that is checked on the way in; queries use the pairs built from it.
 
 use super::{Bvh, Node, Pair};
+use glam::DVec3;
 
 impl Bvh {
     /// The nodes (root first, every interior node before its children) and the
@@ -12,7 +13,7 @@ impl Bvh {
             return (Vec::new(), &self.order);
         };
         if b.first == Node::NONE.first && b.count == 0 {
-            return (vec![a], &self.order);
+            return (vec![self.exported(a)], &self.order);
         }
         let root = Node::new(
             super::super::lower(a.min(), b.min()),
@@ -33,13 +34,25 @@ impl Bvh {
                 n.first = first as u32;
             }
             for (side, child) in children.iter().enumerate() {
-                nodes.push(*child);
+                nodes.push(self.exported(*child));
                 if child.count == 0 {
                     stack.push((first + side, child.first));
                 }
             }
         }
         (nodes, &self.order)
+    }
+
+    /// `node` as the parts hold it: a leaf names the start of its run, not its id.
+    fn exported(&self, node: Node) -> Node {
+        if node.count == 0 {
+            return node;
+        }
+        let start = self.leaves.get(node.first as usize).map_or(0, |l| l.start);
+        Node {
+            first: start,
+            ..node
+        }
     }
 
     /// A hierarchy from raw parts, checked so that every query ends: an interior
@@ -49,6 +62,7 @@ impl Bvh {
     pub(crate) fn from_raw(
         nodes: Vec<Node>,
         order: Vec<u32>,
+        positions: &[DVec3],
         triangles: &[[u32; 3]],
     ) -> crate::error::Result<Bvh> {
         use crate::error::Error;
@@ -78,7 +92,7 @@ impl Bvh {
             }
         }
         let Some(&root) = nodes.first() else {
-            return Ok(Bvh::with_corners(Vec::new(), order, triangles));
+            return Ok(Bvh::with_corners(Vec::new(), order, positions, triangles));
         };
         // (node, pair): interior nodes whose children are still to copy into `pair`.
         let (mut pairs, mut stack) = if root.count > 0 {
@@ -110,6 +124,6 @@ impl Bvh {
                 }
             }
         }
-        Ok(Bvh::with_corners(pairs, order, triangles))
+        Ok(Bvh::with_corners(pairs, order, positions, triangles))
     }
 }

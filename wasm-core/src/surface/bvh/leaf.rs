@@ -1,0 +1,168 @@
+//! A leaf's own frame: a box turned to the leaf's faces (one axis along their
+//! mean normal), which hugs a patch of surface far closer than the axis-aligned
+//! box around it does. A query tests it before reading the leaf's faces: near a
+//! surface most leaves whose axis-aligned box is in reach are not (on the bench
+//! organ the closest point opened 17 leaves a query, and read 134 faces).
+
+use glam::{DVec3, Vec3};
+
+/// A leaf's run of `order` and its turned box: `{x : lo ≤ axes·(x − centre) ≤ hi}`
+/// (per axis). The axes are unit vectors rounded to f32: near enough orthonormal
+/// for `distance_squared_below`, and the box is measured with them as stored, so it
+/// holds every corner, widened by a margin for rounding.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Leaf {
+    pub start: u32,
+    pub count: u32,
+    centre: [f64; 3],
+    axes: [[f32; 3]; 3],
+    lo: [f32; 3],
+    hi: [f32; 3],
+}
+
+/// The rounded axes are orthonormal to within ~1e-6 (f32), so the squared
+/// distance to the turned box is at least its sum of squared excesses shrunk by
+/// this (a generous allowance).
+const SHRINK: f64 = 1.0 - 1e-5;
+
+impl Leaf {
+    /// The frame of faces `start..start + count` of `order`, whose corners are `faces`.
+    pub(crate) fn new(start: u32, count: u32, faces: &[[DVec3; 3]]) -> Leaf {
+        let centre = faces.first().map_or(DVec3::ZERO, |&[a, _, _]| a);
+        let normal: DVec3 = faces.iter().map(|&[a, b, c]| (b - a).cross(c - a)).sum();
+        let axes: [Vec3; 3] = frame(normal).map(|a| a.as_vec3());
+        let axis = |k: usize| axes.get(k).map_or(DVec3::ZERO, |a| a.as_dvec3());
+        let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
+        // Comparisons, not f64::min/max (libm calls in WASM).
+        let largest = |v: DVec3, m: f64| {
+            let a = v.abs();
+            [a.x, a.y, a.z]
+                .into_iter()
+                .fold(m, |m, x| if x > m { x } else { m })
+        };
+        let mut reach = largest(centre, 0.0);
+        for corner in faces.iter().flatten() {
+            let offset = *corner - centre;
+            reach = largest(offset, reach);
+            for (k, (lo, hi)) in lo.iter_mut().zip(hi.iter_mut()).enumerate() {
+                let t = axis(k).dot(offset);
+                if t < *lo {
+                    *lo = t;
+                }
+                if t > *hi {
+                    *hi = t;
+                }
+            }
+        }
+        // Rounding of the offsets and dot products, here and in the queries, is
+        // far below a billionth of the coordinates' magnitude.
+        let margin = 1e-9 * reach + f64::MIN_POSITIVE;
+        Leaf {
+            start,
+            count,
+            centre: centre.to_array(),
+            axes: axes.map(|a| a.to_array()),
+            lo: lo.map(|x| super::f32_below(x - margin)),
+            hi: hi.map(|x| super::f32_above(x + margin)),
+        }
+    }
+
+    /// A lower bound of the squared distance from `p` to the leaf's faces.
+    #[inline]
+    pub(crate) fn distance_squared_below(&self, p: DVec3) -> f64 {
+        let offset = p - DVec3::from_array(self.centre);
+        let mut sum = 0.0;
+        for (k, (&lo, &hi)) in self.lo.iter().zip(&self.hi).enumerate() {
+            let t = self.axis(k).dot(offset);
+            let (lo, hi) = (f64::from(lo), f64::from(hi));
+            let excess = if t < lo {
+                lo - t
+            } else if t > hi {
+                t - hi
+            } else {
+                0.0
+            };
+            sum += excess * excess;
+        }
+        sum * SHRINK
+    }
+
+    #[inline]
+    fn axis(&self, k: usize) -> DVec3 {
+        let [x, y, z] = self.axes.get(k).copied().unwrap_or_default();
+        DVec3::new(f64::from(x), f64::from(y), f64::from(z))
+    }
+}
+
+/// Orthonormal axes with the first along `normal` (the coordinate axes when it
+/// is zero or not finite: the turned box is then the axis-aligned one).
+fn frame(normal: DVec3) -> [DVec3; 3] {
+    let Some(n) = normal.try_normalize() else {
+        return [DVec3::X, DVec3::Y, DVec3::Z];
+    };
+    // Away from the coordinate axis nearest to n.
+    let a = n.abs();
+    let away = if a.x <= a.y && a.x <= a.z {
+        DVec3::X
+    } else if a.y <= a.z {
+        DVec3::Y
+    } else {
+        DVec3::Z
+    };
+    let u = n.cross(away).normalize_or_zero();
+    let v = n.cross(u);
+    [n, u, v]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::surface::triangle::closest_barycentric;
+
+    /// The bound is a lower bound: never above the squared distance to any face
+    /// of the leaf, for flat, tilted, far-off and degenerate leaves, and points
+    /// near, on and far from them.
+    #[test]
+    fn the_turned_box_never_bounds_above_a_face() {
+        let mut seed = 7u64;
+        let mut next = move || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        for round in 0..400 {
+            let offset = [0.0, 1e5, -3e7][round % 3];
+            let centre = DVec3::splat(offset) + DVec3::new(next(), next(), next());
+            let tilt = DVec3::new(next(), next(), next()) * 0.02 * (round % 4) as f64;
+            let faces: Vec<[DVec3; 3]> = (0..1 + round % 8)
+                .map(|_| {
+                    [0; 3].map(|_| {
+                        let (u, v) = (next() * 0.1, next() * 0.1);
+                        let flat = if round % 5 == 0 { 0.0 } else { 0.001 * next() };
+                        centre + DVec3::new(u, v, flat) + tilt * (u + v)
+                    })
+                })
+                .collect();
+            let leaf = Leaf::new(0, faces.len() as u32, &faces);
+            for k in 0..20 {
+                let reach = [0.0, 1e-6, 0.01, 0.3, 1e3][k % 5];
+                let p = match k % 7 {
+                    // On a corner or inside a face: distance 0.
+                    0 => faces[0][k % 3],
+                    1 => (faces[0][0] + faces[0][1] + faces[0][2]) / 3.0,
+                    _ => centre + DVec3::new(next(), next(), next()) * reach,
+                };
+                let below = leaf.distance_squared_below(p);
+                for &[a, b, c] in &faces {
+                    let w = closest_barycentric(p, a, b, c);
+                    let d = p.distance_squared(a * w.x + b * w.y + c * w.z);
+                    assert!(
+                        below <= d,
+                        "round {round}, point {k}: bound {below} above {d}"
+                    );
+                }
+            }
+        }
+    }
+}
