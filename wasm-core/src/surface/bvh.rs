@@ -109,6 +109,10 @@ pub(crate) struct Bvh {
     /// The leaves, by the id a leaf node's `first` holds in `pairs` (in `raw`
     /// and during the build it is the start of its run of `order`).
     leaves: Vec<Leaf>,
+    /// Each leaf's start in `order` alone, for ray casts (which do not test the
+    /// frames): a dense array that mostly stays in cache, where `leaves` would
+    /// cost a miss a leaf.
+    starts: Vec<u32>,
     /// Face ids, grouped so that each leaf owns a contiguous run.
     order: Vec<u32>,
     /// The vertices of `order`'s faces, in its order: a leaf reads its corners
@@ -139,6 +143,12 @@ impl Bvh {
         Some((leaf, corners))
     }
 
+    /// Leaf `id` (`count` faces): where its run starts in `order`, and its faces' vertices.
+    pub(crate) fn leaf_run(&self, id: u32, count: u32) -> Option<(usize, &[[u32; 3]])> {
+        let start = *self.starts.get(id as usize)? as usize;
+        Some((start, self.corners.get(start..start + count as usize)?))
+    }
+
     /// The face at `order[index]` (`u32::MAX` past the end: never, `from_raw` checks runs).
     pub(crate) fn face(&self, index: usize) -> u32 {
         self.order.get(index).copied().unwrap_or(u32::MAX)
@@ -152,30 +162,31 @@ impl Bvh {
         positions: &[DVec3],
         triangles: &[[u32; 3]],
     ) -> Bvh {
+        let mut laps = super::phase::Laps::start();
         let corners: Vec<[u32; 3]> = super::chunks::gathered(
             order
                 .iter()
                 .map(|&f| triangles.get(f as usize).copied().unwrap_or([0; 3])),
         );
-        let at = |v: u32| positions.get(v as usize).copied().unwrap_or(DVec3::ZERO);
+        laps.lap("  bvh corners");
         let mut leaves = Vec::with_capacity(order.len() / 4 + 1);
-        let mut faces = Vec::with_capacity(LEAF_SIZE);
         let count = pairs.len();
         super::chunks::chunked(count, |range| {
             for pair in pairs.get_mut(range).unwrap_or_default() {
                 for node in pair.0.iter_mut().filter(|n| n.count > 0) {
                     let (start, n) = (node.first as usize, node.count as usize);
-                    faces.clear();
                     let run = corners.get(start..start + n).unwrap_or_default();
-                    faces.extend(run.iter().map(|t| t.map(at)));
                     node.first = leaves.len() as u32;
-                    leaves.push(Leaf::new(start as u32, n as u32, &faces));
+                    leaves.push(Leaf::new(start as u32, n as u32, run, positions));
                 }
             }
         });
+        laps.lap("  bvh leaf frames");
+        let starts = leaves.iter().map(|l| l.start).collect();
         Bvh {
             pairs,
             leaves,
+            starts,
             order,
             corners,
         }
@@ -199,7 +210,9 @@ impl Bvh {
             let c = corners(f).iter().sum::<DVec3>() / 3.0 - origin;
             (c.as_vec3().to_array(), f)
         });
+        let mut laps = super::phase::Laps::start();
         let mut items: Vec<([f32; 3], u32)> = super::chunks::gathered(items);
+        laps.lap("  bvh centroids");
         let leaf = |start: usize, count: usize| Node {
             first: start as u32,
             count: count as u32,
@@ -239,6 +252,7 @@ impl Bvh {
                 stack.push((next, 0, start, mid));
             }
         }
+        laps.lap("  bvh splits");
         let order: Vec<u32> = super::chunks::gathered(items.into_iter().map(|(_, f)| f));
         // Pairs come after the pair that links to them: boxes fill from the last back.
         let count = pairs.len();
@@ -268,6 +282,7 @@ impl Bvh {
                 }
             }
         });
+        laps.lap("  bvh boxes");
         Bvh::with_corners(pairs, order, positions, triangles)
     }
 

@@ -3,7 +3,7 @@
 
 use super::bvh::{Bvh, Node, ROOT};
 use super::{Surface, SurfacePoint};
-use glam::DVec3;
+use glam::{BVec3, DVec3};
 
 /// The first surface point a ray meets, and how far along it (in ray lengths).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -43,6 +43,12 @@ impl Bvh {
         positions: &[DVec3],
     ) -> Option<(u32, f64, DVec3)> {
         let inverse = direction.recip();
+        // Negative (−0 too: its inverse is −∞): the slab is entered from its max side.
+        let backward = BVec3::new(
+            inverse.x.is_sign_negative(),
+            inverse.y.is_sign_negative(),
+            inverse.z.is_sign_negative(),
+        );
         let mut best: Option<(u32, f64, DVec3)> = None;
         // (node, where the ray enters its box): nearer boxes are visited first, so
         // the first hits found cut off the boxes behind them. A fixed array, no
@@ -58,7 +64,8 @@ impl Bvh {
                 let Some([a, b]) = self.pair(first) else {
                     continue;
                 };
-                let entry = |n: &Node| slab_entry(origin, inverse, n.min(), n.max(), limit);
+                let entry =
+                    |n: &Node| slab_entry(origin, inverse, backward, n.min(), n.max(), limit);
                 let (ea, eb) = (entry(a), entry(b));
                 let (a, b) = ((a.first, a.count), (b.first, b.count));
                 match (ea, eb) {
@@ -78,10 +85,9 @@ impl Bvh {
             }
             // (The leaf's turned box is not tested: a ray that reaches a leaf's
             // box mostly meets its faces, and the test cost more than it saved.)
-            let Some((leaf, faces)) = self.leaf(first) else {
+            let Some((start, faces)) = self.leaf_run(first, count) else {
                 continue;
             };
-            let start = leaf.start as usize;
             for (k, t) in faces.iter().enumerate() {
                 let [a, b, c] = t.map(|v| positions.get(v as usize).copied().unwrap_or_default());
                 if let Some((t, bary)) = intersect(origin, direction, a, b, c) {
@@ -127,18 +133,26 @@ impl Stack {
     }
 }
 
-/// Where the ray enters the box, if it meets it for some t in [0, limit]. An axis
-/// whose slab gives NaN (0 · ∞: the ray runs in a face of the box) does not
-/// constrain. Comparisons, not f64::min/max (libm calls in WASM).
-fn slab_entry(origin: DVec3, inverse: DVec3, min: DVec3, max: DVec3, limit: f64) -> Option<f64> {
-    let a = ((min - origin) * inverse).to_array();
-    let b = ((max - origin) * inverse).to_array();
+/// Where the ray enters the box, if it meets it for some t in [0, limit]. Per
+/// axis the slab's near side is picked by the direction's sign (`backward`), so
+/// no swap per box; an axis whose slab gives NaN (0 · ∞: the ray runs in a face
+/// of the box) does not constrain, as a NaN fails both comparisons (the same
+/// answers as testing for it). Comparisons, not f64::min/max (libm calls in WASM).
+#[inline]
+fn slab_entry(
+    origin: DVec3,
+    inverse: DVec3,
+    backward: BVec3,
+    min: DVec3,
+    max: DVec3,
+    limit: f64,
+) -> Option<f64> {
+    let near_side = DVec3::select(backward, max, min);
+    let far_side = DVec3::select(backward, min, max);
+    let a = ((near_side - origin) * inverse).to_array();
+    let b = ((far_side - origin) * inverse).to_array();
     let (mut near, mut far) = (0.0f64, limit);
-    for (t1, t2) in a.into_iter().zip(b) {
-        if t1.is_nan() || t2.is_nan() {
-            continue;
-        }
-        let (lo, hi) = if t1 < t2 { (t1, t2) } else { (t2, t1) };
+    for (lo, hi) in a.into_iter().zip(b) {
         if lo > near {
             near = lo;
         }

@@ -26,44 +26,51 @@ pub(crate) struct Leaf {
 const SHRINK: f64 = 1.0 - 1e-5;
 
 impl Leaf {
-    /// The frame of faces `start..start + count` of `order`, whose corners are `faces`.
-    pub(crate) fn new(start: u32, count: u32, faces: &[[DVec3; 3]]) -> Leaf {
-        let centre = faces.first().map_or(DVec3::ZERO, |&[a, _, _]| a);
-        let normal: DVec3 = faces.iter().map(|&[a, b, c]| (b - a).cross(c - a)).sum();
+    /// The frame of faces `start..start + count` of `order`, whose vertices are
+    /// `faces` (ids into `positions`). This runs for every leaf at every load:
+    /// one pass gathers the corners and sums the normal, the second measures
+    /// them (in registers, no lookups: deduplicating the shared vertices cost more).
+    pub(crate) fn new(start: u32, count: u32, faces: &[[u32; 3]], positions: &[DVec3]) -> Leaf {
+        let at = |v: u32| positions.get(v as usize).copied().unwrap_or(DVec3::ZERO);
+        let mut corners = [[DVec3::ZERO; 3]; super::LEAF_SIZE];
+        let mut normal = DVec3::ZERO;
+        for (slot, t) in corners.iter_mut().zip(faces) {
+            let [a, b, c] = t.map(at);
+            normal += (b - a).cross(c - a);
+            *slot = [a, b, c];
+        }
+        let [[centre, _, _], ..] = corners;
         let axes: [Vec3; 3] = frame(normal).map(|a| a.as_vec3());
-        let axis = |k: usize| axes.get(k).map_or(DVec3::ZERO, |a| a.as_dvec3());
-        let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
-        // Comparisons, not f64::min/max (libm calls in WASM).
-        let largest = |v: DVec3, m: f64| {
-            let a = v.abs();
-            [a.x, a.y, a.z]
-                .into_iter()
-                .fold(m, |m, x| if x > m { x } else { m })
+        let [u, v, w] = axes.map(|a| a.as_dvec3());
+        let (mut lo, mut hi) = (DVec3::INFINITY, DVec3::NEG_INFINITY);
+        let mut reach = centre.abs();
+        let mut measure = |p: DVec3| {
+            let offset = p - centre;
+            reach = super::super::upper(reach, offset.abs());
+            let t = DVec3::new(u.dot(offset), v.dot(offset), w.dot(offset));
+            lo = super::super::lower(lo, t);
+            hi = super::super::upper(hi, t);
         };
-        let mut reach = largest(centre, 0.0);
-        for corner in faces.iter().flatten() {
-            let offset = *corner - centre;
-            reach = largest(offset, reach);
-            for (k, (lo, hi)) in lo.iter_mut().zip(hi.iter_mut()).enumerate() {
-                let t = axis(k).dot(offset);
-                if t < *lo {
-                    *lo = t;
-                }
-                if t > *hi {
-                    *hi = t;
-                }
-            }
+        let n = faces.len().min(super::LEAF_SIZE);
+        corners.iter().take(n).flatten().for_each(|&p| measure(p));
+        // A leaf larger than LEAF_SIZE (from parts): the rest of its corners too.
+        for t in faces.get(super::LEAF_SIZE..).unwrap_or_default() {
+            t.map(at).into_iter().for_each(&mut measure);
         }
         // Rounding of the offsets and dot products, here and in the queries, is
         // far below a billionth of the coordinates' magnitude.
+        let reach = reach
+            .to_array()
+            .into_iter()
+            .fold(0.0, |m, x| if x > m { x } else { m });
         let margin = 1e-9 * reach + f64::MIN_POSITIVE;
         Leaf {
             start,
             count,
             centre: centre.to_array(),
             axes: axes.map(|a| a.to_array()),
-            lo: lo.map(|x| super::f32_below(x - margin)),
-            hi: hi.map(|x| super::f32_above(x + margin)),
+            lo: (lo - margin).to_array().map(super::f32_below),
+            hi: (hi + margin).to_array().map(super::f32_above),
         }
     }
 
@@ -144,7 +151,11 @@ mod tests {
                     })
                 })
                 .collect();
-            let leaf = Leaf::new(0, faces.len() as u32, &faces);
+            let positions: Vec<DVec3> = faces.iter().flatten().copied().collect();
+            let ids: Vec<[u32; 3]> = (0..faces.len() as u32)
+                .map(|f| [3 * f, 3 * f + 1, 3 * f + 2])
+                .collect();
+            let leaf = Leaf::new(0, faces.len() as u32, &ids, &positions);
             for k in 0..20 {
                 let reach = [0.0, 1e-6, 0.01, 0.3, 1e3][k % 5];
                 let p = match k % 7 {
