@@ -109,10 +109,10 @@ pub(crate) struct Bvh {
     /// The leaves, by the id a leaf node's `first` holds in `pairs` (in `raw`
     /// and during the build it is the start of its run of `order`).
     leaves: Vec<Leaf>,
-    /// Each leaf's start in `order` alone, for ray casts (which do not test the
-    /// frames): a dense array that mostly stays in cache, where `leaves` would
-    /// cost a miss a leaf.
-    starts: Vec<u32>,
+    /// Each leaf's run of `order` (start, count) alone, for ray casts (which do
+    /// not test the frames): a dense array that mostly stays in cache, where
+    /// `leaves` would cost a miss a leaf.
+    runs: Vec<[u32; 2]>,
     /// Face ids, grouped so that each leaf owns a contiguous run.
     order: Vec<u32>,
     /// The vertices of `order`'s faces, in its order: a leaf reads its corners
@@ -145,7 +145,7 @@ impl Bvh {
 
     /// Leaf `id` (`count` faces): where its run starts in `order`, and its faces' vertices.
     pub(crate) fn leaf_run(&self, id: u32, count: u32) -> Option<(usize, &[[u32; 3]])> {
-        let start = *self.starts.get(id as usize)? as usize;
+        let start = self.runs.get(id as usize)?[0] as usize;
         Some((start, self.corners.get(start..start + count as usize)?))
     }
 
@@ -155,41 +155,48 @@ impl Bvh {
     }
 
     /// The hierarchy from its pairs (leaf nodes' `first`: the start of their run)
-    /// and face order: corners gathered, leaves framed and renamed by id.
-    fn with_corners(
-        mut pairs: Vec<Pair>,
-        order: Vec<u32>,
-        positions: &[DVec3],
-        triangles: &[[u32; 3]],
-    ) -> Bvh {
-        let mut laps = super::phase::Laps::start();
+    /// and face order: corners gathered, leaves renamed by id. Not yet usable:
+    /// `frame_leaves` must then run until it returns true.
+    fn with_corners(mut pairs: Vec<Pair>, order: Vec<u32>, triangles: &[[u32; 3]]) -> Bvh {
         let corners: Vec<[u32; 3]> = super::chunks::gathered(
             order
                 .iter()
                 .map(|&f| triangles.get(f as usize).copied().unwrap_or([0; 3])),
         );
-        laps.lap("  bvh corners");
-        let mut leaves = Vec::with_capacity(order.len() / 4 + 1);
-        let count = pairs.len();
-        super::chunks::chunked(count, |range| {
-            for pair in pairs.get_mut(range).unwrap_or_default() {
-                for node in pair.0.iter_mut().filter(|n| n.count > 0) {
-                    let (start, n) = (node.first as usize, node.count as usize);
-                    let run = corners.get(start..start + n).unwrap_or_default();
-                    node.first = leaves.len() as u32;
-                    leaves.push(Leaf::new(start as u32, n as u32, run, positions));
-                }
+        let mut runs = Vec::with_capacity(order.len() / 4 + 1);
+        for pair in &mut pairs {
+            for node in pair.0.iter_mut().filter(|n| n.count > 0) {
+                runs.push([node.first, node.count]);
+                node.first = runs.len() as u32 - 1;
             }
-        });
-        laps.lap("  bvh leaf frames");
-        let starts = leaves.iter().map(|l| l.start).collect();
+        }
         Bvh {
             pairs,
-            leaves,
-            starts,
+            leaves: Vec::with_capacity(runs.len()),
+            runs,
             order,
             corners,
         }
+    }
+
+    /// Has every leaf its frame (is the hierarchy ready for queries)?
+    pub(crate) fn framed(&self) -> bool {
+        self.leaves.len() >= self.runs.len()
+    }
+
+    /// Frames up to `most` more leaves; true once every leaf has its frame (a
+    /// function of its own, called in runs: an adoption steps through it, and a
+    /// cold WASM load runs its later calls optimized, see `chunks`).
+    #[inline(never)]
+    pub(crate) fn frame_leaves(&mut self, positions: &[DVec3], most: usize) -> bool {
+        let done = self.leaves.len();
+        let end = done.saturating_add(most).min(self.runs.len());
+        for &[start, count] in self.runs.get(done..end).unwrap_or_default() {
+            let (at, n) = (start as usize, count as usize);
+            let run = self.corners.get(at..at + n).unwrap_or_default();
+            self.leaves.push(Leaf::new(start, count, run, positions));
+        }
+        self.framed()
     }
 
     /// Median split on the widest axis of the faces' centroids, top down over
@@ -283,7 +290,10 @@ impl Bvh {
             }
         });
         laps.lap("  bvh boxes");
-        Bvh::with_corners(pairs, order, positions, triangles)
+        let mut bvh = Bvh::with_corners(pairs, order, triangles);
+        while !bvh.frame_leaves(positions, 1 << 12) {}
+        laps.lap("  bvh corners + leaf frames");
+        bvh
     }
 
     /// Closest face to `p`; `None` only when there are no faces or `p` is not finite.

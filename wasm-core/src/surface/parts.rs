@@ -114,7 +114,7 @@ pub struct Adoption {
 }
 
 /// What `Adoption::step` does, in order (each part in runs).
-const STAGES: usize = 11;
+const STAGES: usize = 12;
 /// Values adopted per step at most: every part is cut into runs of about this many,
 /// so a step stays short on a slow page (a whole part of a million-face organ took
 /// up to 70 ms on a busy machine).
@@ -312,15 +312,10 @@ impl Adoption {
                     self.bvh_ints.len() >= 2 * n + o
                 }
             }
-            _ => {
+            10 => {
                 let (links, order) = self.bvh_ints.split_at(2 * n);
                 let nodes = nodes(&self.bvh_floats, links);
-                self.bvh = Some(Bvh::from_raw(
-                    nodes,
-                    order.to_vec(),
-                    &self.positions,
-                    &self.triangles,
-                )?);
+                self.bvh = Some(Bvh::from_raw(nodes, order.to_vec(), &self.triangles)?);
                 (self.bvh_floats, self.bvh_ints) = (Vec::new(), Vec::new());
                 let left = self.ints.len() - self.int_at;
                 if left > 0 {
@@ -330,6 +325,11 @@ impl Adoption {
                 }
                 true
             }
+            // The leaves' frames, measured here (they are not in the parts), in runs.
+            _ => match self.bvh.as_mut() {
+                Some(bvh) => bvh.frame_leaves(&self.positions, RUN / 32),
+                None => true,
+            },
         };
         if whole {
             self.stage += 1;
@@ -339,7 +339,7 @@ impl Adoption {
 
     /// The surface, once `step` has returned true.
     pub fn finish(self) -> Result<Surface> {
-        let Some(bvh) = self.bvh else {
+        let Some(bvh) = self.bvh.filter(Bvh::framed) else {
             return Err(Error::invalid("surface parts: adoption not finished"));
         };
         let [min, max] = [self.info.bbox.min, self.info.bbox.max].map(DVec3::from_array);

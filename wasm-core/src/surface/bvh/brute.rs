@@ -119,16 +119,18 @@ fn the_flat_parts_give_back_the_same_hierarchy() {
     let (positions, triangles) = mesh(DVec3::ZERO);
     let bvh = Bvh::build(&positions, &triangles);
     let (nodes, order) = bvh.raw();
-    let back =
-        Bvh::from_raw(nodes.clone(), order.to_vec(), &positions, &triangles).expect("valid parts");
+    let mut back = Bvh::from_raw(nodes.clone(), order.to_vec(), &triangles).expect("valid parts");
+    // Framed in runs, as an adoption steps.
+    while !back.frame_leaves(&positions, 7) {}
     assert_eq!(back.raw().0.len(), nodes.len());
     check(&back, &positions, &triangles, DVec3::ZERO);
     for few in 1..=LEAF_SIZE {
         let bvh = Bvh::build(&positions, &triangles[..few]);
         let (nodes, order) = bvh.raw();
         assert_eq!(nodes.len(), 1, "{few} faces are one leaf");
-        let back = Bvh::from_raw(nodes, order.to_vec(), &positions, &triangles[..few])
-            .expect("valid parts");
+        let mut back =
+            Bvh::from_raw(nodes, order.to_vec(), &triangles[..few]).expect("valid parts");
+        assert!(back.frame_leaves(&positions, usize::MAX));
         let p = DVec3::new(0.3, 2.0, -0.1);
         assert_eq!(
             back.closest(p, &positions).map(|h| h.face),
@@ -155,6 +157,6 @@ fn flat_parts_that_are_not_a_tree_are_refused() {
     let shared = nodes[a].first.max(nodes[a + 1].first);
     nodes[a].first = shared;
     nodes[a + 1].first = shared;
-    let error = Bvh::from_raw(nodes, order, &positions, &triangles).expect_err("not a tree");
+    let error = Bvh::from_raw(nodes, order, &triangles).expect_err("not a tree");
     assert!(format!("{error}").contains("reached twice"), "{error}");
 }

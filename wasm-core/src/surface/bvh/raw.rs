@@ -3,7 +3,6 @@
 //! that is checked on the way in; queries use the pairs built from it.
 
 use super::{Bvh, Node, Pair};
-use glam::DVec3;
 
 impl Bvh {
     /// The nodes (root first, every interior node before its children) and the
@@ -48,21 +47,20 @@ impl Bvh {
         if node.count == 0 {
             return node;
         }
-        let start = self.leaves.get(node.first as usize).map_or(0, |l| l.start);
+        let start = self.runs.get(node.first as usize).map_or(0, |r| r[0]);
         Node {
             first: start,
             ..node
         }
     }
 
-    /// A hierarchy from raw parts, checked so that every query ends: an interior
+    /// A hierarchy from raw parts (its leaves still to frame: `frame_leaves`), checked so that every query ends: an interior
     /// node's children come after it (no cycles) and exist, a leaf's run lies in
     /// `order`, `order` names faces below `faces`, and no node is reached twice
     /// (a tree: pairs are built from the root down, one per interior node).
     pub(crate) fn from_raw(
         nodes: Vec<Node>,
         order: Vec<u32>,
-        positions: &[DVec3],
         triangles: &[[u32; 3]],
     ) -> crate::error::Result<Bvh> {
         use crate::error::Error;
@@ -92,7 +90,7 @@ impl Bvh {
             }
         }
         let Some(&root) = nodes.first() else {
-            return Ok(Bvh::with_corners(Vec::new(), order, positions, triangles));
+            return Ok(Bvh::with_corners(Vec::new(), order, triangles));
         };
         // (node, pair): interior nodes whose children are still to copy into `pair`.
         let (mut pairs, mut stack) = if root.count > 0 {
@@ -124,6 +122,6 @@ impl Bvh {
                 }
             }
         }
-        Ok(Bvh::with_corners(pairs, order, positions, triangles))
+        Ok(Bvh::with_corners(pairs, order, triangles))
     }
 }
