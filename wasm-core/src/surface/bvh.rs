@@ -191,10 +191,14 @@ impl Bvh {
     pub(crate) fn frame_leaves(&mut self, positions: &[DVec3], most: usize) -> bool {
         let done = self.leaves.len();
         let end = done.saturating_add(most).min(self.runs.len());
+        let at = |v: u32| positions.get(v as usize).copied().unwrap_or(DVec3::ZERO);
+        let mut faces = Vec::with_capacity(LEAF_SIZE);
         for &[start, count] in self.runs.get(done..end).unwrap_or_default() {
-            let (at, n) = (start as usize, count as usize);
-            let run = self.corners.get(at..at + n).unwrap_or_default();
-            self.leaves.push(Leaf::new(start, count, run, positions));
+            let (first, n) = (start as usize, count as usize);
+            let run = self.corners.get(first..first + n).unwrap_or_default();
+            faces.clear();
+            faces.extend(run.iter().map(|t| t.map(at)));
+            self.leaves.push(Leaf::new(start, count, &faces));
         }
         self.framed()
     }

@@ -26,39 +26,51 @@ pub(crate) struct Leaf {
 const SHRINK: f64 = 1.0 - 1e-5;
 
 impl Leaf {
-    /// The frame of faces `start..start + count` of `order`, whose vertices are
-    /// `faces` (ids into `positions`). This runs for every leaf at every load:
-    /// one pass gathers the corners and sums the normal, the second measures
-    /// them (in registers, no lookups: deduplicating the shared vertices cost more).
-    pub(crate) fn new(start: u32, count: u32, faces: &[[u32; 3]], positions: &[DVec3]) -> Leaf {
-        let at = |v: u32| positions.get(v as usize).copied().unwrap_or(DVec3::ZERO);
-        let mut corners = [[DVec3::ZERO; 3]; super::LEAF_SIZE];
-        let mut normal = DVec3::ZERO;
-        for (slot, t) in corners.iter_mut().zip(faces) {
-            let [a, b, c] = t.map(at);
-            normal += (b - a).cross(c - a);
-            *slot = [a, b, c];
-        }
-        let [[centre, _, _], ..] = corners;
+    /// The frame of faces `start..start + count` of `order`, whose corners are
+    /// `faces`. This runs for every leaf at every load, so it is cheap:
+    /// the normal from three faces (a leaf is a small, nearly flat patch), each
+    /// corner measured along it alone, and the two other axes' extents taken
+    /// from the corners' axis-aligned box (looser, still a bound).
+    pub(crate) fn new(start: u32, count: u32, faces: &[[DVec3; 3]]) -> Leaf {
+        let face = |k: usize| faces.get(k).copied().unwrap_or_default();
+        let n = faces.len();
+        let normal: DVec3 = [0, n / 2, n.saturating_sub(1)]
+            .map(|i| {
+                let [a, b, c] = face(i);
+                (b - a).cross(c - a)
+            })
+            .iter()
+            .sum();
+        let [centre, _, _] = face(0);
         let axes: [Vec3; 3] = frame(normal).map(|a| a.as_vec3());
         let [u, v, w] = axes.map(|a| a.as_dvec3());
-        let (mut lo, mut hi) = (DVec3::INFINITY, DVec3::NEG_INFINITY);
-        let mut reach = centre.abs();
-        let mut measure = |p: DVec3| {
-            let offset = p - centre;
-            reach = super::super::upper(reach, offset.abs());
-            let t = DVec3::new(u.dot(offset), v.dot(offset), w.dot(offset));
-            lo = super::super::lower(lo, t);
-            hi = super::super::upper(hi, t);
-        };
-        let n = faces.len().min(super::LEAF_SIZE);
-        corners.iter().take(n).flatten().for_each(|&p| measure(p));
-        // A leaf larger than LEAF_SIZE (from parts): the rest of its corners too.
-        for t in faces.get(super::LEAF_SIZE..).unwrap_or_default() {
-            t.map(at).into_iter().for_each(&mut measure);
+        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+        let (mut min, mut max) = (DVec3::INFINITY, DVec3::NEG_INFINITY);
+        for k in 0..n {
+            for p in face(k) {
+                let offset = p - centre;
+                min = super::super::lower(min, offset);
+                max = super::super::upper(max, offset);
+                let h = u.dot(offset);
+                if h < lo {
+                    lo = h;
+                }
+                if h > hi {
+                    hi = h;
+                }
+            }
         }
+        // The box's projection onto the other two axes: its centre's, ± its half
+        // sizes weighted by the axis's components.
+        let (middle, half) = ((min + max) * 0.5, (max - min) * 0.5);
+        let spread = |axis: DVec3| {
+            let (t, r) = (axis.dot(middle), axis.abs().dot(half));
+            (t - r, t + r)
+        };
+        let ((lo_v, hi_v), (lo_w, hi_w)) = (spread(v), spread(w));
         // Rounding of the offsets and dot products, here and in the queries, is
         // far below a billionth of the coordinates' magnitude.
+        let reach = super::super::upper(centre.abs(), super::super::upper(min.abs(), max.abs()));
         let reach = reach
             .to_array()
             .into_iter()
@@ -69,8 +81,8 @@ impl Leaf {
             count,
             centre: centre.to_array(),
             axes: axes.map(|a| a.to_array()),
-            lo: (lo - margin).to_array().map(super::f32_below),
-            hi: (hi + margin).to_array().map(super::f32_above),
+            lo: [lo, lo_v, lo_w].map(|x| super::f32_below(x - margin)),
+            hi: [hi, hi_v, hi_w].map(|x| super::f32_above(x + margin)),
         }
     }
 
@@ -151,11 +163,7 @@ mod tests {
                     })
                 })
                 .collect();
-            let positions: Vec<DVec3> = faces.iter().flatten().copied().collect();
-            let ids: Vec<[u32; 3]> = (0..faces.len() as u32)
-                .map(|f| [3 * f, 3 * f + 1, 3 * f + 2])
-                .collect();
-            let leaf = Leaf::new(0, faces.len() as u32, &ids, &positions);
+            let leaf = Leaf::new(0, faces.len() as u32, &faces);
             for k in 0..20 {
                 let reach = [0.0, 1e-6, 0.01, 0.3, 1e3][k % 5];
                 let p = match k % 7 {
