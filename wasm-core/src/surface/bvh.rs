@@ -10,10 +10,13 @@ mod raw;
 
 use leaf::Leaf;
 
-/// Up to 8 faces a leaf: on the bench sphere a closest point then opens 54 pairs
-/// and tests 134 faces, against 72 and 98 with 4; the plane and edge bounds
-/// reject most faces before the exact test, so fewer levels win.
-const LEAF_SIZE: usize = 8;
+/// Up to 16 faces a leaf. Without leaf frames, 8 was best (a closest point on the
+/// bench sphere opened 54 pairs and tested 134 faces, against 72 and 98 with 4);
+/// the frames reject most leaves in reach before their faces are read, so a
+/// level less wins: against 8, closest points near the surface 1.1x, in the box
+/// 1.4x, ray casts 1.25x (native), and half the leaves to frame at load. With
+/// 32, ray casts lose (0.9x).
+const LEAF_SIZE: usize = 16;
 
 /// A box and what it holds: a leaf's run of `order` (`count` > 0), or the
 /// `Pair` of children at index `first` (`count` 0). Boxes are f32, rounded

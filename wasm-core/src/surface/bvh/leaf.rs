@@ -2,7 +2,8 @@
 //! mean normal), which hugs a patch of surface far closer than the axis-aligned
 //! box around it does. A query tests it before reading the leaf's faces: near a
 //! surface most leaves whose axis-aligned box is in reach are not (on the bench
-//! organ the closest point opened 17 leaves a query, and read 134 faces).
+//! organ, with leaves of 8 and no frames, the closest point opened 17 leaves a
+//! query and read 134 faces).
 
 use glam::{DVec3, Vec3};
 
