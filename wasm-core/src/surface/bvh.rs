@@ -116,6 +116,8 @@ pub(crate) struct Bvh {
     /// not test the frames): a dense array that mostly stays in cache, where
     /// `leaves` would cost a miss a leaf.
     runs: Vec<[u32; 2]>,
+    /// The leaves' axis-aligned boxes, by id, until they are framed.
+    bounds: Vec<(DVec3, DVec3)>,
     /// Face ids, grouped so that each leaf owns a contiguous run.
     order: Vec<u32>,
     /// The vertices of `order`'s faces, in its order: a leaf reads its corners
@@ -166,10 +168,12 @@ impl Bvh {
                 .iter()
                 .map(|&f| triangles.get(f as usize).copied().unwrap_or([0; 3])),
         );
+        let mut bounds = Vec::with_capacity(order.len() / 4 + 1);
         let mut runs = Vec::with_capacity(order.len() / 4 + 1);
         for pair in &mut pairs {
             for node in pair.0.iter_mut().filter(|n| n.count > 0) {
                 runs.push([node.first, node.count]);
+                bounds.push((node.min(), node.max()));
                 node.first = runs.len() as u32 - 1;
             }
         }
@@ -177,6 +181,7 @@ impl Bvh {
             pairs,
             leaves: Vec::with_capacity(runs.len()),
             runs,
+            bounds,
             order,
             corners,
         }
@@ -196,12 +201,17 @@ impl Bvh {
         let end = done.saturating_add(most).min(self.runs.len());
         let at = |v: u32| positions.get(v as usize).copied().unwrap_or(DVec3::ZERO);
         let mut faces = Vec::with_capacity(LEAF_SIZE);
-        for &[start, count] in self.runs.get(done..end).unwrap_or_default() {
+        let runs = self.runs.get(done..end).unwrap_or_default();
+        let bounds = self.bounds.get(done..end).unwrap_or_default();
+        for (&[start, count], &bound) in runs.iter().zip(bounds) {
             let (first, n) = (start as usize, count as usize);
             let run = self.corners.get(first..first + n).unwrap_or_default();
             faces.clear();
             faces.extend(run.iter().map(|t| t.map(at)));
-            self.leaves.push(Leaf::new(start, count, &faces));
+            self.leaves.push(Leaf::new(start, count, &faces, bound));
+        }
+        if self.framed() {
+            self.bounds = Vec::new();
         }
         self.framed()
     }

@@ -31,8 +31,14 @@ impl Leaf {
     /// `faces`. This runs for every leaf at every load, so it is cheap:
     /// the normal from three faces (a leaf is a small, nearly flat patch), each
     /// corner measured along it alone, and the two other axes' extents taken
-    /// from the corners' axis-aligned box (looser, still a bound).
-    pub(crate) fn new(start: u32, count: u32, faces: &[[DVec3; 3]]) -> Leaf {
+    /// from the leaf's axis-aligned box (looser, still a bound), which holds
+    /// every corner.
+    pub(crate) fn new(
+        start: u32,
+        count: u32,
+        faces: &[[DVec3; 3]],
+        (lowest, highest): (DVec3, DVec3),
+    ) -> Leaf {
         let face = |k: usize| faces.get(k).copied().unwrap_or_default();
         let n = faces.len();
         let normal: DVec3 = [0, n / 2, n.saturating_sub(1)]
@@ -46,13 +52,10 @@ impl Leaf {
         let axes: [Vec3; 3] = frame(normal).map(|a| a.as_vec3());
         let [u, v, w] = axes.map(|a| a.as_dvec3());
         let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-        let (mut min, mut max) = (DVec3::INFINITY, DVec3::NEG_INFINITY);
+        let (min, max) = (lowest - centre, highest - centre);
         for k in 0..n {
             for p in face(k) {
-                let offset = p - centre;
-                min = super::super::lower(min, offset);
-                max = super::super::upper(max, offset);
-                let h = u.dot(offset);
+                let h = u.dot(p - centre);
                 if h < lo {
                     lo = h;
                 }
@@ -61,7 +64,8 @@ impl Leaf {
                 }
             }
         }
-        // The box's projection onto the other two axes: its centre's, ± its half
+        // The leaf's axis-aligned box (`lowest`..`highest`, given: its node's)
+        // projected onto the other two axes: its centre's projection, ± its half
         // sizes weighted by the axis's components.
         let (middle, half) = ((min + max) * 0.5, (max - min) * 0.5);
         let spread = |axis: DVec3| {
@@ -164,7 +168,10 @@ mod tests {
                     })
                 })
                 .collect();
-            let leaf = Leaf::new(0, faces.len() as u32, &faces);
+            let corners = faces.iter().flatten();
+            let lowest = corners.clone().fold(DVec3::INFINITY, |m, &p| m.min(p));
+            let highest = corners.fold(DVec3::NEG_INFINITY, |m, &p| m.max(p));
+            let leaf = Leaf::new(0, faces.len() as u32, &faces, (lowest, highest));
             for k in 0..20 {
                 let reach = [0.0, 1e-6, 0.01, 0.3, 1e3][k % 5];
                 let p = match k % 7 {
