@@ -308,7 +308,9 @@ impl Bvh {
         });
         laps.lap("  bvh boxes");
         let mut bvh = Bvh::with_corners(pairs, order, triangles);
-        while !bvh.frame_leaves(positions, 1 << 12) {}
+        // Short runs: on a cold WASM load only the first few run in baseline code
+        // (runs of 4,096 leaves cost the cold load ~90 ms; of 512, ~5).
+        while !bvh.frame_leaves(positions, 1 << 9) {}
         laps.lap("  bvh corners + leaf frames");
         bvh
     }
