@@ -327,7 +327,7 @@ impl Adoption {
             }
             // The leaves' frames, measured here (they are not in the parts), in runs.
             _ => match self.bvh.as_mut() {
-                Some(bvh) => bvh.frame_leaves(&self.positions, RUN / 32),
+                Some(bvh) => bvh.frame_leaves(&self.positions, RUN / 64),
                 None => true,
             },
         };
