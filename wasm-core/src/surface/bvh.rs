@@ -5,12 +5,18 @@ use glam::DVec3;
 
 #[cfg(test)]
 mod brute;
+mod leaf;
 mod raw;
 
-/// Up to 8 faces a leaf: on the bench sphere a closest point then opens 54 pairs
-/// and tests 134 faces, against 72 and 98 with 4; the plane and edge bounds
-/// reject most faces before the exact test, so fewer levels win.
-const LEAF_SIZE: usize = 8;
+use leaf::Leaf;
+
+/// Up to 16 faces a leaf. Without leaf frames, 8 was best (a closest point on the
+/// bench sphere opened 54 pairs and tested 134 faces, against 72 and 98 with 4);
+/// the frames reject most leaves in reach before their faces are read, so a
+/// level less wins: against 8, closest points near the surface 1.1x, in the box
+/// 1.4x, ray casts 1.25x (native), and half the leaves to frame at load. With
+/// 32, ray casts lose (0.9x).
+const LEAF_SIZE: usize = 16;
 
 /// A box and what it holds: a leaf's run of `order` (`count` > 0), or the
 /// `Pair` of children at index `first` (`count` 0). Boxes are f32, rounded
@@ -79,7 +85,7 @@ impl Pair {
 pub(crate) const ROOT: (u32, u32) = (0, 0);
 
 /// The largest f32 not above `x`.
-fn f32_below(x: f64) -> f32 {
+pub(crate) fn f32_below(x: f64) -> f32 {
     let f = x as f32;
     if f64::from(f) > x {
         f.next_down()
@@ -89,7 +95,7 @@ fn f32_below(x: f64) -> f32 {
 }
 
 /// The smallest f32 not below `x`.
-fn f32_above(x: f64) -> f32 {
+pub(crate) fn f32_above(x: f64) -> f32 {
     let f = x as f32;
     if f64::from(f) < x {
         f.next_up()
@@ -103,6 +109,15 @@ pub(crate) struct Bvh {
     /// Pair 0 holds the root's children (or a root leaf beside `Node::NONE`);
     /// every other pair comes after the pair that links to it.
     pairs: Vec<Pair>,
+    /// The leaves, by the id a leaf node's `first` holds in `pairs` (in `raw`
+    /// and during the build it is the start of its run of `order`).
+    leaves: Vec<Leaf>,
+    /// Each leaf's run of `order` (start, count) alone, for ray casts (which do
+    /// not test the frames): a dense array that mostly stays in cache, where
+    /// `leaves` would cost a miss a leaf.
+    runs: Vec<[u32; 2]>,
+    /// The leaves' axis-aligned boxes, by id, until they are framed.
+    bounds: Vec<(DVec3, DVec3)>,
     /// Face ids, grouped so that each leaf owns a contiguous run.
     order: Vec<u32>,
     /// The vertices of `order`'s faces, in its order: a leaf reads its corners
@@ -125,11 +140,18 @@ impl Bvh {
         self.pairs.get(index as usize).map(|p| &p.0)
     }
 
-    /// A leaf's run (`first`, `count`): where it starts in `order` and its faces' vertices.
-    pub(crate) fn leaf(&self, first: u32, count: u32) -> (usize, &[[u32; 3]]) {
-        let start = first as usize;
-        let corners = self.corners.get(start..start + count as usize);
-        (start, corners.unwrap_or_default())
+    /// Leaf `id`: its run and frame, and its faces' vertices.
+    pub(crate) fn leaf(&self, id: u32) -> Option<(&Leaf, &[[u32; 3]])> {
+        let leaf = self.leaves.get(id as usize)?;
+        let start = leaf.start as usize;
+        let corners = self.corners.get(start..start + leaf.count as usize)?;
+        Some((leaf, corners))
+    }
+
+    /// Leaf `id` (`count` faces): where its run starts in `order`, and its faces' vertices.
+    pub(crate) fn leaf_run(&self, id: u32, count: u32) -> Option<(usize, &[[u32; 3]])> {
+        let start = self.runs.get(id as usize)?[0] as usize;
+        Some((start, self.corners.get(start..start + count as usize)?))
     }
 
     /// The face at `order[index]` (`u32::MAX` past the end: never, `from_raw` checks runs).
@@ -137,17 +159,61 @@ impl Bvh {
         self.order.get(index).copied().unwrap_or(u32::MAX)
     }
 
-    fn with_corners(pairs: Vec<Pair>, order: Vec<u32>, triangles: &[[u32; 3]]) -> Bvh {
-        let corners = super::chunks::gathered(
+    /// The hierarchy from its pairs (leaf nodes' `first`: the start of their run)
+    /// and face order: corners gathered, leaves renamed by id. Not yet usable:
+    /// `frame_leaves` must then run until it returns true.
+    fn with_corners(mut pairs: Vec<Pair>, order: Vec<u32>, triangles: &[[u32; 3]]) -> Bvh {
+        let corners: Vec<[u32; 3]> = super::chunks::gathered(
             order
                 .iter()
                 .map(|&f| triangles.get(f as usize).copied().unwrap_or([0; 3])),
         );
+        let mut bounds = Vec::with_capacity(order.len() / 4 + 1);
+        let mut runs = Vec::with_capacity(order.len() / 4 + 1);
+        for pair in &mut pairs {
+            for node in pair.0.iter_mut().filter(|n| n.count > 0) {
+                runs.push([node.first, node.count]);
+                bounds.push((node.min(), node.max()));
+                node.first = runs.len() as u32 - 1;
+            }
+        }
         Bvh {
             pairs,
+            leaves: Vec::with_capacity(runs.len()),
+            runs,
+            bounds,
             order,
             corners,
         }
+    }
+
+    /// Has every leaf its frame (is the hierarchy ready for queries)?
+    pub(crate) fn framed(&self) -> bool {
+        self.leaves.len() >= self.runs.len()
+    }
+
+    /// Frames up to `most` more leaves; true once every leaf has its frame (a
+    /// function of its own, called in runs: an adoption steps through it, and a
+    /// cold WASM load runs its later calls optimized, see `chunks`).
+    #[inline(never)]
+    pub(crate) fn frame_leaves(&mut self, positions: &[DVec3], most: usize) -> bool {
+        let done = self.leaves.len();
+        let end = done.saturating_add(most).min(self.runs.len());
+        let at = |v: u32| positions.get(v as usize).copied().unwrap_or(DVec3::ZERO);
+        let mut faces = Vec::with_capacity(LEAF_SIZE);
+        let runs = self.runs.get(done..end).unwrap_or_default();
+        let bounds = self.bounds.get(done..end).unwrap_or_default();
+        for (&[start, count], &bound) in runs.iter().zip(bounds) {
+            let (first, n) = (start as usize, count as usize);
+            let run = self.corners.get(first..first + n).unwrap_or_default();
+            faces.clear();
+            faces.extend(run.iter().map(|t| t.map(at)));
+            self.leaves.push(Leaf::new(start, count, &faces, bound));
+        }
+        if self.framed() {
+            self.bounds = Vec::new();
+        }
+        self.framed()
     }
 
     /// Median split on the widest axis of the faces' centroids, top down over
@@ -168,7 +234,9 @@ impl Bvh {
             let c = corners(f).iter().sum::<DVec3>() / 3.0 - origin;
             (c.as_vec3().to_array(), f)
         });
+        let mut laps = super::phase::Laps::start();
         let mut items: Vec<([f32; 3], u32)> = super::chunks::gathered(items);
+        laps.lap("  bvh centroids");
         let leaf = |start: usize, count: usize| Node {
             first: start as u32,
             count: count as u32,
@@ -208,6 +276,7 @@ impl Bvh {
                 stack.push((next, 0, start, mid));
             }
         }
+        laps.lap("  bvh splits");
         let order: Vec<u32> = super::chunks::gathered(items.into_iter().map(|(_, f)| f));
         // Pairs come after the pair that links to them: boxes fill from the last back.
         let count = pairs.len();
@@ -237,7 +306,13 @@ impl Bvh {
                 }
             }
         });
-        Bvh::with_corners(pairs, order, triangles)
+        laps.lap("  bvh boxes");
+        let mut bvh = Bvh::with_corners(pairs, order, triangles);
+        // Short runs: on a cold WASM load only the first few run in baseline code
+        // (runs of 4,096 leaves cost the cold load ~90 ms; of 512, ~5).
+        while !bvh.frame_leaves(positions, 1 << 9) {}
+        laps.lap("  bvh corners + leaf frames");
+        bvh
     }
 
     /// Closest face to `p`; `None` only when there are no faces or `p` is not finite.
@@ -278,7 +353,13 @@ impl Bvh {
                 }
                 continue;
             }
-            let (start, faces) = self.leaf(first, count);
+            let Some((leaf, faces)) = self.leaf(first) else {
+                continue;
+            };
+            if leaf.distance_squared_below(p) >= best.distance_squared {
+                continue;
+            }
+            let start = leaf.start as usize;
             for (k, t) in faces.iter().enumerate() {
                 let [a, b, c] =
                     t.map(|v| positions.get(v as usize).copied().unwrap_or(DVec3::ZERO));

@@ -12,7 +12,7 @@ impl Bvh {
             return (Vec::new(), &self.order);
         };
         if b.first == Node::NONE.first && b.count == 0 {
-            return (vec![a], &self.order);
+            return (vec![self.exported(a)], &self.order);
         }
         let root = Node::new(
             super::super::lower(a.min(), b.min()),
@@ -33,7 +33,7 @@ impl Bvh {
                 n.first = first as u32;
             }
             for (side, child) in children.iter().enumerate() {
-                nodes.push(*child);
+                nodes.push(self.exported(*child));
                 if child.count == 0 {
                     stack.push((first + side, child.first));
                 }
@@ -42,7 +42,19 @@ impl Bvh {
         (nodes, &self.order)
     }
 
-    /// A hierarchy from raw parts, checked so that every query ends: an interior
+    /// `node` as the parts hold it: a leaf names the start of its run, not its id.
+    fn exported(&self, node: Node) -> Node {
+        if node.count == 0 {
+            return node;
+        }
+        let start = self.runs.get(node.first as usize).map_or(0, |r| r[0]);
+        Node {
+            first: start,
+            ..node
+        }
+    }
+
+    /// A hierarchy from raw parts (its leaves still to frame: `frame_leaves`), checked so that every query ends: an interior
     /// node's children come after it (no cycles) and exist, a leaf's run lies in
     /// `order`, `order` names faces below `faces`, and no node is reached twice
     /// (a tree: pairs are built from the root down, one per interior node).
