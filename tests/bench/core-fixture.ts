@@ -1,5 +1,6 @@
 // What the core's figures share: the bench sphere, the native bench's output, and the
 // three.js stack a user would build instead (GLTFLoader + mergeVertices + MeshBVH).
+import { spawnSync } from "node:child_process";
 import { existsSync, readFileSync } from "node:fs";
 import { join } from "node:path";
 import { fileURLToPath } from "node:url";
@@ -27,6 +28,19 @@ export interface NativeFigures {
   nativeCrossingsPerSec: number;
   closestQps: number;
   raycastQps: number;
+}
+
+const NATIVE_BENCH = fileURLToPath(new URL("../../wasm-core/target/release/examples/bench", import.meta.url));
+
+/**
+ * One more run of the native bench binary on the bench organ, in a fresh process, for a
+ * figure to alternate with its WASM or three.js counterpart: `--load-only` (one cold load)
+ * or `--walk-only` (load once, time the walk of `traces` starts). Its JSON line.
+ */
+export function nativeRun<T>(mode: "--load-only" | "--walk-only", traces = 2000): T {
+  const run = spawnSync(NATIVE_BENCH, [SPHERE_PATH, String(traces), mode], { encoding: "utf8" });
+  if (run.status !== 0) throw new Error(`native bench ${mode} failed: ${run.stderr}`);
+  return JSON.parse(run.stdout) as T;
 }
 
 export const native = (): NativeFigures => JSON.parse(readFileSync(need(join(BENCH_DIR, "native.json")), "utf8"));

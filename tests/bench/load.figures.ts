@@ -7,7 +7,7 @@ import * as THREE from "three";
 import { beforeAll, describe, expect, it } from "vitest";
 import type { MeshBVH } from "three-mesh-bvh";
 import { initNode, Surface } from "../../web/src/core/node.js";
-import { native, SPHERE_PATH, sphereBytes, threeStack } from "./core-fixture.js";
+import { native, nativeRun, SPHERE_PATH, sphereBytes, threeStack } from "./core-fixture.js";
 import { timeMs } from "./timing.js";
 import { recordResults } from "./results.js";
 
@@ -25,6 +25,14 @@ const bestMs = (run: () => void) => {
   run();
   return Math.min(...Array.from({ length: QUERY_ROUNDS }, () => timeMs(run)));
 };
+
+/** The native bench's one cold load (`--load-only`), in ms. */
+interface NativeLoad {
+  triangles: number;
+  parseMs: number;
+  buildMs: number;
+  nativeMs: number;
+}
 
 function cold(which: "ours" | "three"): { triangles: number; loadMs: number; initMs?: number; peakBytes?: number } {
   return JSON.parse(execFileSync(process.execPath, [COLD, which, SPHERE_PATH], { encoding: "utf8" }));
@@ -83,13 +91,18 @@ beforeAll(initNode);
 
 describe("surface figures", () => {
   it("loads cold against the three.js stack, then answers queries against MeshBVH", async () => {
-    // Alternating fresh processes, best of ROUNDS each: the machine is shared, and a
-    // disturbed round should not decide the ratio.
-    const runs = Array.from({ length: ROUNDS }, () => [cold("ours"), cold("three")] as const);
+    // Alternating fresh processes (WASM, three.js, native), best of ROUNDS each: the machine
+    // is shared, and a disturbed round should not decide the ratio.
+    const runs = Array.from(
+      { length: ROUNDS },
+      () => [cold("ours"), cold("three"), nativeRun<NativeLoad>("--load-only")] as const,
+    );
     const best = (k: 0 | 1) => runs.map((r) => r[k]).reduce((a, b) => (b.loadMs < a.loadMs ? b : a));
     const [ours, three] = [best(0), best(1)];
+    const nativeLoad = runs.map((r) => r[2]).reduce((a, b) => (b.nativeMs < a.nativeMs ? b : a));
     const figures = native();
     expect(ours.triangles).toBe(figures.triangles);
+    expect(nativeLoad.triangles).toBe(figures.triangles);
 
     const surface = Surface.fromBytes(sphereBytes());
     const { bbox } = surface.info();
@@ -139,8 +152,8 @@ describe("surface figures", () => {
       oursColdMs: Math.round(ours.loadMs),
       threeColdMs: Math.round(three.loadMs),
       speedup: +(three.loadMs / ours.loadMs).toFixed(2),
-      nativeMs: Math.round(figures.nativeMs),
-      nativeSpeedup: +(three.loadMs / figures.nativeMs).toFixed(2),
+      nativeMs: Math.round(nativeLoad.nativeMs),
+      nativeSpeedup: +(three.loadMs / nativeLoad.nativeMs).toFixed(2),
       bytesPerTriangle: Math.round((ours.peakBytes ?? 0) / ours.triangles),
       oursInitMs: Math.round(ours.initMs ?? 0),
       closestOursQps: near.ours,
@@ -155,8 +168,8 @@ describe("surface figures", () => {
       raycastOursQps: qps(raycastOursMs),
       raycastBvhQps: qps(raycastBvhMs),
       raycastSpeedup: +(raycastBvhMs / raycastOursMs).toFixed(2),
-      nativeParseMs: Math.round(figures.parseMs),
-      nativeBuildMs: Math.round(figures.buildMs),
+      nativeParseMs: Math.round(nativeLoad.parseMs),
+      nativeBuildMs: Math.round(nativeLoad.buildMs),
       nativeClosestQps: figures.closestQps,
       nativeRaycastQps: figures.raycastQps,
     };

@@ -2,11 +2,9 @@
 // run again in WASM through traceMany on the very same starts; the tracks must be
 // identical to the last bit, and crossings (walk steps) per second are compared, the
 // native walk (the bench binary, `--walk-only`) and the WASM one taking turns.
-import { spawnSync } from "node:child_process";
-import { fileURLToPath } from "node:url";
 import { describe, expect, it } from "vitest";
 import { initNode, Surface, traceMany } from "../../web/src/core/node.js";
-import { f64File, native, SPHERE_PATH, sphereBytes, type NativeFigures } from "./core-fixture.js";
+import { f64File, native, nativeRun, sphereBytes, type NativeFigures } from "./core-fixture.js";
 import { recordResults } from "./results.js";
 import { cpuMs, timeMs } from "./timing.js";
 
@@ -37,7 +35,6 @@ function compareTracks(
   return { identicalTracks: identical, speedsMaxRelDiff: worst };
 }
 
-const NATIVE_BENCH = fileURLToPath(new URL("../../wasm-core/target/release/examples/bench", import.meta.url));
 /** Rounds of native and WASM walks, alternating: both see the same machine, minute by minute. */
 const ROUNDS = 3;
 
@@ -46,12 +43,6 @@ interface NativeWalk {
   crossings: number;
   walkMs: number;
   walkCpuMs: number;
-}
-
-function nativeWalk(traces: number): NativeWalk {
-  const run = spawnSync(NATIVE_BENCH, [SPHERE_PATH, String(traces), "--walk-only"], { encoding: "utf8" });
-  if (run.status !== 0) throw new Error(`native bench --walk-only failed: ${run.stderr}`);
-  return JSON.parse(run.stdout) as NativeWalk;
 }
 
 /** Sum of the steps of every track in a traceMany array. */
@@ -77,10 +68,10 @@ describe("walk figures", () => {
     // CPU times compared (the machine is shared: wall time counts whatever else runs).
     const best = { cpu: Infinity, wall: Infinity, nativeCpu: Infinity, nativeWall: Infinity };
     for (let round = 0; round < ROUNDS; round++) {
-      const nativeRun = nativeWalk(starts.length / 3);
-      expect(nativeRun.crossings).toBe(figures.crossings);
-      best.nativeCpu = Math.min(best.nativeCpu, nativeRun.walkCpuMs);
-      best.nativeWall = Math.min(best.nativeWall, nativeRun.walkMs);
+      const nativeWalk = nativeRun<NativeWalk>("--walk-only", starts.length / 3);
+      expect(nativeWalk.crossings).toBe(figures.crossings);
+      best.nativeCpu = Math.min(best.nativeCpu, nativeWalk.walkCpuMs);
+      best.nativeWall = Math.min(best.nativeWall, nativeWalk.walkMs);
       let wall = 0;
       best.cpu = Math.min(
         best.cpu,

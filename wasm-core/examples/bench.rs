@@ -3,7 +3,8 @@
 //!
 //!   cargo run --release --example bench -- MODEL.glb TRACES [OUT_DIR]
 //!
-//! With `--walk-only` for OUT_DIR, it loads once and prints only the walk's time.
+//! With `--walk-only` for OUT_DIR, it loads once and prints only the walk's time; with
+//! `--load-only`, only the load's (one cold load).
 //! With OUT_DIR, writes starts.f64 (the xyz of every start) and tracks.f64 (the flat
 //! tracks, as `traceMany` returns them), little-endian f64, for the WASM comparison.
 
@@ -21,6 +22,8 @@ const ROUNDS: usize = 3;
 const WALK_ROUNDS: usize = 2;
 /// Third argument: load once and time the walk only (one JSON line, no files).
 const WALK_ONLY: &str = "--walk-only";
+/// Third argument: load once (a cold load: the first in this process) and stop.
+const LOAD_ONLY: &str = "--load-only";
 
 fn ms(since: Instant) -> f64 {
     since.elapsed().as_secs_f64() * 1e3
@@ -34,11 +37,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let traces: usize = args.get(2).map_or(Ok(2000), |s| s.parse())?;
     let bytes = std::fs::read(path)?;
     let walk_only = args.get(3).is_some_and(|a| a == WALK_ONLY);
+    let load_only = args.get(3).is_some_and(|a| a == LOAD_ONLY);
 
     // Best of ROUNDS: the machine is shared, the least disturbed round is the figure.
     let (mut parse_ms, mut build_ms, mut surface) = (f64::INFINITY, f64::INFINITY, None);
     let mut loaded = TriangleSoup::default();
-    for _ in 0..if walk_only { 1 } else { ROUNDS } {
+    for _ in 0..if walk_only || load_only { 1 } else { ROUNDS } {
         let t = Instant::now();
         let soup = load::load(&bytes, &no_files, &LoadLimits::default())?;
         parse_ms = parse_ms.min(ms(t));
@@ -50,6 +54,15 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     }
     let surface = surface.ok_or("no rounds")?;
     let info = surface.info();
+    if load_only {
+        // For tests/bench/load.figures.ts to alternate with the WASM and three.js cold loads.
+        println!(
+            "{{\"triangles\":{},\"parseMs\":{parse_ms:.1},\"buildMs\":{build_ms:.1},\"nativeMs\":{:.1}}}",
+            info.triangles,
+            parse_ms + build_ms
+        );
+        return Ok(());
+    }
 
     // The walk starts from random points on the mesh: a random point of a random face.
     let meters = info.meters_per_unit;
