@@ -168,6 +168,9 @@ describe("surface figures", () => {
       raycastOursQps: qps(raycastOursMs),
       raycastBvhQps: qps(raycastBvhMs),
       raycastSpeedup: +(raycastBvhMs / raycastOursMs).toFixed(2),
+      // The native bench's own load, best of its 3 rounds in one process (after the first,
+      // the allocator reuses memory the last round freed: not cold).
+      nativeInProcessMs: Math.round(figures.nativeMs),
       nativeParseMs: Math.round(nativeLoad.parseMs),
       nativeBuildMs: Math.round(nativeLoad.buildMs),
       nativeClosestQps: figures.closestQps,
