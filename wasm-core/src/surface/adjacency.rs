@@ -14,7 +14,7 @@ impl Csr {
     /// Rows of items `0..count`: item i goes in each row `rows_of(i)` names, so every
     /// row lists its items in increasing order. Each row's item count is already at
     /// `offsets[row + 1]` (counted where the items were made, saving a pass over them).
-    fn counted<const K: usize>(
+    pub(super) fn counted<const K: usize>(
         mut offsets: Vec<u32>,
         count: usize,
         rows_of: impl Fn(usize) -> [u32; K],

@@ -1,6 +1,7 @@
 //! Soup → surface: weld, drop degenerate and duplicate faces, compact vertices.
 
-use super::chunks::{chunked, running_totals, try_chunked};
+use super::adjacency::Csr;
+use super::chunks::{chunked, try_chunked};
 use super::tolerance::DEGENERATE_SINE;
 use super::weld::Welder;
 use super::SurfaceOptions;
@@ -180,7 +181,7 @@ pub(crate) fn reserve_memory(triangles: usize) {
 /// vertex, and only each (small) group is compared by the other two. `offsets`
 /// holds, at `[v + 1]`, how many of the triangles have `v` as their lowest vertex
 /// (counted as the triangles were made).
-fn without_duplicates(triangles: Vec<[u32; 3]>, mut offsets: Vec<u32>) -> Vec<[u32; 3]> {
+fn without_duplicates(triangles: Vec<[u32; 3]>, offsets: Vec<u32>) -> Vec<[u32; 3]> {
     let vertices = offsets.len().saturating_sub(1);
     let sorted = |t: &[u32; 3]| {
         let mut k = *t;
@@ -192,45 +193,22 @@ fn without_duplicates(triangles: Vec<[u32; 3]>, mut offsets: Vec<u32>) -> Vec<[u
         let [_, b, c] = sorted(triangles.get(f as usize).unwrap_or(&[0; 3]));
         (u64::from(b) << 32) | u64::from(c)
     };
-    running_totals(&mut offsets);
     // Each group's faces, in face order (4 bytes a face: the keys are read again
-    // from the faces, only for groups of two or more). `offsets[v]` is the fill
-    // cursor of group v, and ends as its end: group v starts where v - 1 ends.
-    let mut groups = vec![0u32; triangles.len()];
-    chunked(triangles.len(), |range| {
-        let first = range.start;
-        for (i, t) in triangles.get(range).unwrap_or_default().iter().enumerate() {
-            let [a, _, _] = sorted(t);
-            if let Some(at) = offsets.get_mut(a as usize) {
-                if let Some(slot) = groups.get_mut(*at as usize) {
-                    *slot = (first + i) as u32;
-                }
-                *at += 1;
-            }
-        }
-    });
+    // from the faces, only for groups of two or more).
+    let lowest = |f: usize| [triangles.get(f).map_or(u32::MAX, |t| sorted(t)[0])];
+    let groups = Csr::counted(offsets, triangles.len(), lowest);
     let mut repeats = Vec::new();
     let mut large: Vec<(u64, u32)> = Vec::new();
     chunked(vertices, |range| {
         for v in range {
-            let start = match v {
-                0 => Some(0),
-                _ => offsets.get(v - 1).copied(),
-            };
-            let (Some(start), Some(&end)) = (start, offsets.get(v)) else {
-                continue;
-            };
-            let Some(group) = groups.get(start as usize..end as usize) else {
-                continue;
-            };
-            match group {
+            match groups.row(v as u32) {
                 [] | [_] => {}
                 &[f, g] => {
                     if key(f) == key(g) {
                         repeats.push(g);
                     }
                 }
-                _ => repeats_of(group, key, &mut large, &mut repeats),
+                group => repeats_of(group, key, &mut large, &mut repeats),
             }
         }
     });
