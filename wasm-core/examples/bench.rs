@@ -159,10 +159,10 @@ fn timed_traces(
     let (walk, law, max_time) = (options.walk()?, options.speed()?, options.max_time()?);
     let (mut wall_s, mut cpu_s, mut flat) = (f64::INFINITY, f64::INFINITY, Vec::new());
     for _ in 0..WALK_ROUNDS {
-        let (t, cpu) = (Instant::now(), common::cpu_s());
-        flat = flat_traces(surface, starts, &walk, &law, max_time)?;
-        cpu_s = cpu_s.min(common::cpu_s() - cpu);
-        wall_s = wall_s.min(ms(t) / 1e3);
+        let (traced, spent) = common::timed(|| flat_traces(surface, starts, &walk, &law, max_time));
+        flat = traced?;
+        cpu_s = cpu_s.min(spent.cpu);
+        wall_s = wall_s.min(spent.wall);
     }
     Ok(TimedTraces {
         wall_s,

@@ -7,7 +7,6 @@
 use bloodstream_core::load::{self, no_files, LoadLimits};
 use bloodstream_core::surface::{Surface, SurfaceOptions, SurfacePoint};
 use glam::DVec3;
-use std::time::Instant;
 
 mod common;
 use common::{generator, points_near};
@@ -35,24 +34,14 @@ fn point_bits(p: &SurfacePoint) -> Vec<u64> {
     }
 }
 
-/// Seconds this thread has run on a CPU (Linux: /proc/thread-self/schedstat), so that
-/// time taken by other processes on a shared machine does not count; elsewhere `None`.
-fn cpu_seconds() -> Option<f64> {
-    let stat = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
-    let ns: f64 = stat.split_whitespace().next()?.parse().ok()?;
-    Some(ns * 1e-9)
-}
-
 /// Best-of-`rounds` queries per second of `run` over `count` queries (on-CPU time
 /// where the system reports it, else wall time), and its digest.
 fn timed(rounds: usize, count: usize, mut run: impl FnMut() -> u64) -> (f64, u64) {
     let (mut best, mut hash) = (f64::INFINITY, 0);
     for _ in 0..rounds {
-        let (t, cpu) = (Instant::now(), cpu_seconds());
-        hash = run();
-        let wall = t.elapsed().as_secs_f64();
-        let spent = cpu.zip(cpu_seconds()).map_or(wall, |(a, b)| b - a);
-        best = best.min(spent);
+        let (answers, spent) = common::timed(&mut run);
+        hash = answers;
+        best = best.min(spent.cpu);
     }
     (count as f64 / best, hash)
 }

@@ -27,11 +27,7 @@ fn bench_starts(soup: &TriangleSoup, meters: f64, count: usize, same: bool) -> V
 /// Best of three CPU times of `run`.
 fn best_of_3(mut run: impl FnMut()) -> f64 {
     (0..3)
-        .map(|_| {
-            let t = common::cpu_s();
-            run();
-            common::cpu_s() - t
-        })
+        .map(|_| common::timed(&mut run).1.cpu)
         .fold(f64::INFINITY, f64::min)
 }
 

@@ -44,11 +44,27 @@ pub fn points_near(
         .collect()
 }
 
-/// Seconds this thread has run on a CPU (the machine is shared: wall time waits too).
-#[allow(dead_code)] // each example is its own crate; queries times by the wall
-pub fn cpu_s() -> f64 {
-    std::fs::read_to_string("/proc/thread-self/schedstat")
-        .ok()
-        .and_then(|s| s.split_whitespace().next()?.parse::<f64>().ok())
-        .map_or(0.0, |ns| ns / 1e9)
+/// Seconds this thread has run on a CPU (Linux: /proc/thread-self/schedstat), so that
+/// time other processes take on a shared machine does not count; elsewhere `None`.
+fn cpu_seconds() -> Option<f64> {
+    let stat = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    let ns: f64 = stat.split_whitespace().next()?.parse().ok()?;
+    Some(ns * 1e-9)
+}
+
+/// How long a run took, in seconds.
+pub struct Spent {
+    #[allow(dead_code)] // each example is a crate of its own: only bench reads it
+    pub wall: f64,
+    /// On this thread's CPU; the wall time where the system does not report it.
+    pub cpu: f64,
+}
+
+/// `run`'s result and how long it took.
+pub fn timed<T>(run: impl FnOnce() -> T) -> (T, Spent) {
+    let (t, cpu) = (std::time::Instant::now(), cpu_seconds());
+    let out = run();
+    let wall = t.elapsed().as_secs_f64();
+    let cpu = cpu.zip(cpu_seconds()).map_or(wall, |(a, b)| b - a);
+    (out, Spent { wall, cpu })
 }
