@@ -89,10 +89,10 @@ fn start_points(starts: &[f64]) -> Result<Vec<DVec3>> {
     Ok(at)
 }
 
-/// The order `flat_traces` walks its starts in: along a space-filling curve through
-/// their positions seen from above (projected along `gravity`), so that one walk finds
-/// in cache the faces the walk before it read (on a large mesh each step is otherwise
-/// a run of cache misses). Seen from above, a start below another on the same slope
+/// The order `traces` (and so `flat_traces`) walks its starts in: along a
+/// space-filling curve through their positions seen from above (projected along
+/// `gravity`), so that one walk finds in cache the faces the walk before it read (on
+/// a large mesh each step is otherwise a run of cache misses). Seen from above, a start below another on the same slope
 /// comes next to it: the upper walk runs down through where the lower one starts, and
 /// descents that meet share the rest. Tracks are written in the callers' order.
 pub fn walk_order(starts: &[DVec3], gravity: DVec3) -> Vec<usize> {
