@@ -124,17 +124,7 @@ fn frame(normal: DVec3) -> [DVec3; 3] {
     let Some(n) = normal.try_normalize() else {
         return [DVec3::X, DVec3::Y, DVec3::Z];
     };
-    // Away from the coordinate axis nearest to n.
-    let a = n.abs();
-    let away = if a.x <= a.y && a.x <= a.z {
-        DVec3::X
-    } else if a.y <= a.z {
-        DVec3::Y
-    } else {
-        DVec3::Z
-    };
-    let u = n.cross(away).normalize_or_zero();
-    let v = n.cross(u);
+    let (u, v) = n.any_orthonormal_pair();
     [n, u, v]
 }
 
