@@ -54,10 +54,11 @@ impl Bvh {
         }
     }
 
-    /// A hierarchy from raw parts (its leaves still to frame: `frame_leaves`), checked so that every query ends: an interior
-    /// node's children come after it (no cycles) and exist, a leaf's run lies in
-    /// `order`, `order` names faces below `faces`, and no node is reached twice
-    /// (a tree: pairs are built from the root down, one per interior node).
+    /// A hierarchy from raw parts (its leaves still to frame: `frame_leaves`),
+    /// checked so that every query ends: an interior node's children come after it
+    /// (no cycles) and exist, a leaf's run lies in `order`, `order` names faces
+    /// below `faces`, and no node is reached twice (a tree: pairs are built from
+    /// the root down, one per interior node).
     pub(crate) fn from_raw(
         nodes: Vec<Node>,
         order: Vec<u32>,
