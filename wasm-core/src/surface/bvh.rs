@@ -116,7 +116,8 @@ pub(crate) struct Bvh {
     /// not test the frames): a dense array that mostly stays in cache, where
     /// `leaves` would cost a miss a leaf.
     runs: Vec<[u32; 2]>,
-    /// The leaves' axis-aligned boxes, by id, until they are framed.
+    /// The leaves' axis-aligned boxes, by id, measured as they are framed;
+    /// once all are, the nodes' boxes are filled from them.
     bounds: Vec<(DVec3, DVec3)>,
     /// Face ids, grouped so that each leaf owns a contiguous run.
     order: Vec<u32>,
@@ -161,27 +162,25 @@ impl Bvh {
 
     /// The hierarchy from its pairs (leaf nodes' `first`: the start of their run)
     /// and face order: corners gathered, leaves renamed by id. Not yet usable:
-    /// `frame_leaves` must then run until it returns true.
+    /// `frame_leaves` must then run until it returns true (and fills the boxes).
     fn with_corners(mut pairs: Vec<Pair>, order: Vec<u32>, triangles: &[[u32; 3]]) -> Bvh {
         let corners: Vec<[u32; 3]> = super::chunks::gathered(
             order
                 .iter()
                 .map(|&f| triangles.get(f as usize).copied().unwrap_or([0; 3])),
         );
-        let mut bounds = Vec::with_capacity(order.len() / 4 + 1);
         let mut runs = Vec::with_capacity(order.len() / 4 + 1);
         for pair in &mut pairs {
             for node in pair.0.iter_mut().filter(|n| n.count > 0) {
                 runs.push([node.first, node.count]);
-                bounds.push((node.min(), node.max()));
                 node.first = runs.len() as u32 - 1;
             }
         }
         Bvh {
             pairs,
             leaves: Vec::with_capacity(runs.len()),
+            bounds: Vec::with_capacity(runs.len()),
             runs,
-            bounds,
             order,
             corners,
         }
@@ -201,19 +200,55 @@ impl Bvh {
         let end = done.saturating_add(most).min(self.runs.len());
         let at = |v: u32| positions.get(v as usize).copied().unwrap_or(DVec3::ZERO);
         let mut faces = Vec::with_capacity(LEAF_SIZE);
-        let runs = self.runs.get(done..end).unwrap_or_default();
-        let bounds = self.bounds.get(done..end).unwrap_or_default();
-        for (&[start, count], &bound) in runs.iter().zip(bounds) {
+        for &[start, count] in self.runs.get(done..end).unwrap_or_default() {
             let (first, n) = (start as usize, count as usize);
             let run = self.corners.get(first..first + n).unwrap_or_default();
             faces.clear();
             faces.extend(run.iter().map(|t| t.map(at)));
+            // The box of its corners: read here anyway, not in a pass of its own.
+            let bound = faces
+                .iter()
+                .flatten()
+                .fold((DVec3::INFINITY, DVec3::NEG_INFINITY), |(min, max), &p| {
+                    (super::lower(min, p), super::upper(max, p))
+                });
             self.leaves.push(Leaf::new(start, count, &faces, bound));
+            self.bounds.push(bound);
         }
         if self.framed() {
-            self.bounds = Vec::new();
+            self.fill_boxes();
         }
         self.framed()
+    }
+
+    /// Every node's box, from the leaves' (`bounds`) up. Pairs come after the
+    /// pair that links to them: they fill from the last back.
+    fn fill_boxes(&mut self) {
+        let bounds = std::mem::take(&mut self.bounds);
+        for i in (0..self.pairs.len()).rev() {
+            let Some(&Pair(nodes)) = self.pairs.get(i) else {
+                continue;
+            };
+            let boxed = nodes.map(|node| {
+                let bound = if node.count > 0 {
+                    bounds.get(node.first as usize).copied()
+                } else {
+                    self.pair(node.first).map(|[a, b]| {
+                        (
+                            super::lower(a.min(), b.min()),
+                            super::upper(a.max(), b.max()),
+                        )
+                    })
+                };
+                // No child (`Node::NONE`) keeps its empty box.
+                bound.map_or(node, |(min, max)| {
+                    Node::new(min, max, node.first, node.count)
+                })
+            });
+            if let Some(pair) = self.pairs.get_mut(i) {
+                pair.0 = boxed;
+            }
+        }
     }
 
     /// Median split on the widest axis of the faces' centroids, top down over
@@ -278,35 +313,6 @@ impl Bvh {
         }
         laps.lap("  bvh splits");
         let order: Vec<u32> = super::chunks::gathered(items.into_iter().map(|(_, f)| f));
-        // Pairs come after the pair that links to them: boxes fill from the last back.
-        let count = pairs.len();
-        #[allow(clippy::indexing_slicing)]
-        super::chunks::chunked(count, |range| {
-            for i in range.map(|k| count - 1 - k) {
-                for side in 0..2 {
-                    let node = pairs[i].0[side];
-                    let (mut min, mut max) = (DVec3::INFINITY, DVec3::NEG_INFINITY);
-                    if node.count > 0 {
-                        let start = node.first as usize;
-                        for &f in &order[start..start + node.count as usize] {
-                            for p in corners(f) {
-                                min = super::lower(min, p);
-                                max = super::upper(max, p);
-                            }
-                        }
-                    } else if let Some(children) = pairs.get(node.first as usize) {
-                        for child in children.0 {
-                            min = super::lower(min, child.min());
-                            max = super::upper(max, child.max());
-                        }
-                    } else {
-                        continue;
-                    }
-                    pairs[i].0[side] = Node::new(min, max, node.first, node.count);
-                }
-            }
-        });
-        laps.lap("  bvh boxes");
         let mut bvh = Bvh::with_corners(pairs, order, triangles);
         // Short runs: on a cold WASM load only the first few run in baseline code
         // (runs of 4,096 leaves cost the cold load ~90 ms; of 512, ~5).
@@ -395,21 +401,39 @@ impl Bvh {
 /// node: on a cold WASM load its later calls run optimized (see `chunks`).
 #[inline(never)]
 fn halve(items: &mut [([f32; 3], u32)]) -> usize {
-    let axis = widest_axis(items);
     let mid = items.len() / 2;
-    let key = |item: &([f32; 3], u32)| item.0.get(axis).copied().unwrap_or(0.0);
     if mid < items.len() {
-        items.select_nth_unstable_by(mid, |a, b| key(a).total_cmp(&key(b)));
+        match widest_axis(items) {
+            0 => select::<0>(items, mid),
+            1 => select::<1>(items, mid),
+            _ => select::<2>(items, mid),
+        }
     }
     mid
 }
+
+/// `select_nth_unstable` by the centroids' coordinate `AXIS`: one comparator per
+/// axis, so each comparison is one float compare, no axis lookup (finite keys).
+fn select<const AXIS: usize>(items: &mut [([f32; 3], u32)], nth: usize) {
+    let key = |item: &([f32; 3], u32)| super::corner(item.0, AXIS);
+    items.select_nth_unstable_by(nth, |a, b| {
+        key(a)
+            .partial_cmp(&key(b))
+            .unwrap_or(std::cmp::Ordering::Equal)
+    });
+}
+
+/// Items a node's widest axis is judged from: a large node's spread shows in an
+/// even sample of its centroids (a misjudged axis costs quality, not correctness).
+const AXIS_SAMPLE: usize = 64;
 
 /// The axis along which the centroids spread most (a function of its own: called
 /// once per node, it is optimized early on a cold WASM load, see `chunks`).
 #[inline(never)]
 fn widest_axis(items: &[([f32; 3], u32)]) -> usize {
     let (mut min, mut max) = ([f32::INFINITY; 3], [f32::NEG_INFINITY; 3]);
-    for (c, _) in items {
+    let step = (items.len() / AXIS_SAMPLE).max(1);
+    for (c, _) in items.iter().step_by(step) {
         for ((lo, hi), &x) in min.iter_mut().zip(max.iter_mut()).zip(c) {
             // Comparisons, not f32::min/max: those are libm calls in WASM.
             if x < *lo {

@@ -3,19 +3,34 @@
 //! `performance.now`). Without the feature they compile to nothing.
 
 #[cfg(all(feature = "profile", not(target_arch = "wasm32")))]
-pub(crate) struct Laps(std::time::Instant);
+pub(crate) struct Laps(std::time::Instant, f64);
+
+/// Seconds this thread has run on a CPU (Linux), so that other processes'
+/// time on a shared machine does not count; 0 where unknown.
+#[cfg(all(feature = "profile", not(target_arch = "wasm32")))]
+fn cpu_seconds() -> f64 {
+    let stat = std::fs::read_to_string("/proc/thread-self/schedstat").unwrap_or_default();
+    let ns: f64 = stat
+        .split_whitespace()
+        .next()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(0.0);
+    ns * 1e-9
+}
 
 #[cfg(all(feature = "profile", not(target_arch = "wasm32")))]
 impl Laps {
     pub(crate) fn start() -> Self {
-        Self(std::time::Instant::now())
+        Self(std::time::Instant::now(), cpu_seconds())
     }
     pub(crate) fn lap(&mut self, phase: &str) {
+        let cpu = cpu_seconds();
         eprintln!(
-            "phase {phase}: {:.1} ms",
-            self.0.elapsed().as_secs_f64() * 1e3
+            "phase {phase}: {:.1} ms (cpu {:.1})",
+            self.0.elapsed().as_secs_f64() * 1e3,
+            (cpu - self.1) * 1e3
         );
-        self.0 = std::time::Instant::now();
+        *self = Self(std::time::Instant::now(), cpu);
     }
 }
 
