@@ -109,9 +109,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     // (a random point of a random face, moved by up to ±2% of the model size per axis),
     // picking rays from one model size outside toward a random point of a random face.
     let points = points_near(&loaded, meters, 20_000, 0.02 * surface.scale(), 5);
+    // As one batch, as the WASM figures ask them (`closestPoints`, `rayCasts`).
     let t = Instant::now();
-    for &p in &points {
-        sink += surface.point_position(&surface.closest_point(p)).x;
+    for point in surface.closest_points(&points) {
+        sink += surface.point_position(&point).x;
     }
     let closest_qps = points.len() as f64 / (ms(t) / 1e3);
     let centre = (DVec3::from(info.bbox.min) + DVec3::from(info.bbox.max)) * 0.5;
@@ -123,10 +124,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         })
         .collect();
     let t = Instant::now();
-    for &(origin, direction) in &rays {
-        if let Some(hit) = surface.ray_cast(origin, direction, f64::INFINITY) {
-            sink += hit.distance;
-        }
+    for hit in surface
+        .ray_casts(&rays, f64::INFINITY)
+        .into_iter()
+        .flatten()
+    {
+        sink += hit.distance;
     }
     let ray_qps = rays.len() as f64 / (ms(t) / 1e3);
     println!(

@@ -54,10 +54,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let surface = Surface::new(&soup, &SurfaceOptions::default())?;
     let info = surface.info();
     let (min, max) = (DVec3::from(info.bbox.min), DVec3::from(info.bbox.max));
+    // As one batch each, as the WASM figures ask them (`closestPoints`, `rayCasts`).
     let closest = |points: &[DVec3]| {
         let mut hash = 0xcbf2_9ce4_8422_2325;
-        for &p in points {
-            digest(&mut hash, &point_bits(&surface.closest_point(p)));
+        for point in surface.closest_points(points) {
+            digest(&mut hash, &point_bits(&point));
         }
         hash
     };
@@ -84,9 +85,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .collect();
     let (ray_qps, ray_hash) = timed(rounds, rays.len(), || {
         let mut hash = 0xcbf2_9ce4_8422_2325;
-        for hit in rays
-            .iter()
-            .filter_map(|&(o, d)| surface.ray_cast(o, d, f64::INFINITY))
+        for hit in surface
+            .ray_casts(&rays, f64::INFINITY)
+            .into_iter()
+            .flatten()
         {
             digest(&mut hash, &point_bits(&hit.point));
             digest(&mut hash, &[hit.distance.to_bits()]);

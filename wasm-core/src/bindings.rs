@@ -6,7 +6,7 @@ use crate::flow::{FLOW_PRESETS, VIBE_NAMES, VIBE_THRESHOLDS};
 use crate::load::{self, BufferRequest};
 use crate::options::{JsFlowOptions, JsOptions, JsSurfaceOptions};
 use crate::stream::{timed_trace, Ball, Bleeding, Droplet, StreamOptions, TimedTrack};
-use crate::surface::{Adoption, Surface, SurfaceParts};
+use crate::surface::{in_coherent_order, Adoption, Surface, SurfaceParts};
 use crate::walk::Stop;
 use glam::DVec3;
 use std::rc::Rc;
@@ -274,18 +274,26 @@ impl RawSurface {
 /// Batched queries: points and rays cross the boundary as one typed array each way.
 #[wasm_bindgen]
 impl RawSurface {
-    /// For each xyz of `points`: `[x, y, z, nx, ny, nz]` of the closest surface point.
+    /// For each xyz of `points`: `[x, y, z, nx, ny, nz]` of the closest surface point
+    /// (answered in an order that follows space: see `surface::batch`).
     #[wasm_bindgen(js_name = closestPoints)]
     pub fn closest_points(&self, points: &[f64]) -> JsResult<Vec<f64>> {
         let s = &self.inner;
-        let mut out = Vec::with_capacity(points.len() * 2);
-        for xyz in triples(points, "points")? {
-            let &[x, y, z] = xyz else { continue };
-            let point = s.closest_point(finite_point(x, y, z)?);
-            out.extend(s.point_position(&point).to_array());
-            out.extend(s.point_normal(&point).to_array());
-        }
-        Ok(out)
+        let points = triples(points, "points")?
+            .map(|xyz| match *xyz {
+                [x, y, z] => finite_point(x, y, z),
+                _ => Ok(DVec3::ZERO),
+            })
+            .collect::<JsResult<Vec<DVec3>>>()?;
+        let answers = in_coherent_order(&points, |i| {
+            let point = s.closest_point(points.get(i).copied().unwrap_or_default());
+            [s.point_position(&point), s.point_normal(&point)]
+        });
+        Ok(answers
+            .iter()
+            .flatten()
+            .flat_map(|v| v.to_array())
+            .collect())
     }
 
     /// For each `[ox, oy, oz, dx, dy, dz]` of `rays`: `[distance, x, y, z]` of the
@@ -299,17 +307,22 @@ impl RawSurface {
             ))
             .into());
         }
-        let mut out = Vec::with_capacity(rays.len() / 6 * 4);
-        for ray in rays.chunks_exact(6) {
-            let [o, d] = [0, 3].map(|k| DVec3::from_slice(ray.get(k..k + 3).unwrap_or(&[0.0; 3])));
-            match self.inner.ray_cast(o, d, max_distance) {
-                Some(hit) => {
-                    out.extend([hit.distance, hit.position.x, hit.position.y, hit.position.z])
-                }
-                None => out.extend([f64::NAN; 4]),
-            }
-        }
-        Ok(out)
+        let rays: Vec<(DVec3, DVec3)> = rays
+            .chunks_exact(6)
+            .map(|ray| {
+                let [o, d] =
+                    [0, 3].map(|k| DVec3::from_slice(ray.get(k..k + 3).unwrap_or(&[0.0; 3])));
+                (o, d)
+            })
+            .collect();
+        let hits = self.inner.ray_casts(&rays, max_distance);
+        Ok(hits
+            .iter()
+            .flat_map(|hit| match hit {
+                Some(h) => [h.distance, h.position.x, h.position.y, h.position.z],
+                None => [f64::NAN; 4],
+            })
+            .collect())
     }
 }
 

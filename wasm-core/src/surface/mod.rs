@@ -5,6 +5,8 @@
 //! for closest-point queries. Positions are f64 so the walk's predicates are stable.
 
 mod adjacency;
+mod batch;
+pub(crate) use batch::in_coherent_order;
 mod build;
 pub(crate) use build::reserve_memory;
 mod bvh;

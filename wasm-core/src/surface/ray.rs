@@ -176,17 +176,28 @@ pub(crate) fn intersect(
     let (e1, e2) = (b - a, c - a);
     let p = direction.cross(e2);
     let det = e1.dot(p);
+    let s = origin - a;
+    // Most faces a ray reaches are missed: rejected here without a division, by
+    // margins wide enough that only what the exact test below rejects is.
+    let (sign, size) = (det.signum(), det.abs());
+    let u_scaled = s.dot(p) * sign;
+    if u_scaled < -1e-9 * size || u_scaled > (1.0 + 1e-9) * size {
+        return None;
+    }
+    let q = s.cross(e1);
+    let v_scaled = direction.dot(q) * sign;
+    if v_scaled < -1e-9 * size || u_scaled + v_scaled > (1.0 + 1e-9) * size {
+        return None;
+    }
     let scale = e1.length_squared() * e2.length_squared() * direction.length_squared();
     // |det| ≤ ε·|e1|·|e2|·|d|, squared; NaN falls through to the NaN checks below.
     if det * det <= f64::EPSILON * f64::EPSILON * scale {
         return None;
     }
-    let s = origin - a;
     let u = s.dot(p) / det;
     if !(0.0..=1.0).contains(&u) {
         return None;
     }
-    let q = s.cross(e1);
     let v = direction.dot(q) / det;
     if !(v >= 0.0 && u + v <= 1.0) {
         return None;

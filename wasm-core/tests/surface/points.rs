@@ -132,3 +132,41 @@ fn out_of_range_ids_give_empty_answers_not_panics() {
     });
     assert!(!s.contains(&SurfacePoint::Vertex(3)));
 }
+
+#[test]
+fn batched_queries_answer_exactly_as_one_at_a_time_in_the_order_asked() {
+    let mut rng = Rng(9);
+    let s = surface(&common::blob(12, 0.15, &mut rng));
+    let points: Vec<DVec3> = (0..300)
+        .map(|_| rng.direction() * rng.range(0.0, 2.0))
+        .collect();
+    let batched = s.closest_points(&points);
+    assert_eq!(batched.len(), points.len());
+    for (p, answer) in points.iter().zip(&batched) {
+        assert_eq!(*answer, s.closest_point(*p));
+    }
+    // Rays from outside toward the blob's centre hit it; some aimed away miss.
+    let rays: Vec<(DVec3, DVec3)> = points
+        .iter()
+        .enumerate()
+        .map(|(i, &p)| {
+            let origin = p.normalize_or(DVec3::X) * 3.0;
+            let towards = if i % 7 == 0 { origin } else { -origin };
+            (origin, towards)
+        })
+        .collect();
+    let hits = s.ray_casts(&rays, f64::INFINITY);
+    let mut counted = (0, 0);
+    for (&(o, d), hit) in rays.iter().zip(&hits) {
+        assert_eq!(*hit, s.ray_cast(o, d, f64::INFINITY));
+        if hit.is_some() {
+            counted.0 += 1;
+        } else {
+            counted.1 += 1;
+        }
+    }
+    assert!(
+        counted.0 > 200 && counted.1 > 20,
+        "hits and misses: {counted:?}"
+    );
+}
