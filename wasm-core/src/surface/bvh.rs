@@ -205,14 +205,10 @@ impl Bvh {
             let run = self.corners.get(first..first + n).unwrap_or_default();
             faces.clear();
             faces.extend(run.iter().map(|t| t.map(at)));
-            // The box of its corners: read here anyway, not in a pass of its own.
-            let bound = faces
-                .iter()
-                .flatten()
-                .fold((DVec3::INFINITY, DVec3::NEG_INFINITY), |(min, max), &p| {
-                    (super::lower(min, p), super::upper(max, p))
-                });
-            self.leaves.push(Leaf::new(start, count, &faces, bound));
+            // The box of its corners comes with it: measured in the frame's pass
+            // over them, not in a pass of its own.
+            let (leaf, bound) = Leaf::new(start, count, &faces);
+            self.leaves.push(leaf);
             self.bounds.push(bound);
         }
         if self.framed() {

@@ -28,17 +28,12 @@ const SHRINK: f64 = 1.0 - 1e-5;
 
 impl Leaf {
     /// The frame of faces `start..start + count` of `order`, whose corners are
-    /// `faces`. This runs for every leaf at every load, so it is cheap:
-    /// the normal from three faces (a leaf is a small, nearly flat patch), each
-    /// corner measured along it alone, and the two other axes' extents taken
-    /// from the leaf's axis-aligned box (looser, still a bound), which holds
-    /// every corner.
-    pub(crate) fn new(
-        start: u32,
-        count: u32,
-        faces: &[[DVec3; 3]],
-        (lowest, highest): (DVec3, DVec3),
-    ) -> Leaf {
+    /// `faces`, and their axis-aligned box. This runs for every leaf at every
+    /// load, so it is cheap: the normal from three faces (a leaf is a small,
+    /// nearly flat patch), each corner measured along it alone, and the two
+    /// other axes' extents taken from the axis-aligned box (looser, still a
+    /// bound), measured in the same pass over the corners.
+    pub(crate) fn new(start: u32, count: u32, faces: &[[DVec3; 3]]) -> (Leaf, (DVec3, DVec3)) {
         let face = |k: usize| faces.get(k).copied().unwrap_or_default();
         let n = faces.len();
         let normal: DVec3 = [0, n / 2, n.saturating_sub(1)]
@@ -52,7 +47,7 @@ impl Leaf {
         let axes: [Vec3; 3] = frame(normal).map(|a| a.as_vec3());
         let [u, v, w] = axes.map(|a| a.as_dvec3());
         let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-        let (min, max) = (lowest - centre, highest - centre);
+        let (mut lowest, mut highest) = (DVec3::INFINITY, DVec3::NEG_INFINITY);
         for k in 0..n {
             for p in face(k) {
                 let h = u.dot(p - centre);
@@ -62,8 +57,11 @@ impl Leaf {
                 if h > hi {
                     hi = h;
                 }
+                lowest = super::super::lower(lowest, p);
+                highest = super::super::upper(highest, p);
             }
         }
+        let (min, max) = (lowest - centre, highest - centre);
         // The leaf's axis-aligned box (`lowest`..`highest`, given: its node's)
         // projected onto the other two axes: its centre's projection, ± its half
         // sizes weighted by the axis's components.
@@ -81,14 +79,15 @@ impl Leaf {
             .into_iter()
             .fold(0.0, |m, x| if x > m { x } else { m });
         let margin = 1e-9 * reach + f64::MIN_POSITIVE;
-        Leaf {
+        let leaf = Leaf {
             start,
             count,
             centre: centre.to_array(),
             axes: axes.map(|a| a.to_array()),
             lo: [lo, lo_v, lo_w].map(|x| super::f32_below(x - margin)),
             hi: [hi, hi_v, hi_w].map(|x| super::f32_above(x + margin)),
-        }
+        };
+        (leaf, (lowest, highest))
     }
 
     /// A lower bound of the squared distance from `p` to the leaf's faces.
@@ -161,7 +160,8 @@ mod tests {
             let corners = faces.iter().flatten();
             let lowest = corners.clone().fold(DVec3::INFINITY, |m, &p| m.min(p));
             let highest = corners.fold(DVec3::NEG_INFINITY, |m, &p| m.max(p));
-            let leaf = Leaf::new(0, faces.len() as u32, &faces, (lowest, highest));
+            let (leaf, bound) = Leaf::new(0, faces.len() as u32, &faces);
+            assert_eq!(bound, (lowest, highest), "the box of the corners");
             for k in 0..20 {
                 let reach = [0.0, 1e-6, 0.01, 0.3, 1e3][k % 5];
                 let p = match k % 7 {
