@@ -193,17 +193,44 @@ fn append(
     // Every vertex used: the ids stay (the sorted used ids are 0, 1, 2, ...).
     let identity = used.len() == positions.len();
     soup.positions.reserve(used.len());
-    chunked(used.len(), |range| {
-        for &v in used.get(range).unwrap_or_default() {
-            let local = positions.get(v as usize).copied().unwrap_or_default();
+    // The spacing grows with the largest coordinate (below f32::MAX, whose spacing
+    // counts as 0), so one spacing of the largest of all is the points' largest
+    // spacing; a scale that is not finite keeps the spacing of each point.
+    let mut top = -1.0f32;
+    let exact = scale.is_finite();
+    let mut add = |local: Vec3| {
+        if exact {
+            let largest = super::largest_magnitude(local.to_array());
+            if largest < f32::MAX && largest > top {
+                top = largest;
+            }
+        } else {
             let spacing = super::f32_spacing(local.to_array(), scale);
             if spacing > soup.stored_precision {
                 soup.stored_precision = spacing;
             }
-            soup.positions
-                .push(world.transform_point3(local.as_dvec3()));
+        }
+        soup.positions
+            .push(world.transform_point3(local.as_dvec3()));
+    };
+    chunked(used.len(), |range| match identity {
+        true => positions
+            .get(range)
+            .unwrap_or_default()
+            .iter()
+            .for_each(|&p| add(p)),
+        false => {
+            for &v in used.get(range).unwrap_or_default() {
+                add(positions.get(v as usize).copied().unwrap_or_default());
+            }
         }
     });
+    if top >= 0.0 {
+        let spacing = super::f32_spacing([top, 0.0, 0.0], scale);
+        if spacing > soup.stored_precision {
+            soup.stored_precision = spacing;
+        }
+    }
     // Accessor id → soup id: a table when the accessor is not much larger than the
     // primitive (one lookup per corner), else a search in the sorted used ids.
     let small = positions.len() <= 8 * triangles.len() + 1024;

@@ -33,16 +33,20 @@ pub struct TriangleSoup {
 
 /// The spacing of 32-bit floats around the largest coordinate of `v`, times `scale`.
 pub(crate) fn f32_spacing(v: [f32; 3], scale: f64) -> f64 {
-    // Comparisons, not f32::max: that is a libm call in WASM.
-    let largest = v
-        .into_iter()
-        .fold(0.0f32, |m, c| if c.abs() > m { c.abs() } else { m });
+    let largest = largest_magnitude(v);
     let spacing = f64::from(f32::from_bits(largest.to_bits().saturating_add(1)) - largest);
     if spacing.is_finite() {
         spacing * scale
     } else {
         0.0
     }
+}
+
+/// The largest magnitude of `v`'s coordinates (NaN skipped). Comparisons, not
+/// f32::max: that is a libm call in WASM.
+pub(crate) fn largest_magnitude(v: [f32; 3]) -> f32 {
+    v.into_iter()
+        .fold(0.0f32, |m, c| if c.abs() > m { c.abs() } else { m })
 }
 
 /// What loading saw and skipped, for `info` and for users who wonder where faces went.

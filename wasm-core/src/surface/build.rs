@@ -15,6 +15,10 @@ pub(crate) struct Faces {
     pub positions: Vec<DVec3>,
     pub triangles: Vec<[u32; 3]>,
     pub dropped: u32,
+    /// The weld's copy of the points, done with: storage for the vertex normals
+    /// (natively, memory the process already holds: a fresh 4 KiB page costs a
+    /// fault of some microseconds at first touch).
+    pub spare: Vec<DVec3>,
 }
 
 pub(crate) fn weld_and_clean(soup: &TriangleSoup, options: &SurfaceOptions) -> Result<Faces> {
@@ -108,6 +112,7 @@ pub(crate) fn weld_and_clean(soup: &TriangleSoup, options: &SurfaceOptions) -> R
             positions: welder.positions,
             triangles: kept,
             dropped,
+            spare: used,
         });
     }
     // Compact: keep only vertices that kept faces use.
@@ -137,6 +142,7 @@ pub(crate) fn weld_and_clean(soup: &TriangleSoup, options: &SurfaceOptions) -> R
         positions,
         triangles: kept,
         dropped,
+        spare: used,
     })
 }
 

@@ -222,7 +222,9 @@ impl Surface {
         let corners =
             |t: &[u32; 3]| t.map(|v| positions.get(v as usize).copied().unwrap_or(DVec3::ZERO));
         let mut face_normals = Vec::with_capacity(triangles.len());
-        let mut vertex_sums = vec![DVec3::ZERO; positions.len()];
+        let mut vertex_sums = faces.spare;
+        vertex_sums.clear();
+        vertex_sums.resize(positions.len(), DVec3::ZERO);
         chunks::chunked(triangles.len(), |range| {
             for t in triangles.get(range).unwrap_or_default() {
                 let [a, b, c] = corners(t);

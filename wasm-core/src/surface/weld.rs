@@ -325,10 +325,9 @@ impl<'a> Welder<'a> {
 
     #[inline(always)]
     fn find<const PACKED: bool>(&self, p: DVec3, i: usize) -> Option<u32> {
-        let own = self.cell(p);
         if self.tolerance == 0.0 {
             // The earliest vertex at exactly this position (the chain's last).
-            return self.chain::<PACKED>(own, i, true).last();
+            return self.chain::<PACKED>(self.cell(p), i, true).last();
         }
         let [lo, hi] = [-self.tolerance, self.tolerance].map(|d| self.cell(p + DVec3::splat(d)));
         let limit = self.tolerance * self.tolerance;
@@ -347,10 +346,12 @@ impl<'a> Welder<'a> {
             }
         };
         if same(lo, hi) {
-            // The tolerance box lies in the point's own cell (most points).
-            self.chain::<PACKED>(own, i, true).for_each(&mut consider);
+            // The tolerance box lies in the point's own cell (most points): between
+            // its corners' cells, the point's is that one too (no floors for it).
+            self.chain::<PACKED>(lo, i, true).for_each(&mut consider);
             return best.map(|(_, id)| id);
         }
+        let own = self.cell(p);
         // Two cells per axis at most (a third only if rounding misplaces a bound).
         let upto = |axis: usize| {
             let (l, h) = (super::corner(lo, axis), super::corner(hi, axis));
