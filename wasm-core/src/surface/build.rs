@@ -189,11 +189,10 @@ pub(crate) fn reserve_memory(triangles: usize) {
 /// (counted as the triangles were made).
 fn without_duplicates(triangles: Vec<[u32; 3]>, offsets: Vec<u32>) -> Vec<[u32; 3]> {
     let vertices = offsets.len().saturating_sub(1);
-    let sorted = |&[a, b, c]: &[u32; 3]| {
-        // Min, max and the one left (xor of all less both): no call into the slice
-        // sort, which WASM does not inline.
-        let (lo, hi) = (a.min(b).min(c), a.max(b).max(c));
-        [lo, a ^ b ^ c ^ lo ^ hi, hi]
+    let sorted = |t: &[u32; 3]| {
+        let mut k = *t;
+        k.sort_unstable();
+        k
     };
     // The two upper vertices of a face, packed: its key within its group.
     let key = |f: u32| {
