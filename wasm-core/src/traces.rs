@@ -92,9 +92,11 @@ fn start_points(starts: &[f64]) -> Result<Vec<DVec3>> {
 /// The order `traces` (and so `flat_traces`) walks its starts in: along a
 /// space-filling curve through their positions seen from above (projected along
 /// `gravity`), so that one walk finds in cache the faces the walk before it read (on
-/// a large mesh each step is otherwise a run of cache misses). Seen from above, a start below another on the same slope
-/// comes next to it: the upper walk runs down through where the lower one starts, and
-/// descents that meet share the rest. Tracks are written in the callers' order.
+/// a large mesh each step is otherwise a run of cache misses). Seen from above, a start
+/// below another on the same slope comes next to it: the upper walk runs down through
+/// where the lower one starts, and descents that meet share the rest. The curve is
+/// Hilbert's: unlike a Z-order it never jumps, so neighbours on it are neighbours on
+/// the surface. Tracks are written in the callers' order.
 pub fn walk_order(starts: &[DVec3], gravity: DVec3) -> Vec<usize> {
     let down = unit_direction(gravity).unwrap_or(DVec3::NEG_Y);
     let (across, along) = down.any_orthonormal_pair();
@@ -110,9 +112,9 @@ pub fn walk_order(starts: &[DVec3], gravity: DVec3) -> Vec<usize> {
     let cell = |v: f64, lo: f64, hi: f64| {
         let size = hi - lo;
         if size > 0.0 {
-            ((v - lo) / size).clamp(0.0, 1.0) * f64::from(u32::MAX)
+            (((v - lo) / size).clamp(0.0, 1.0) * f64::from(u32::MAX)) as u32
         } else {
-            0.0
+            0
         }
     };
     let mut keyed: Vec<(u64, usize)> = starts
@@ -120,24 +122,30 @@ pub fn walk_order(starts: &[DVec3], gravity: DVec3) -> Vec<usize> {
         .enumerate()
         .map(|(i, p)| {
             let (x, y) = seen(p);
-            (
-                spread(cell(x, min.0, max.0)) | spread(cell(y, min.1, max.1)) << 1,
-                i,
-            )
+            (hilbert(cell(x, min.0, max.0), cell(y, min.1, max.1)), i)
         })
         .collect();
     keyed.sort_unstable();
     keyed.into_iter().map(|(_, i)| i).collect()
 }
 
-/// The 32 bits of `x` (0..2^32) moved to every other place: a Z-order curve key.
-fn spread(x: f64) -> u64 {
-    let mut v = u64::from(x as u32);
-    v = (v | v << 16) & 0x0000_ffff_0000_ffff;
-    v = (v | v << 8) & 0x00ff_00ff_00ff_00ff;
-    v = (v | v << 4) & 0x0f0f_0f0f_0f0f_0f0f;
-    v = (v | v << 2) & 0x3333_3333_3333_3333;
-    (v | v << 1) & 0x5555_5555_5555_5555
+/// Where cell (x, y) of a 2^32 × 2^32 grid lies along Hilbert's curve through it.
+fn hilbert(mut x: u32, mut y: u32) -> u64 {
+    let mut d = 0u64;
+    let mut s = 1u32 << 31;
+    while s > 0 {
+        let (rx, ry) = (x & s != 0, y & s != 0);
+        d += u64::from(s) * u64::from(s) * u64::from((3 * u32::from(rx)) ^ u32::from(ry));
+        // Each quadrant's curve is the whole one turned: turn the point with it.
+        if !ry {
+            if rx {
+                (x, y) = (!x, !y);
+            }
+            (x, y) = (y, x);
+        }
+        s >>= 1;
+    }
+    d
 }
 
 #[cfg(test)]
@@ -161,6 +169,28 @@ mod tests {
                 run.iter().all(|&c| c == run[0]),
                 "columns split: {columns:?}"
             );
+        }
+    }
+
+    #[test]
+    fn hilbert_visits_every_cell_of_a_small_grid_once_each_step_to_a_neighbour() {
+        // The top 2 bits of each coordinate: a 4 × 4 grid of cells, whose curve
+        // positions are the top 4 bits of the key.
+        let mut by_place: Vec<(u64, (i64, i64))> = (0..16u32)
+            .map(|i| {
+                let (x, y) = (i % 4, i / 4);
+                (
+                    hilbert(x << 30, y << 30) >> 60,
+                    (i64::from(x), i64::from(y)),
+                )
+            })
+            .collect();
+        by_place.sort_unstable();
+        let places: Vec<u64> = by_place.iter().map(|&(d, _)| d).collect();
+        assert_eq!(places, (0..16).collect::<Vec<u64>>());
+        for pair in by_place.windows(2) {
+            let [(_, (ax, ay)), (_, (bx, by))] = [pair[0], pair[1]];
+            assert_eq!((ax - bx).abs() + (ay - by).abs(), 1, "jump in {by_place:?}");
         }
     }
 }
