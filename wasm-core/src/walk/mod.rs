@@ -4,6 +4,7 @@
 mod descent;
 mod edge;
 mod face;
+mod prefetch;
 mod trace;
 mod vertex;
 
