@@ -338,22 +338,6 @@ impl Surface {
             .copied()
             .unwrap_or([u32::MAX; 3])
     }
-    /// Where a face's normal, corners and edges are kept (for the walk to prefetch).
-    pub(crate) fn face_records(
-        &self,
-        face: u32,
-    ) -> (Option<&DVec3>, Option<&[u32; 3]>, Option<&[u32; 3]>) {
-        let i = face as usize;
-        (
-            self.face_normals.get(i),
-            self.triangles.get(i),
-            self.face_edges.get(i),
-        )
-    }
-    /// Where a vertex's position is kept (for the walk to prefetch).
-    pub(crate) fn position_record(&self, vertex: u32) -> Option<&DVec3> {
-        self.positions.get(vertex as usize)
-    }
     pub fn vertex_faces(&self, vertex: u32) -> &[u32] {
         self.vertex_faces.row(vertex)
     }

@@ -1,7 +1,6 @@
 //! The geometry of going downhill: heights, a face's downhill direction,
 //! slopes, and which side of an edge or corner a direction points to.
 
-use super::prefetch::{prefetch, PREFETCHES};
 use crate::surface::tolerance::{DIRECTION_SINE, FLAT_SLOPE, SLOPE_CAP};
 use crate::surface::{Edge, Surface};
 use glam::DVec3;
@@ -44,26 +43,8 @@ impl FaceView {
     /// walk spent most of its time waiting for them). Changes nothing else.
     pub fn warm(&self, surface: &Surface) {
         let edges = surface.face_edges(self.id);
-        if !PREFETCHES {
-            // Reads, the only way to ask for memory here: they hold up the steps behind
-            // them, so nothing further ahead is read.
-            let corners = self.triangle.map(|v| surface.position(v));
-            std::hint::black_box((corners, edges.map(|e| surface.edge(e).faces)));
-            return;
-        }
-        for v in self.triangle {
-            prefetch(surface.position_record(v));
-        }
-        // The faces across: the next crossing enters one of them (its reads then wait
-        // on this face's edges alone, already asked for).
-        for e in edges {
-            let [f, g] = surface.edge(e).faces;
-            let next = if f == self.id { g } else { f };
-            let (normal, triangle, face_edges) = surface.face_records(next);
-            prefetch(normal);
-            prefetch(triangle);
-            prefetch(face_edges);
-        }
+        let corners = self.triangle.map(|v| surface.position(v));
+        std::hint::black_box((corners, edges.map(|e| surface.edge(e).faces)));
     }
 
     /// k = tan(dip), capped at `SLOPE_CAP` (vertical faces).

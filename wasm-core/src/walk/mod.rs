@@ -4,7 +4,6 @@
 mod descent;
 mod edge;
 mod face;
-mod prefetch;
 mod trace;
 mod vertex;
 
