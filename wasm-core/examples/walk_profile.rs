@@ -4,7 +4,8 @@
 //!
 //!   cargo run --release --example walk_profile -- MODEL.glb [TRACES] [same]
 //!
-//! Times are CPU times of this thread, best of 3 (the machine is shared).
+//! Times are CPU times of this thread, best of 3 (the machine is shared). The digest
+//! is over every number of the tracks (bits): old and new builds must print the same.
 
 use bloodstream_core::load::{self, no_files, LoadLimits, TriangleSoup};
 use bloodstream_core::options::JsOptions;
@@ -83,10 +84,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         flat = flat_traces(&surface, &starts, &walk, &law, max_time).unwrap_or_default()
     });
 
+    // FNV-1a over the bits of every number of the tracks.
+    let digest = flat.iter().fold(0xcbf2_9ce4_8422_2325u64, |hash, v| {
+        (hash ^ v.to_bits()).wrapping_mul(0x100_0000_01b3)
+    });
     println!(
         "closest {:.1} ms ({:.0} µs each) | bare walk {:.1} ms, {steps} steps, {moves} moves \
          (end on face/edge/vertex {kinds:?}), {:.2} M steps/s | flat_traces {:.1} ms ({} f64), \
-         {:.2} M steps/s incl. closest",
+         {:.2} M steps/s incl. closest, {:.0} ns a step | tracks digest {digest:016x}",
         closest_s * 1e3,
         closest_s * 1e6 / traces as f64,
         walk_s * 1e3,
@@ -94,6 +99,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         flat_s * 1e3,
         flat.len(),
         steps as f64 / flat_s / 1e6,
+        flat_s * 1e9 / steps as f64,
     );
     Ok(())
 }
