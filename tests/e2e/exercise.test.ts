@@ -5,6 +5,7 @@
 // replayed by the CLI to the same blood loss.
 import { afterAll, beforeAll, describe, expect, inject, it } from "vitest";
 import type { Page } from "playwright-core";
+import { createHash } from "node:crypto";
 import { spawnSync } from "node:child_process";
 import { mkdtempSync, readFileSync, writeFileSync } from "node:fs";
 import { tmpdir } from "node:os";
@@ -31,9 +32,15 @@ let page: Page;
 const shot = (name: string) => browser.shot(name);
 const state = () => page.evaluate(() => window.bloodstreamDemo!.state());
 
+/** Requests for the organ's file: the demo loads it once (its hash for the log comes from those bytes). */
+let organFetches = 0;
+
 beforeAll(async () => {
   browser = await launch();
   page = browser.page;
+  page.on("request", (request) => {
+    if (new URL(request.url()).pathname.endsWith("/organ.glb")) organFetches++;
+  });
 });
 
 afterAll(async () => {
@@ -162,6 +169,9 @@ describe("exercise: pulsing arterial bleed", () => {
     await (await download).saveAs(path);
     logText = readFileSync(path, "utf8");
     const lines: LogLine[] = parseLog(logText);
+    const sha256 = createHash("sha256").update(readFileSync(ORGAN)).digest("hex");
+    expect(lines[0]).toMatchObject({ tool: "start", modelSha256: sha256 });
+    expect(organFetches).toBe(1);
     const end = lines[lines.length - 1];
     expect(end.tool).toBe("end");
     expect(end.tool === "end" && end.totals).toEqual(summaryTotals);

@@ -74,6 +74,27 @@ describe("fetchSurface in the browser", () => {
     expect(requested).not.toContain("/fixtures/secret.bin");
   });
 
+  it("hands the model file's bytes to onBytes from the worker, fetching the file once", async () => {
+    const model = "/fixtures/models/space.gltf";
+    const before = requested.filter((p) => p === model).length;
+    const heard = (await browser.page.evaluate(`(async () => {
+      const core = await import("/src/core/index.ts");
+      await core.initCore();
+      let bytes = null;
+      const phases = new Set();
+      const surface = await core.fetchSurface(${JSON.stringify(model)}, {
+        onBytes: (b) => (bytes = b),
+        onProgress: (p) => phases.add(p.phase),
+      });
+      surface.free();
+      return { text: bytes && new TextDecoder().decode(bytes), phases: [...phases] };
+    })()`)) as { text: string | null; phases: string[] };
+    expect(heard.text).toBe(FILES[model]);
+    // Adopted on the page: built in the worker, which handed the bytes back.
+    expect(heard.phases).toContain("adopt");
+    expect(requested.filter((p) => p === model).length - before).toBe(1);
+  });
+
   it("refuses a model larger than maxBytes", async () => {
     const result = await fetchInPage("/fixtures/models/huge.glb", 1000);
     expect(result).toMatchObject({ kind: "limit" });

@@ -16,6 +16,11 @@ export interface FetchOptions extends SurfaceOptions {
   /** Hears where the load is (phase and fraction), from the fetch's bytes to the built surface. */
   onProgress?: (progress: LoadProgress) => void;
   /**
+   * Hears the model file's bytes once fetched (a checksum, a cache): from a load in the
+   * worker they are handed back to the page, so the file is fetched once either way.
+   */
+  onBytes?: (bytes: Uint8Array<ArrayBuffer>) => void;
+  /**
    * Build the surface in a module worker, keeping the page responsive (default true; used
    * where the page has Worker and no `resolve` is given, else the load runs in place).
    */
@@ -41,15 +46,16 @@ export function externalBuffers(bytes: Uint8Array): ExternalBuffer[] {
  * hosts), each no larger than `maxBytes` and read only up to its `byteLength`.
  */
 export async function fetchSurface(url: string | URL, options: FetchOptions = {}): Promise<Surface> {
-  const { maxBytes = DEFAULT_MAX_BYTES, signal, onProgress, worker = true, ...surfaceOptions } = options;
+  const { maxBytes = DEFAULT_MAX_BYTES, signal, onProgress, onBytes, worker = true, ...surfaceOptions } = options;
   const model = new URL(url, globalThis.location?.href);
   if (worker && !surfaceOptions.resolve) {
     const { resolve: _, ...limits } = surfaceOptions;
-    const built = await loadInWorker(model, { limits, maxBytes, signal, onProgress });
+    const built = await loadInWorker(model, { limits, maxBytes, signal, onProgress, onBytes });
     if (built) return built;
   }
   const progress = onProgress ? (fraction: number) => onProgress({ phase: "fetch", fraction }) : undefined;
   const bytes = await fetchBytes(model, maxBytes, signal, "refuse", progress);
+  onBytes?.(bytes);
   const buffers = await fetchExternalBuffers(bytes, model, maxBytes, signal);
   const resolve = (path: string, byteLength: number) => buffers.get(path) ?? options.resolve?.(path, byteLength);
   onProgress?.({ phase: "build", fraction: 0 });
@@ -100,7 +106,7 @@ async function fetchBytes(
   signal?: AbortSignal,
   past: "refuse" | "cut" = "refuse",
   onFraction?: (fraction: number) => void,
-): Promise<Uint8Array> {
+): Promise<Uint8Array<ArrayBuffer>> {
   const response = await fetch(url, { signal });
   if (!response.ok) throw bloodstreamError("io", `could not fetch ${url.href}: HTTP ${response.status}`);
   const declared = Number(response.headers.get("content-length") ?? NaN);

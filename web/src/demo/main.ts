@@ -167,8 +167,11 @@ async function show(demo: Demo, source: ModelSource): Promise<boolean> {
     if ("url" in source) {
       // Load progress (the stage's bar): the surface is built in a worker, the page stays live.
       const onProgress = (p: LoadProgress) => progress.show(p);
-      const surface = await fetchSurface(source.url, { units, onProgress }).finally(() => progress.hide());
-      await demo.setSurface(surface, source.name, await hashOf(fetch(source.url).then((r) => r.arrayBuffer())));
+      // The file's own bytes are hashed for the log, as loaded (not fetched a second time).
+      let bytes: Uint8Array<ArrayBuffer> | undefined;
+      const onBytes = (fetched: Uint8Array<ArrayBuffer>) => (bytes = fetched);
+      const surface = await fetchSurface(source.url, { units, onProgress, onBytes }).finally(() => progress.hide());
+      await demo.setSurface(surface, source.name, bytes ? await hashOf(Promise.resolve(bytes)) : null);
     } else {
       const { surface, name } = await surfaceFromFiles(source.files, { units });
       const file = source.files.find((f) => f.name === name);
@@ -185,7 +188,7 @@ async function show(demo: Demo, source: ModelSource): Promise<boolean> {
 }
 
 /** The model file's SHA-256 for the log (null when it cannot be had: the log then names the model only). */
-async function hashOf(bytes: Promise<ArrayBuffer>): Promise<string | null> {
+async function hashOf(bytes: Promise<BufferSource>): Promise<string | null> {
   try {
     return await sha256Hex(await bytes);
   } catch {

@@ -10,6 +10,8 @@ export interface WorkerLoad {
   maxBytes: number;
   signal?: AbortSignal;
   onProgress?: (progress: LoadProgress) => void;
+  /** Hears the model file's bytes, handed back by the worker. */
+  onBytes?: (bytes: Uint8Array<ArrayBuffer>) => void;
 }
 
 /** The drawn mesh the worker sent with each surface it built (taken once). */
@@ -30,7 +32,7 @@ export function loadInWorker(url: URL, load: WorkerLoad): Promise<Surface | null
   } catch {
     return Promise.resolve(null);
   }
-  const { signal, onProgress } = load;
+  const { signal, onProgress, onBytes } = load;
   return new Promise((resolve, reject) => {
     const finish = () => {
       worker.terminate();
@@ -52,6 +54,7 @@ export function loadInWorker(url: URL, load: WorkerLoad): Promise<Surface | null
       finish();
       if (data.type === "unavailable") return resolve(null);
       if (data.type === "error") return reject(bloodstreamError(data.kind, data.message));
+      if (data.bytes) onBytes?.(data.bytes);
       onProgress?.({ phase: "adopt", fraction: 0 });
       const onFraction = (fraction: number) => onProgress?.({ phase: "adopt", fraction });
       const { mesh } = data;

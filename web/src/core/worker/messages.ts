@@ -20,8 +20,11 @@ export interface ToWorker {
 
 export type FromWorker =
   | { type: "progress"; progress: LoadProgress }
-  /** Built: the parts and the drawn mesh (what `surface.mesh()` gives) travel as transferred buffers. */
-  | { type: "built"; parts: SurfaceParts; mesh: MeshArrays }
+  /**
+   * Built: the parts, the drawn mesh (what `surface.mesh()` gives) and the model file's
+   * bytes (for the page's `onBytes`) travel as transferred buffers.
+   */
+  | { type: "built"; parts: SurfaceParts; mesh: MeshArrays; bytes: Uint8Array<ArrayBuffer> | null }
   /** The model could not be loaded: the core's error, to throw on the page. */
   | { type: "error"; kind: ErrorKind; message: string }
   /** The worker has no core (its WASM could not start): the page loads in place. */

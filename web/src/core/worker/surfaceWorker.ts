@@ -26,11 +26,13 @@ async function load({ url, limits, maxBytes }: ToWorker): Promise<void> {
   }
   try {
     const onProgress = (progress: FromWorker & { type: "progress" }) => scope.postMessage(progress);
+    let bytes: Uint8Array<ArrayBuffer> | null = null;
     const surface = await fetchSurface(url, {
       ...limits,
       maxBytes,
       worker: false,
       onProgress: (progress) => onProgress({ type: "progress", progress }),
+      onBytes: (fetched) => (bytes = fetched),
     });
     const parts = surface.toParts();
     const mesh = surface.mesh();
@@ -42,7 +44,10 @@ async function load({ url, limits, maxBytes }: ToWorker): Promise<void> {
       mesh.normals.buffer,
       mesh.indices.buffer,
     ];
-    scope.postMessage({ type: "built", parts, mesh }, transfer);
+    // (TypeScript cannot see the callback above assign it.)
+    const sent = bytes as Uint8Array<ArrayBuffer> | null;
+    if (sent) transfer.push(sent.buffer);
+    scope.postMessage({ type: "built", parts, mesh, bytes: sent }, transfer);
   } catch (e) {
     const kind = isBloodstreamError(e) ? e.kind : "io";
     scope.postMessage({ type: "error", kind, message: errorMessage(e) });
