@@ -47,7 +47,7 @@ impl Leaf {
         let axes: [Vec3; 3] = frame(normal).map(|a| a.as_vec3());
         let [u, v, w] = axes.map(|a| a.as_dvec3());
         let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-        let (mut lowest, mut highest) = (DVec3::INFINITY, DVec3::NEG_INFINITY);
+        let (mut lowest, mut highest) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
         for k in 0..n {
             for p in face(k) {
                 let h = u.dot(p - centre);
@@ -57,10 +57,18 @@ impl Leaf {
                 if h > hi {
                     hi = h;
                 }
-                lowest = super::super::lower(lowest, p);
-                highest = super::super::upper(highest, p);
+                // Scalar comparisons (compiled to selects in WASM, not branches).
+                for ((low, high), x) in lowest.iter_mut().zip(&mut highest).zip(p.to_array()) {
+                    if x < *low {
+                        *low = x;
+                    }
+                    if x > *high {
+                        *high = x;
+                    }
+                }
             }
         }
+        let (lowest, highest) = (DVec3::from_array(lowest), DVec3::from_array(highest));
         let (min, max) = (lowest - centre, highest - centre);
         // The leaf's axis-aligned box (`lowest`..`highest`, given: its node's)
         // projected onto the other two axes: its centre's projection, ± its half
