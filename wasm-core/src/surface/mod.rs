@@ -117,15 +117,18 @@ pub fn corner<T: Copy>(values: [T; 3], i: usize) -> T {
     }
 }
 
-/// Componentwise minimum of finite vectors by comparisons (`DVec3::min` is a libm
-/// call per component in WASM, slow in the build's hot loops).
+/// Componentwise minimum of finite vectors by scalar comparisons (`DVec3::min`
+/// is a libm call per component in WASM, and a mask `select` is slower there
+/// than these, which compile to plain selects).
 pub(crate) fn lower(a: DVec3, b: DVec3) -> DVec3 {
-    DVec3::select(a.cmplt(b), a, b)
+    let pick = |x: f64, y: f64| if x < y { x } else { y };
+    DVec3::new(pick(a.x, b.x), pick(a.y, b.y), pick(a.z, b.z))
 }
 
 /// Componentwise maximum of finite vectors, as `lower`.
 pub(crate) fn upper(a: DVec3, b: DVec3) -> DVec3 {
-    DVec3::select(a.cmpgt(b), a, b)
+    let pick = |x: f64, y: f64| if x > y { x } else { y };
+    DVec3::new(pick(a.x, b.x), pick(a.y, b.y), pick(a.z, b.z))
 }
 
 /// The bounding box of some points, as (min, max).
