@@ -15,10 +15,15 @@ impl Surface {
         })
     }
 
-    /// `ray_cast` of each (origin, direction) of `rays`, in their order; ordered by origin.
+    /// `ray_cast` of each (origin, direction) of `rays`, in their order. Ordered
+    /// by the point one model size along each ray: rays from one camera then go
+    /// by direction, rays from around the model by where they aim.
     pub fn ray_casts(&self, rays: &[(DVec3, DVec3)], max_distance: f64) -> Vec<Option<RayHit>> {
-        let origins: Vec<DVec3> = rays.iter().map(|&(origin, _)| origin).collect();
-        in_coherent_order(&origins, |i| {
+        let ahead: Vec<DVec3> = rays
+            .iter()
+            .map(|&(origin, direction)| origin + direction.normalize_or_zero() * self.scale())
+            .collect();
+        in_coherent_order(&ahead, |i| {
             let (origin, direction) = rays.get(i).copied()?;
             self.ray_cast(origin, direction, max_distance)
         })
