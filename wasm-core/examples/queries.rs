@@ -3,6 +3,11 @@
 //! of every answer (old and new builds must print the same digests).
 //!
 //!   cargo run --release --example queries -- MODEL.glb [ROUNDS [ANSWERS_OUT]]
+//!
+//! For ray casts alone (profiling): RAYS_ONLY=1 skips the closest points; RAYS=N
+//! casts N rays (20,000), each round REPEAT times over (CPU time is counted in
+//! scheduler ticks: 2,000 rays, as the WASM figures cast, need REPEAT=20 or so);
+//! RAYS_OUT=FILE writes them as f64 (origin, direction) for a WASM run alongside.
 
 use bloodstream_core::load::{self, no_files, LoadLimits};
 use bloodstream_core::surface::{Surface, SurfaceOptions, SurfacePoint};
@@ -69,21 +74,43 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         0.02 * surface.scale(),
         5,
     );
-    let (near_qps, near_hash) = timed(rounds, near.len(), || closest(&near));
+    let only_rays = std::env::var_os("RAYS_ONLY").is_some();
+    let skip = if only_rays { 0 } else { rounds };
+    let (near_qps, near_hash) = timed(skip, near.len(), || closest(&near));
     let mut next = generator(11);
     let inside: Vec<DVec3> = (0..2_000)
         .map(|_| min + (max - min) * DVec3::new(next(), next(), next()))
         .collect();
-    let (box_qps, box_hash) = timed(rounds, inside.len(), || closest(&inside));
+    let (box_qps, box_hash) = timed(skip, inside.len(), || closest(&inside));
     let centre = (min + max) * 0.5;
-    let rays: Vec<(DVec3, DVec3)> = points_near(&soup, info.meters_per_unit, 20_000, 0.0, 9)
+    let ray_count = std::env::var("RAYS")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(20_000);
+    let rays: Vec<(DVec3, DVec3)> = points_near(&soup, info.meters_per_unit, ray_count, 0.0, 9)
         .into_iter()
         .map(|target| {
             let origin = target + (target - centre).normalize_or_zero() * surface.scale();
             (origin, target - origin)
         })
         .collect();
-    let (ray_qps, ray_hash) = timed(rounds, rays.len(), || {
+    if let Some(path) = std::env::var_os("RAYS_OUT") {
+        let bytes: Vec<u8> = rays
+            .iter()
+            .flat_map(|(o, d)| [o.to_array(), d.to_array()])
+            .flatten()
+            .flat_map(f64::to_le_bytes)
+            .collect();
+        std::fs::write(path, bytes)?;
+    }
+    let repeat: usize = std::env::var("REPEAT")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(1);
+    let (ray_qps, ray_hash) = timed(rounds, rays.len() * repeat, || {
+        for _ in 1..repeat {
+            std::hint::black_box(surface.ray_casts(&rays, f64::INFINITY));
+        }
         let mut hash = 0xcbf2_9ce4_8422_2325;
         for hit in surface
             .ray_casts(&rays, f64::INFINITY)

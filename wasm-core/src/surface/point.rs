@@ -116,14 +116,17 @@ impl Surface {
             SurfacePoint::Face { face, bary } => {
                 let bary = triangle::clamp_barycentric(bary);
                 let small = bary.to_array().map(|b| b <= SNAP_BARY);
-                let tri = self.triangle(face);
+                // Read only where needed: most points stay in their face, and on a
+                // large model the triangle is a cache miss (a sixth of a ray cast).
+                let tri = || self.triangle(face);
                 match small {
                     [false, false, false] => SurfacePoint::Face { face, bary },
                     // Two (or three, impossible after clamping) near zero: the remaining corner.
-                    [true, true, _] => SurfacePoint::Vertex(tri[2]),
-                    [true, _, true] => SurfacePoint::Vertex(tri[1]),
-                    [_, true, true] => SurfacePoint::Vertex(tri[0]),
+                    [true, true, _] => SurfacePoint::Vertex(tri()[2]),
+                    [true, _, true] => SurfacePoint::Vertex(tri()[1]),
+                    [_, true, true] => SurfacePoint::Vertex(tri()[0]),
                     _ => {
+                        let tri = tri();
                         // One near zero, at corner i: the edge opposite it, [v(i+1)–v(i+2)].
                         let i = small.iter().position(|&s| s).unwrap_or(0);
                         let edge = super::corner(self.face_edges(face), i + 1);

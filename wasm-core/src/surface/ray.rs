@@ -35,6 +35,7 @@ impl Surface {
 
 impl Bvh {
     /// Nearest (face, t, barycentrics) along the ray within `max_t`.
+    #[inline(never)]
     pub(crate) fn ray(
         &self,
         origin: DVec3,
@@ -43,12 +44,28 @@ impl Bvh {
         positions: &[DVec3],
     ) -> Option<(u32, f64, DVec3)> {
         let inverse = direction.recip();
-        // Negative (−0 too: its inverse is −∞): the slab is entered from its max side.
-        let backward = BVec3::new(
-            inverse.x.is_sign_negative(),
-            inverse.y.is_sign_negative(),
-            inverse.z.is_sign_negative(),
-        );
+        // Negative (−0 too: its inverse is −∞): the slab is entered from its max
+        // side. One walk per octant, so that no box picks its sides at run time.
+        let ray = (origin, direction, inverse, max_t);
+        match inverse.to_array().map(f64::is_sign_negative) {
+            [false, false, false] => self.ray_in::<false, false, false>(ray, positions),
+            [false, false, true] => self.ray_in::<false, false, true>(ray, positions),
+            [false, true, false] => self.ray_in::<false, true, false>(ray, positions),
+            [false, true, true] => self.ray_in::<false, true, true>(ray, positions),
+            [true, false, false] => self.ray_in::<true, false, false>(ray, positions),
+            [true, false, true] => self.ray_in::<true, false, true>(ray, positions),
+            [true, true, false] => self.ray_in::<true, true, false>(ray, positions),
+            [true, true, true] => self.ray_in::<true, true, true>(ray, positions),
+        }
+    }
+
+    /// `ray` for a direction whose components are negative where `X`, `Y`, `Z`.
+    fn ray_in<const X: bool, const Y: bool, const Z: bool>(
+        &self,
+        (origin, direction, inverse, max_t): (DVec3, DVec3, DVec3, f64),
+        positions: &[DVec3],
+    ) -> Option<(u32, f64, DVec3)> {
+        let backward = BVec3::new(X, Y, Z);
         let mut best: Option<(u32, f64, DVec3)> = None;
         // (node, where the ray enters its box): nearer boxes are visited first, so
         // the first hits found cut off the boxes behind them. A fixed array, no
@@ -149,17 +166,13 @@ fn slab_entry(
 ) -> Option<f64> {
     let near_side = DVec3::select(backward, max, min);
     let far_side = DVec3::select(backward, min, max);
-    let a = ((near_side - origin) * inverse).to_array();
-    let b = ((far_side - origin) * inverse).to_array();
-    let (mut near, mut far) = (0.0f64, limit);
-    for (lo, hi) in a.into_iter().zip(b) {
-        if lo > near {
-            near = lo;
-        }
-        if hi < far {
-            far = hi;
-        }
-    }
+    let a = (near_side - origin) * inverse;
+    let b = (far_side - origin) * inverse;
+    // Written out, axis by axis: each a select (a maximum or minimum instruction).
+    let later = |t: f64, near: f64| if t > near { t } else { near };
+    let sooner = |t: f64, far: f64| if t < far { t } else { far };
+    let near = later(a.z, later(a.y, later(a.x, 0.0)));
+    let far = sooner(b.z, sooner(b.y, sooner(b.x, limit)));
     (near <= far).then_some(near)
 }
 
@@ -179,7 +192,9 @@ pub(crate) fn intersect(
     let s = origin - a;
     // Most faces a ray reaches are missed: rejected here without a division, by
     // margins wide enough that only what the exact test below rejects is.
-    let (sign, size) = (det.signum(), det.abs());
+    // (Not `signum`: its NaN test costs, and a NaN `size` passes every face on
+    // to the exact test either way.)
+    let (sign, size) = (1.0f64.copysign(det), det.abs());
     let u_scaled = s.dot(p) * sign;
     if u_scaled < -1e-9 * size || u_scaled > (1.0 + 1e-9) * size {
         return None;
