@@ -46,8 +46,8 @@ pub(crate) fn in_coherent_order<T>(at: &[DVec3], mut answer: impl FnMut(usize) -
 /// axis); points that are not finite come last.
 fn z_order(points: &[DVec3]) -> Vec<usize> {
     let finite = || points.iter().filter(|p| p.is_finite());
-    let min = finite().fold(DVec3::INFINITY, |m, &p| m.min(p));
-    let max = finite().fold(DVec3::NEG_INFINITY, |m, &p| m.max(p));
+    let min = finite().fold(DVec3::INFINITY, |m, &p| super::lower(m, p));
+    let max = finite().fold(DVec3::NEG_INFINITY, |m, &p| super::upper(m, p));
     let cells = f64::from((1u32 << 21) - 1);
     let scale = cells / (max - min).max_element();
     let key = |p: &DVec3| -> u64 {
