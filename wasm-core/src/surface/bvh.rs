@@ -81,6 +81,14 @@ impl Pair {
     const BLANK: Pair = Pair([Node::NONE; 2]);
 }
 
+/// The box around both boxes of a pair.
+pub(crate) fn around([a, b]: &[Node; 2]) -> (DVec3, DVec3) {
+    (
+        super::lower(a.min(), b.min()),
+        super::upper(a.max(), b.max()),
+    )
+}
+
 /// The root of every query: the pair at index 0 (a lower bound of 0 is safe).
 pub(crate) const ROOT: (u32, u32) = (0, 0);
 
@@ -229,12 +237,7 @@ impl Bvh {
                 let bound = if node.count > 0 {
                     bounds.get(node.first as usize).copied()
                 } else {
-                    self.pair(node.first).map(|[a, b]| {
-                        (
-                            super::lower(a.min(), b.min()),
-                            super::upper(a.max(), b.max()),
-                        )
-                    })
+                    self.pair(node.first).map(around)
                 };
                 // No child (`Node::NONE`) keeps its empty box.
                 bound.map_or(node, |(min, max)| {

@@ -14,12 +14,8 @@ impl Bvh {
         if b.first == Node::NONE.first && b.count == 0 {
             return (vec![self.exported(a)], &self.order);
         }
-        let root = Node::new(
-            super::super::lower(a.min(), b.min()),
-            super::super::upper(a.max(), b.max()),
-            0,
-            0,
-        );
+        let (min, max) = super::around(&[a, b]);
+        let root = Node::new(min, max, 0, 0);
         let mut nodes = Vec::with_capacity(2 * self.pairs.len() + 1);
         nodes.push(root);
         // (node, pair): interior nodes written, their children not yet.
