@@ -170,7 +170,6 @@ const NO_EDGE: Edge = Edge {
 pub struct Surface {
     positions: Vec<DVec3>,
     triangles: Vec<[u32; 3]>,
-    face_normals: Vec<DVec3>,
     vertex_normals: Vec<DVec3>,
     edges: Vec<Edge>,
     face_edges: Vec<[u32; 3]>,
@@ -226,7 +225,6 @@ impl Surface {
         laps.lap("adjacency");
         let corners =
             |t: &[u32; 3]| t.map(|v| positions.get(v as usize).copied().unwrap_or(DVec3::ZERO));
-        let mut face_normals = Vec::with_capacity(triangles.len());
         let mut vertex_sums = faces.spare;
         vertex_sums.clear();
         vertex_sums.resize(positions.len(), DVec3::ZERO);
@@ -235,7 +233,6 @@ impl Surface {
                 let [a, b, c] = corners(t);
                 // Unnormalised cross product: its length is twice the area (the weight).
                 let n = (b - a).cross(c - a);
-                face_normals.push(n.normalize_or_zero());
                 for &v in t {
                     if let Some(sum) = vertex_sums.get_mut(v as usize) {
                         *sum += n;
@@ -252,8 +249,8 @@ impl Surface {
             for (i, sum) in sums.enumerate() {
                 *sum = sum.try_normalize().unwrap_or_else(|| {
                     let faces = adjacency.vertex_faces.row((first + i) as u32);
-                    let fallback = faces.first().and_then(|&f| face_normals.get(f as usize));
-                    fallback.copied().unwrap_or(DVec3::Y)
+                    let fallback = faces.first().and_then(|&f| triangles.get(f as usize));
+                    fallback.map_or(DVec3::Y, |t| triangle::unit_normal(corners(t)))
                 });
             }
         });
@@ -281,7 +278,6 @@ impl Surface {
             scale: (max - min).length(),
             positions,
             triangles,
-            face_normals,
             vertex_normals,
             edges: adjacency.edges,
             face_edges: adjacency.face_edges,
@@ -321,12 +317,10 @@ impl Surface {
     pub fn corners(&self, face: u32) -> [DVec3; 3] {
         self.triangle(face).map(|v| self.position(v))
     }
-    /// Unit normal of a face.
+    /// Unit normal of a face (worked out from its corners, not stored: 24 bytes a
+    /// face less to fault in at load, and the walk reads the corners anyway).
     pub fn face_normal(&self, face: u32) -> DVec3 {
-        self.face_normals
-            .get(face as usize)
-            .copied()
-            .unwrap_or(DVec3::ZERO)
+        triangle::unit_normal(self.corners(face))
     }
     /// Unit, area-weighted normal at a vertex.
     pub fn vertex_normal(&self, vertex: u32) -> DVec3 {

@@ -1,8 +1,7 @@
 //! A built surface as flat arrays and back: a worker builds the surface, sends
 //! its parts, and the page adopts them with a copy and a check, not a rebuild.
 //!
-//! `floats`: positions (3 per vertex), face normals (3 per face), vertex normals
-//! (3 per vertex), BVH boxes (min xyz, max xyz per node).
+//! `floats`: positions (3 per vertex), vertex normals (3 per vertex), BVH boxes (min xyz, max xyz per node).
 //! `ints`: a header (`HEADER` values: magic, vertices, faces, edges, vertex-face
 //! items, vertex-edge items, BVH nodes, BVH order), triangles (3 per face), edges
 //! (v0, v1, face0, face1, non-manifold 0/1), face edges (3 per face), vertex-face
@@ -15,8 +14,8 @@ use super::{Edge, Surface, SurfaceInfo, NO_FACE};
 use crate::error::{Error, Result};
 use glam::DVec3;
 
-/// "BLS1": marks the layout above.
-const MAGIC: u32 = 0x424c_5331;
+/// "BLS2": marks the layout above (BLS1 had face normals, now worked out from corners).
+const MAGIC: u32 = 0x424c_5332;
 const HEADER: usize = 8;
 
 /// The parts of a surface (see the module's note for the layout).
@@ -42,12 +41,9 @@ impl Surface {
             nodes.len() as u32,
             order.len() as u32,
         ];
-        let mut floats = Vec::with_capacity(
-            6 * self.positions.len() + 3 * self.triangles.len() + 6 * nodes.len(),
-        );
+        let mut floats = Vec::with_capacity(6 * self.positions.len() + 6 * nodes.len());
         let xyz = |v: &[DVec3], out: &mut Vec<f64>| v.iter().for_each(|p| out.extend(p.to_array()));
         xyz(&self.positions, &mut floats);
-        xyz(&self.face_normals, &mut floats);
         xyz(&self.vertex_normals, &mut floats);
         for n in &nodes {
             floats.extend(n.min().to_array());
@@ -96,7 +92,6 @@ pub struct Adoption {
     int_at: usize,
     stage: usize,
     positions: Vec<DVec3>,
-    face_normals: Vec<DVec3>,
     vertex_normals: Vec<DVec3>,
     triangles: Vec<[u32; 3]>,
     edges: Vec<Edge>,
@@ -114,7 +109,7 @@ pub struct Adoption {
 }
 
 /// What `Adoption::step` does, in order (each part in runs).
-const STAGES: usize = 12;
+const STAGES: usize = 11;
 /// Values adopted per step at most: every part is cut into runs of about this many,
 /// so a step stays short on a slow page (a whole part of a million-face organ took
 /// up to 70 ms on a busy machine).
@@ -142,7 +137,7 @@ impl Adoption {
             ));
         }
         // In u64: hostile counts must not wrap around to a match on wasm32.
-        let expected_floats = [(v, 6), (f, 3), (n, 6)]
+        let expected_floats = [(v, 6), (n, 6)]
             .iter()
             .map(|&(c, per)| c as u64 * per)
             .sum::<u64>();
@@ -152,6 +147,12 @@ impl Adoption {
                 floats.len()
             )));
         }
+        // The face count is vouched for by the integers: 6 a face (triangles, face edges).
+        let faces = if f as u64 * 6 <= ints.len() as u64 {
+            f
+        } else {
+            0
+        };
         Ok(Adoption {
             counts,
             floats,
@@ -160,13 +161,12 @@ impl Adoption {
             float_at: 0,
             int_at: HEADER,
             stage: 0,
-            // Filled run by run; sized at once where the float count vouches for the size.
+            // Filled run by run; sized at once where the array lengths vouch for the size.
             positions: Vec::with_capacity(v),
-            face_normals: Vec::with_capacity(f),
             vertex_normals: Vec::with_capacity(v),
-            triangles: Vec::with_capacity(f),
+            triangles: Vec::with_capacity(faces),
             edges: Vec::new(),
-            face_edges: Vec::with_capacity(f),
+            face_edges: Vec::with_capacity(faces),
             vertex_faces: Csr::default(),
             vertex_edges: Csr::default(),
             row_offsets: Vec::new(),
@@ -188,7 +188,6 @@ impl Adoption {
     fn float_part(&mut self, part: FloatPart, len: usize, what: &str) -> Result<bool> {
         let into = match part {
             FloatPart::Positions => &mut self.positions,
-            FloatPart::FaceNormals => &mut self.face_normals,
             FloatPart::VertexNormals => &mut self.vertex_normals,
         };
         let done = 3 * into.len();
@@ -258,35 +257,34 @@ impl Adoption {
         let [vs, fs, es] = [v, f, e].map(|c| c as u32);
         let whole = match self.stage {
             0 => self.float_part(FloatPart::Positions, 3 * v, "positions")?,
-            1 => self.float_part(FloatPart::FaceNormals, 3 * f, "face normals")?,
-            2 => self.float_part(FloatPart::VertexNormals, 3 * v, "vertex normals")?,
-            3 => self.triple_part(TriplePart::Triangles, 3 * f, vs, "triangles")?,
-            4 => {
+            1 => self.float_part(FloatPart::VertexNormals, 3 * v, "vertex normals")?,
+            2 => self.triple_part(TriplePart::Triangles, 3 * f, vs, "triangles")?,
+            3 => {
                 let first = self.edges.len();
                 let count = (e - first).min(RUN / 5);
                 let raw = run(&self.ints, &mut self.int_at, 5 * count, "integer", "edges")?;
                 self.edges.extend(edges(raw, first, vs, fs)?);
                 self.edges.len() >= e
             }
-            5 => self.triple_part(TriplePart::FaceEdges, 3 * f, es, "face edges")?,
-            6 => {
+            4 => self.triple_part(TriplePart::FaceEdges, 3 * f, es, "face edges")?,
+            5 => {
                 let names = ["vertex-face offsets", "vertex faces"];
                 let rows = self.rows_run(v, vf, fs, names)?;
                 rows.map(|rows| self.vertex_faces = rows).is_some()
             }
-            7 => {
+            6 => {
                 let names = ["vertex-edge offsets", "vertex edges"];
                 let rows = self.rows_run(v, ve, es, names)?;
                 rows.map(|rows| self.vertex_edges = rows).is_some()
             }
-            8 => {
+            7 => {
                 let done = self.on_boundary.len();
                 let what = "boundary flags";
                 let flags = int_run(&self.ints, &mut self.int_at, [done, v, 1], 2, what)?;
                 self.on_boundary.extend(flags.iter().map(|&b| b == 1));
                 self.on_boundary.len() >= v
             }
-            9 => {
+            8 => {
                 // The BVH's boxes, links and order, staged run by run: checked as a whole next.
                 if self.bvh_floats.len() < 6 * n {
                     let count = (6 * n - self.bvh_floats.len()).min(RUN - RUN % 6);
@@ -312,7 +310,7 @@ impl Adoption {
                     self.bvh_ints.len() >= 2 * n + o
                 }
             }
-            10 => {
+            9 => {
                 let (links, order) = self.bvh_ints.split_at(2 * n);
                 let nodes = nodes(&self.bvh_floats, links);
                 self.bvh = Some(Bvh::from_raw(nodes, order.to_vec(), &self.triangles)?);
@@ -346,7 +344,6 @@ impl Adoption {
         Ok(Surface {
             positions: self.positions,
             triangles: self.triangles,
-            face_normals: self.face_normals,
             vertex_normals: self.vertex_normals,
             edges: self.edges,
             face_edges: self.face_edges,
@@ -364,7 +361,6 @@ impl Adoption {
 #[derive(Clone, Copy)]
 enum FloatPart {
     Positions,
-    FaceNormals,
     VertexNormals,
 }
 
@@ -508,7 +504,7 @@ mod tests {
 
     #[test]
     fn a_large_part_is_adopted_in_runs_of_at_most_run_values() {
-        let built = grid(300); // 180,000 faces: the face normals alone are 540,000 floats
+        let built = grid(300); // 180,000 faces: the triangles alone are 540,000 integers
         let parts = built.to_parts();
         let mut adoption = Adoption::new(built.to_parts()).unwrap();
         let (mut steps, mut longest) = (0, 0);

@@ -81,3 +81,8 @@ pub(crate) fn clamp_barycentric(bary: DVec3) -> DVec3 {
         DVec3::splat(1.0 / 3.0)
     }
 }
+
+/// Unit normal of triangle abc (counter-clockwise), zero for a degenerate one.
+pub(crate) fn unit_normal([a, b, c]: [DVec3; 3]) -> DVec3 {
+    (b - a).cross(c - a).normalize_or_zero()
+}
