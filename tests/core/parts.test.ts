@@ -17,8 +17,8 @@ function copy(parts: SurfaceParts): SurfaceParts {
   return { floats: parts.floats.slice(), ints: parts.ints.slice(), info: structuredClone(parts.info) };
 }
 
-/** Where the triangles start in `ints` (after the 8-value header). */
-const TRIANGLES = 8;
+/** Where the triangles start in `ints` (after the 7-value header). */
+const TRIANGLES = 7;
 
 describe("surface parts", () => {
   it("round trip: the adopted surface has the same parts, mesh, closest points and tracks", () => {

@@ -854,7 +854,7 @@ fn flood(surface: &Surface, frame: &Frame, limit: f64) -> Flood {
                 records.push(frame.record(surface, f));
             }
         }
-        for &e in surface.vertex_edges(v) {
+        for e in surface.vertex_edges(v) {
             let [a, b] = surface.edge(e).vertices;
             let other = if a == v { b } else { a };
             if other == v || parent.contains_key(&other) {

@@ -75,7 +75,7 @@ fn brute_force(surface: &Surface, pit: u32, up: DVec3, level: f64, sign: f64) ->
     let mut faces = std::collections::BTreeSet::new();
     while let Some(v) = stack.pop() {
         faces.extend(surface.vertex_faces(v).iter().copied());
-        for &e in surface.vertex_edges(v) {
+        for e in surface.vertex_edges(v) {
             let [a, b] = surface.edge(e).vertices;
             let o = if a == v { b } else { a };
             // (Just below: a full pool's level is its rim vertex's height, up to rounding.)

@@ -60,7 +60,6 @@ pub(crate) struct Adjacency {
     pub edges: Vec<Edge>,
     pub face_edges: Vec<[u32; 3]>,
     pub vertex_faces: Csr,
-    pub vertex_edges: Csr,
     /// The vertex touches a boundary or non-manifold edge.
     pub on_boundary: Vec<bool>,
     pub boundary_edges: u32,
@@ -82,9 +81,8 @@ fn number_edges(vertex_count: usize, triangles: &[[u32; 3]]) -> Numbered {
     };
     let mut laps = super::phase::Laps::start();
     let mut offsets = vec![0u32; vertex_count + 1];
-    // Each vertex's faces and edges, counted here for their rows.
+    // Each vertex's faces, counted here for its row.
     let mut face_rows = vec![0u32; vertex_count + 1];
-    let mut edge_rows = vec![0u32; vertex_count + 1];
     let count = |counts: &mut [u32], v: u32| {
         if let Some(o) = counts.get_mut(v as usize + 1) {
             *o += 1;
@@ -139,8 +137,6 @@ fn number_edges(vertex_count: usize, triangles: &[[u32; 3]]) -> Numbered {
                             faces: [f, NO_FACE],
                             non_manifold: false,
                         });
-                        count(&mut edge_rows, lo);
-                        count(&mut edge_rows, hi);
                         if let Some(slot) = uppers.get_mut(*end as usize) {
                             *slot = id;
                         }
@@ -157,7 +153,6 @@ fn number_edges(vertex_count: usize, triangles: &[[u32; 3]]) -> Numbered {
         edges,
         face_edges: ids,
         face_rows,
-        edge_rows,
     }
 }
 
@@ -167,8 +162,6 @@ struct Numbered {
     face_edges: Vec<[u32; 3]>,
     /// Faces per vertex at `[v + 1]`, as `Csr::counted` takes them.
     face_rows: Vec<u32>,
-    /// Edges per vertex at `[v + 1]`.
-    edge_rows: Vec<u32>,
 }
 
 /// `triangles` must hold distinct vertex ids below `vertex_count`.
@@ -177,7 +170,6 @@ pub(crate) fn build(vertex_count: usize, triangles: &[[u32; 3]]) -> Adjacency {
         mut edges,
         face_edges,
         face_rows: face_counts_by_vertex,
-        edge_rows: edge_counts_by_vertex,
     } = number_edges(vertex_count, triangles);
 
     let mut laps = super::phase::Laps::start();
@@ -203,15 +195,11 @@ pub(crate) fn build(vertex_count: usize, triangles: &[[u32; 3]]) -> Adjacency {
         }
     });
     let face_rows = |f: usize| triangles.get(f).copied().unwrap_or([u32::MAX; 3]);
-    let edge_rows = |e: usize| edges.get(e).map_or([u32::MAX; 2], |edge| edge.vertices);
     laps.lap("  boundary");
     let vertex_faces = Csr::counted(face_counts_by_vertex, triangles.len(), face_rows);
     laps.lap("  vertex faces");
-    let vertex_edges = Csr::counted(edge_counts_by_vertex, edges.len(), edge_rows);
-    laps.lap("  vertex edges");
     Adjacency {
         vertex_faces,
-        vertex_edges,
         edges,
         face_edges,
         on_boundary,

@@ -174,7 +174,6 @@ pub struct Surface {
     edges: Vec<Edge>,
     face_edges: Vec<[u32; 3]>,
     vertex_faces: Csr,
-    vertex_edges: Csr,
     on_boundary: Vec<bool>,
     bvh: Bvh,
     info: SurfaceInfo,
@@ -282,7 +281,6 @@ impl Surface {
             edges: adjacency.edges,
             face_edges: adjacency.face_edges,
             vertex_faces: adjacency.vertex_faces,
-            vertex_edges: adjacency.vertex_edges,
             on_boundary: adjacency.on_boundary,
             info,
         })
@@ -342,8 +340,32 @@ impl Surface {
     pub fn vertex_faces(&self, vertex: u32) -> &[u32] {
         self.vertex_faces.row(vertex)
     }
-    pub fn vertex_edges(&self, vertex: u32) -> &[u32] {
-        self.vertex_edges.row(vertex)
+    /// The edges at a vertex, in increasing id: the sides at the vertex of its
+    /// faces, each edge from the first face beside it (the face it was numbered
+    /// from). Worked out, not stored: 28 bytes a vertex less to build and fault in,
+    /// for lists only a walk at a vertex reads. A non-manifold edge (no faces kept)
+    /// comes once from each of its faces.
+    pub fn vertex_edges(&self, vertex: u32) -> impl Iterator<Item = u32> + '_ {
+        let sides_at = move |&face: &u32| {
+            let (corners, edges) = (self.triangle(face), self.face_edges(face));
+            // Side k runs from corner k to k + 1: corner k is on sides k and k + 2,
+            // listed in side order (the order the edges were numbered in).
+            let sides = match corners.iter().position(|&c| c == vertex) {
+                Some(0) => [0, 2],
+                Some(1) => [0, 1],
+                Some(2) => [1, 2],
+                _ => return [None; 2],
+            };
+            sides.map(|side| {
+                let edge = corner(edges, side);
+                let first = self.edges.get(edge as usize)?.faces[0];
+                (first == face || first == NO_FACE).then_some(edge)
+            })
+        };
+        self.vertex_faces(vertex)
+            .iter()
+            .flat_map(sides_at)
+            .flatten()
     }
     /// The vertex lies on a boundary or non-manifold edge.
     pub fn is_boundary_vertex(&self, vertex: u32) -> bool {

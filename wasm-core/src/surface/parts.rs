@@ -3,9 +3,9 @@
 //!
 //! `floats`: positions (3 per vertex), vertex normals (3 per vertex), BVH boxes (min xyz, max xyz per node).
 //! `ints`: a header (`HEADER` values: magic, vertices, faces, edges, vertex-face
-//! items, vertex-edge items, BVH nodes, BVH order), triangles (3 per face), edges
+//! items, BVH nodes, BVH order), triangles (3 per face), edges
 //! (v0, v1, face0, face1, non-manifold 0/1), face edges (3 per face), vertex-face
-//! offsets + items, vertex-edge offsets + items, on-boundary 0/1 per vertex,
+//! offsets + items, on-boundary 0/1 per vertex,
 //! BVH links (first, count per node), BVH face order.
 
 use super::adjacency::Csr;
@@ -14,9 +14,10 @@ use super::{Edge, Surface, SurfaceInfo, NO_FACE};
 use crate::error::{Error, Result};
 use glam::DVec3;
 
-/// "BLS2": marks the layout above (BLS1 had face normals, now worked out from corners).
+/// "BLS2": marks the layout above (BLS1 also had face normals and vertex edges, now
+/// worked out where they are read).
 const MAGIC: u32 = 0x424c_5332;
-const HEADER: usize = 8;
+const HEADER: usize = 7;
 
 /// The parts of a surface (see the module's note for the layout).
 pub struct SurfaceParts {
@@ -29,7 +30,6 @@ impl Surface {
     /// The built arrays, flat, for `from_parts` elsewhere (another WASM instance).
     pub fn to_parts(&self) -> SurfaceParts {
         let (vf_offsets, vf_items) = self.vertex_faces.raw();
-        let (ve_offsets, ve_items) = self.vertex_edges.raw();
         let (nodes, order) = self.bvh.raw();
         let counts = [
             MAGIC,
@@ -37,7 +37,6 @@ impl Surface {
             self.triangles.len() as u32,
             self.edges.len() as u32,
             vf_items.len() as u32,
-            ve_items.len() as u32,
             nodes.len() as u32,
             order.len() as u32,
         ];
@@ -57,7 +56,7 @@ impl Surface {
             ints.push(u32::from(e.non_manifold));
         }
         ints.extend(self.face_edges.iter().flatten());
-        for part in [vf_offsets, vf_items, ve_offsets, ve_items] {
+        for part in [vf_offsets, vf_items] {
             ints.extend_from_slice(part);
         }
         ints.extend(self.on_boundary.iter().map(|&b| u32::from(b)));
@@ -97,7 +96,6 @@ pub struct Adoption {
     edges: Vec<Edge>,
     face_edges: Vec<[u32; 3]>,
     vertex_faces: Csr,
-    vertex_edges: Csr,
     /// The offsets, then the items, of the vertex rows being adopted (checked once whole).
     row_offsets: Vec<u32>,
     row_items: Vec<u32>,
@@ -109,7 +107,7 @@ pub struct Adoption {
 }
 
 /// What `Adoption::step` does, in order (each part in runs).
-const STAGES: usize = 11;
+const STAGES: usize = 10;
 /// Values adopted per step at most: every part is cut into runs of about this many,
 /// so a step stays short on a slow page (a whole part of a million-face organ took
 /// up to 70 ms on a busy machine).
@@ -130,7 +128,7 @@ impl Adoption {
             ));
         }
         let counts = counts.map(|c| c as usize);
-        let [v, f, _, _, _, n, _] = counts;
+        let [v, f, _, _, n, _] = counts;
         if info.vertices as usize != v || info.triangles as usize != f {
             return Err(Error::invalid(
                 "surface parts: the info's counts differ from the arrays'",
@@ -168,7 +166,6 @@ impl Adoption {
             edges: Vec::new(),
             face_edges: Vec::with_capacity(faces),
             vertex_faces: Csr::default(),
-            vertex_edges: Csr::default(),
             row_offsets: Vec::new(),
             row_items: Vec::new(),
             on_boundary: Vec::new(),
@@ -253,7 +250,7 @@ impl Adoption {
 
     /// Adopts the next run of the current part; true when every part is in.
     pub fn step(&mut self) -> Result<bool> {
-        let [v, f, e, vf, ve, n, o] = self.counts;
+        let [v, f, e, vf, n, o] = self.counts;
         let [vs, fs, es] = [v, f, e].map(|c| c as u32);
         let whole = match self.stage {
             0 => self.float_part(FloatPart::Positions, 3 * v, "positions")?,
@@ -273,18 +270,13 @@ impl Adoption {
                 rows.map(|rows| self.vertex_faces = rows).is_some()
             }
             6 => {
-                let names = ["vertex-edge offsets", "vertex edges"];
-                let rows = self.rows_run(v, ve, es, names)?;
-                rows.map(|rows| self.vertex_edges = rows).is_some()
-            }
-            7 => {
                 let done = self.on_boundary.len();
                 let what = "boundary flags";
                 let flags = int_run(&self.ints, &mut self.int_at, [done, v, 1], 2, what)?;
                 self.on_boundary.extend(flags.iter().map(|&b| b == 1));
                 self.on_boundary.len() >= v
             }
-            8 => {
+            7 => {
                 // The BVH's boxes, links and order, staged run by run: checked as a whole next.
                 if self.bvh_floats.len() < 6 * n {
                     let count = (6 * n - self.bvh_floats.len()).min(RUN - RUN % 6);
@@ -310,7 +302,7 @@ impl Adoption {
                     self.bvh_ints.len() >= 2 * n + o
                 }
             }
-            9 => {
+            8 => {
                 let (links, order) = self.bvh_ints.split_at(2 * n);
                 let nodes = nodes(&self.bvh_floats, links);
                 self.bvh = Some(Bvh::from_raw(nodes, order.to_vec(), &self.triangles)?);
@@ -348,7 +340,6 @@ impl Adoption {
             edges: self.edges,
             face_edges: self.face_edges,
             vertex_faces: self.vertex_faces,
-            vertex_edges: self.vertex_edges,
             on_boundary: self.on_boundary,
             bvh,
             scale: (max - min).length(),
@@ -559,6 +550,6 @@ mod tests {
     /// Where the BVH links start, counted from the end of the ints: 2 per node + the order.
     fn links_from_end(faces: usize) -> usize {
         let parts = grid(6).to_parts();
-        2 * parts.ints[6] as usize + faces
+        2 * parts.ints[5] as usize + faces
     }
 }

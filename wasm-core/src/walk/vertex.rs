@@ -48,7 +48,7 @@ pub(super) fn leave_vertex(
     }
     // Steepest downhill edge of all: the fallback when rounding matched no way.
     let mut steepest_edge: Option<(f64, Way)> = None;
-    for &edge in surface.vertex_edges(v) {
+    for edge in surface.vertex_edges(v) {
         if came_from == Some(Carrier::Edge(edge)) {
             continue;
         }

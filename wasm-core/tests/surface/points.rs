@@ -123,7 +123,7 @@ fn out_of_range_ids_give_empty_answers_not_panics() {
     let big = u32::MAX;
     assert_eq!(s.position(big), DVec3::ZERO);
     assert_eq!(s.face_normal(big), DVec3::ZERO);
-    assert!(s.vertex_faces(big).is_empty() && s.vertex_edges(big).is_empty());
+    assert!(s.vertex_faces(big).is_empty() && s.vertex_edges(big).next().is_none());
     assert_eq!(s.edge(big).faces, [NO_FACE; 2]);
     let _ = s.point_position(&SurfacePoint::Edge { edge: big, t: 0.5 });
     let _ = s.point_normal(&SurfacePoint::Face {

@@ -38,7 +38,7 @@ fn open_square_has_four_boundary_edges_and_one_shared() {
     assert_eq!(diagonal.faces, [0, 1]);
     assert_eq!(s.vertex_faces(0), &[0, 1]);
     assert_eq!(s.vertex_faces(1), &[0]);
-    assert_eq!(s.vertex_edges(0).len(), 3);
+    assert_eq!(s.vertex_edges(0).count(), 3);
 }
 
 #[test]
@@ -70,7 +70,7 @@ fn closed_tetrahedron_has_no_boundary_and_consistent_adjacency() {
     }
     for vtx in 0..4 {
         assert_eq!(s.vertex_faces(vtx).len(), 3);
-        assert_eq!(s.vertex_edges(vtx).len(), 3);
+        assert_eq!(s.vertex_edges(vtx).count(), 3);
         assert!(!s.is_boundary_vertex(vtx));
         // Outward winding: the area-weighted normal points away from the centroid.
         let out = s.position(vtx) - DVec3::splat(0.25);
@@ -108,4 +108,54 @@ fn info_reports_bbox_and_skipped_primitives() {
     assert_eq!(info.bbox.max, [1.0, 2.0, 0.0]);
     let json = serde_json::to_string(&info).unwrap();
     assert!(json.contains("\"boundaryEdges\":3") && json.contains("\"degenerateTriangles\":0"));
+}
+
+/// `vertex_edges` is worked out from the faces: it must list exactly the edges
+/// that have the vertex as an end, in increasing id (the walk's tie-breaks
+/// depend on the order), a non-manifold edge at least once.
+#[test]
+fn vertex_edges_are_the_edges_at_the_vertex_in_increasing_id() {
+    let fan = [
+        v(0.0, 0.0, 0.0),
+        v(0.0, 0.0, 1.0),
+        v(1.0, 0.0, 0.5),
+        v(-1.0, 0.0, 0.5),
+        v(0.0, 1.0, 0.5),
+    ];
+    let meshes = [
+        surface(&soup(&fan, &[[0, 1, 2], [1, 0, 3], [0, 1, 4]])),
+        surface(&common::grid(
+            9,
+            0.3,
+            &mut Rng(4),
+            |_, _| false,
+            |x, z| x * z,
+        )),
+        surface(&common::blob(2, 0.1, &mut Rng(5))),
+    ];
+    let mut checked = 0;
+    for s in &meshes {
+        for vertex in 0..s.vertex_count() {
+            let listed: Vec<u32> = s.vertex_edges(vertex).collect();
+            // First listings only (a non-manifold edge comes again from its other faces).
+            let mut distinct = Vec::new();
+            for &e in &listed {
+                if !distinct.contains(&e) {
+                    distinct.push(e);
+                }
+            }
+            let want: Vec<u32> = (0..s.edge_count())
+                .filter(|&e| s.edge(e).vertices.contains(&vertex))
+                .collect();
+            assert_eq!(distinct, want, "vertex {vertex}");
+            let repeated = listed.len() - distinct.len();
+            let non_manifold = want.iter().filter(|&&e| s.edge(e).non_manifold).count();
+            assert!(
+                repeated == 0 || non_manifold > 0,
+                "vertex {vertex}: {listed:?}"
+            );
+            checked += 1;
+        }
+    }
+    assert!(checked > 100, "{checked} vertices checked");
 }

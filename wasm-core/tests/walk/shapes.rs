@@ -273,7 +273,7 @@ fn flow_exactly_along_grid_lines_runs_straight_down_them() {
     let line = (0..s.vertex_count())
         .find(|&v| s.position(v).distance(DVec3::new(0.25, 0.375, 0.75)) < 1e-12)
         .expect("grid vertex");
-    let edge = s.vertex_edges(line).iter().copied().find(|&e| {
+    let edge = s.vertex_edges(line).find(|&e| {
         let [a, b] = s.edge(e).vertices.map(|v| s.position(v));
         a.x == 0.25 && b.x == 0.25
     });
