@@ -120,12 +120,13 @@ fn number_edges(vertex_count: usize, triangles: &[[u32; 3]]) -> Numbered {
                 let upper = |id: u32| edges.get(id as usize).map(|e| e.vertices[1]);
                 match bucket.iter().find(|&&id| upper(id) == Some(hi)) {
                     Some(&id) => {
-                        // A second face, or a third (or more): non-manifold, faces kept
-                        // until the edges are classified.
+                        // A second face, or a third (or more): non-manifold, no faces
+                        // kept (the walk treats it as boundary).
                         if let Some(edge) = edges.get_mut(id as usize) {
                             match edge.faces {
+                                [NO_FACE, NO_FACE] => {}
                                 [_, NO_FACE] => edge.faces[1] = f,
-                                _ => edge.non_manifold = true,
+                                _ => edge.faces = [NO_FACE; 2],
                             }
                         }
                         id
@@ -135,7 +136,6 @@ fn number_edges(vertex_count: usize, triangles: &[[u32; 3]]) -> Numbered {
                         edges.push(Edge {
                             vertices: [lo, hi],
                             faces: [f, NO_FACE],
-                            non_manifold: false,
                         });
                         if let Some(slot) = uppers.get_mut(*end as usize) {
                             *slot = id;
@@ -157,7 +157,7 @@ fn number_edges(vertex_count: usize, triangles: &[[u32; 3]]) -> Numbered {
 }
 
 struct Numbered {
-    /// With the first two faces of each edge; `non_manifold` where it has more.
+    /// With the first two faces of each edge; none where it has more.
     edges: Vec<Edge>,
     face_edges: Vec<[u32; 3]>,
     /// Faces per vertex at `[v + 1]`, as `Csr::counted` takes them.
@@ -177,10 +177,8 @@ pub(crate) fn build(vertex_count: usize, triangles: &[[u32; 3]]) -> Adjacency {
     let (mut boundary_edges, mut non_manifold_edges) = (0, 0);
     chunked(edges.len(), |range| {
         for edge in edges.get_mut(range).unwrap_or_default() {
-            let two_faces = edge.faces[1] != NO_FACE && !edge.non_manifold;
-            if edge.non_manifold {
-                // The walk treats a non-manifold edge as boundary.
-                edge.faces = [NO_FACE; 2];
+            let two_faces = edge.faces[1] != NO_FACE;
+            if edge.non_manifold() {
                 non_manifold_edges += 1;
             } else if edge.faces[1] == NO_FACE {
                 boundary_edges += 1;

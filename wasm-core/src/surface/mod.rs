@@ -56,10 +56,16 @@ pub enum SurfacePoint {
 pub struct Edge {
     pub vertices: [u32; 2],
     /// Up to two faces; `NO_FACE` where there is none. Non-manifold edges keep
-    /// `NO_FACE` on both sides for the walk (it treats them as boundary).
+    /// `NO_FACE` on both sides for the walk (it treats them as boundary); every
+    /// other edge has a face.
     pub faces: [u32; 2],
-    /// More than two faces share this edge.
-    pub non_manifold: bool,
+}
+
+impl Edge {
+    /// More than two faces share this edge (16 bytes an edge: no flag of its own).
+    pub fn non_manifold(&self) -> bool {
+        self.faces == [NO_FACE; 2]
+    }
 }
 
 #[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -162,7 +168,6 @@ fn precision_warning(stored_precision: f64, size: f64) -> Option<String> {
 const NO_EDGE: Edge = Edge {
     vertices: [0, 0],
     faces: [NO_FACE; 2],
-    non_manifold: false,
 };
 
 /// Accessors never panic: an id that is out of range gives a zero vector, an

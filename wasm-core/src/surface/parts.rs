@@ -53,7 +53,6 @@ impl Surface {
         for e in &self.edges {
             ints.extend(e.vertices);
             ints.extend(e.faces);
-            ints.push(u32::from(e.non_manifold));
         }
         ints.extend(self.face_edges.iter().flatten());
         for part in [vf_offsets, vf_items] {
@@ -258,8 +257,8 @@ impl Adoption {
             2 => self.triple_part(TriplePart::Triangles, 3 * f, vs, "triangles")?,
             3 => {
                 let first = self.edges.len();
-                let count = (e - first).min(RUN / 5);
-                let raw = run(&self.ints, &mut self.int_at, 5 * count, "integer", "edges")?;
+                let count = (e - first).min(RUN / 4);
+                let raw = run(&self.ints, &mut self.int_at, 4 * count, "integer", "edges")?;
                 self.edges.extend(edges(raw, first, vs, fs)?);
                 self.edges.len() >= e
             }
@@ -402,16 +401,13 @@ fn run<'a, T>(
 /// Edges `first..` from their raw values.
 fn edges(raw: &[u32], first: usize, vertices: u32, faces: u32) -> Result<Vec<Edge>> {
     let face_ok = |x: u32| x < faces || x == NO_FACE;
-    raw.chunks_exact(5)
+    raw.chunks_exact(4)
         .enumerate()
         .map(|(i, c)| match *c {
-            [a, b, f0, f1, nm]
-                if a < vertices && b < vertices && face_ok(f0) && face_ok(f1) && nm <= 1 =>
-            {
+            [a, b, f0, f1] if a < vertices && b < vertices && face_ok(f0) && face_ok(f1) => {
                 Ok(Edge {
                     vertices: [a, b],
                     faces: [f0, f1],
-                    non_manifold: nm == 1,
                 })
             }
             _ => Err(Error::invalid(format!(

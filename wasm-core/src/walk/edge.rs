@@ -88,7 +88,7 @@ pub(super) fn leave_edge(
 /// leads away from it) and for a boundary edge whose face runs along it.
 pub(super) fn carries_flow(surface: &Surface, gravity: DVec3, edge_id: u32) -> bool {
     let edge = *surface.edge(edge_id);
-    if edge.non_manifold || edge.faces == [NO_FACE; 2] {
+    if edge.non_manifold() {
         return false;
     }
     let missing = edge.faces.contains(&NO_FACE);

@@ -16,7 +16,7 @@ fn three_faces_on_one_edge_make_it_non_manifold() {
     assert_eq!((info.non_manifold_edges, info.boundary_edges), (1, 6));
     let spine = s.edge(s.face_edges(0)[0]);
     assert_eq!(spine.vertices, [0, 1]);
-    assert!(spine.non_manifold);
+    assert!(spine.non_manifold());
     assert_eq!(
         spine.faces,
         [NO_FACE, NO_FACE],
@@ -149,7 +149,7 @@ fn vertex_edges_are_the_edges_at_the_vertex_in_increasing_id() {
                 .collect();
             assert_eq!(distinct, want, "vertex {vertex}");
             let repeated = listed.len() - distinct.len();
-            let non_manifold = want.iter().filter(|&&e| s.edge(e).non_manifold).count();
+            let non_manifold = want.iter().filter(|&&e| s.edge(e).non_manifold()).count();
             assert!(
                 repeated == 0 || non_manifold > 0,
                 "vertex {vertex}: {listed:?}"

@@ -69,7 +69,7 @@ fn droplet_flowing_into_a_non_manifold_edge_stops_at_boundary() {
     check_track(&s, &track, DOWN);
     assert_eq!(track.stop, Stop::Boundary);
     assert!(
-        matches!(track.segments.last().map(|seg| seg.end), Some(SurfacePoint::Edge { edge, .. }) if s.edge(edge).non_manifold)
+        matches!(track.segments.last().map(|seg| seg.end), Some(SurfacePoint::Edge { edge, .. }) if s.edge(edge).non_manifold())
     );
 }
 
