@@ -159,9 +159,10 @@ fn weld_all<const PACKED: bool>(welder: &mut Welder, used_ids: &[u32], welded_id
 }
 
 /// WASM memory a load of a model needs at its peak, per triangle, at least
-/// (measured on large models: file, soup and surface together).
+/// (measured on large models: file, soup and surface together; 126 MiB for the
+/// 1M-triangle organ, at the adjacency, grown without this reservation).
 #[cfg(target_arch = "wasm32")]
-const LOAD_BYTES_PER_TRIANGLE: usize = 176;
+const LOAD_BYTES_PER_TRIANGLE: usize = 136;
 
 /// Grows WASM memory once for a whole load of `triangles`: to what its peak needs in
 /// all, unless it holds that already. The block, freed at once, stays with the
