@@ -15,16 +15,24 @@ const COLD = fileURLToPath(new URL("./load-cold.mjs", import.meta.url));
 const QUERIES = 2000;
 const ROUNDS = 3;
 
-const QUERY_ROUNDS = 7;
+const QUERY_ROUNDS = 15;
 
 /**
- * The least disturbed of `QUERY_ROUNDS` runs, after one untimed run: both sides warmed up
- * (MeshBVH's JS optimized by the JIT, our WASM tiered up), or the ratio measures the JIT.
+ * The least disturbed run of each side over `QUERY_ROUNDS` rounds that alternate them (ours,
+ * then MeshBVH's), after one untimed run of each: both warmed up (MeshBVH's JS optimized by
+ * the JIT, our WASM tiered up), or the ratio measures the JIT. Alternating, a slow spell of
+ * the shared machine falls on both sides alike (in blocks it fell on one: ratios swung 2x).
  */
-const bestMs = (run: () => void) => {
-  run();
-  return Math.min(...Array.from({ length: QUERY_ROUNDS }, () => timeMs(run)));
-};
+function bestMsSideBySide(ours: () => void, theirs: () => void): { ours: number; theirs: number } {
+  ours();
+  theirs();
+  const best = { ours: Infinity, theirs: Infinity };
+  for (let round = 0; round < QUERY_ROUNDS; round++) {
+    best.ours = Math.min(best.ours, timeMs(ours));
+    best.theirs = Math.min(best.theirs, timeMs(theirs));
+  }
+  return best;
+}
 
 /** The native bench's one cold load (`--load-only`), in ms. */
 interface NativeLoad {
@@ -78,13 +86,15 @@ function pointsNear(geometry: THREE.BufferGeometry, count: number, spread: numbe
 /** Closest-point queries per second, ours and MeshBVH's, on the same points. */
 function closestQps(surface: Surface, bvh: MeshBVH, points: Float64Array): { ours: number; bvh: number } {
   const count = points.length / 3;
-  const oursMs = bestMs(() => surface.closestPoints(points));
   const target = { point: new THREE.Vector3(), distance: 0, faceIndex: 0 };
   const p = new THREE.Vector3();
-  const bvhMs = bestMs(() => {
-    for (let i = 0; i < count; i++) bvh.closestPointToPoint(p.fromArray(points, 3 * i), target);
-  });
-  return { ours: Math.round(count / (oursMs / 1000)), bvh: Math.round(count / (bvhMs / 1000)) };
+  const ms = bestMsSideBySide(
+    () => surface.closestPoints(points),
+    () => {
+      for (let i = 0; i < count; i++) bvh.closestPointToPoint(p.fromArray(points, 3 * i), target);
+    },
+  );
+  return { ours: Math.round(count / (ms.ours / 1000)), bvh: Math.round(count / (ms.theirs / 1000)) };
 }
 
 beforeAll(initNode);
@@ -126,22 +136,23 @@ describe("surface figures", () => {
         rays[6 * i + 3 + k] = targets[3 * i + k] - rays[6 * i + k];
       }
     }
-    let hitsOurs = 0;
-    const raycastOursMs = bestMs(() => {
-      const hits = surface.rayCasts(rays);
-      hitsOurs = 0;
-      for (let i = 0; i < QUERIES; i++) if (!Number.isNaN(hits[4 * i])) hitsOurs++;
-    });
+    let [hitsOurs, hitsBvh] = [0, 0];
     const ray = new THREE.Ray();
-    let hitsBvh = 0;
-    const raycastBvhMs = bestMs(() => {
-      hitsBvh = 0;
-      for (let i = 0; i < QUERIES; i++) {
-        ray.origin.fromArray(rays, 6 * i);
-        ray.direction.fromArray(rays, 6 * i + 3).normalize();
-        if (bvh.raycastFirst(ray, THREE.DoubleSide)) hitsBvh++;
-      }
-    });
+    const raycastMs = bestMsSideBySide(
+      () => {
+        const hits = surface.rayCasts(rays);
+        hitsOurs = 0;
+        for (let i = 0; i < QUERIES; i++) if (!Number.isNaN(hits[4 * i])) hitsOurs++;
+      },
+      () => {
+        hitsBvh = 0;
+        for (let i = 0; i < QUERIES; i++) {
+          ray.origin.fromArray(rays, 6 * i);
+          ray.direction.fromArray(rays, 6 * i + 3).normalize();
+          if (bvh.raycastFirst(ray, THREE.DoubleSide)) hitsBvh++;
+        }
+      },
+    );
     surface.free();
     expect(hitsOurs).toBe(QUERIES);
     expect(hitsBvh).toBe(QUERIES);
@@ -165,9 +176,9 @@ describe("surface figures", () => {
       closestInBoxBvhQps: spread.bvh,
       closestInBoxSpeedup: +(spread.ours / spread.bvh).toFixed(2),
       raycastRays: "picking: from one model size outside, toward a random point of a random face",
-      raycastOursQps: qps(raycastOursMs),
-      raycastBvhQps: qps(raycastBvhMs),
-      raycastSpeedup: +(raycastBvhMs / raycastOursMs).toFixed(2),
+      raycastOursQps: qps(raycastMs.ours),
+      raycastBvhQps: qps(raycastMs.theirs),
+      raycastSpeedup: +(raycastMs.theirs / raycastMs.ours).toFixed(2),
       // The native bench's own load, best of its 3 rounds in one process (after the first,
       // the allocator reuses memory the last round freed: not cold).
       nativeInProcessMs: Math.round(figures.nativeMs),

@@ -229,6 +229,29 @@ describe("one moving front in front of a groove of N balls: the cost must not gr
   }
 });
 
+/** Rounds of the growth figure: each a fresh groove of 100 balls, then one of 10,000. */
+const GROWTH_ROUNDS = 5;
+
+describe("growth: one moving front before 100 balls, then before 10,000, round by round", () => {
+  bench(
+    `one round (${FRAMES} frames) before 100 balls, then one before 10,000`,
+    () => {
+      keepBest("grown 100", roundMs(() => grooveOf(100), FRAMES));
+      keepBest("grown 10000", roundMs(() => grooveOf(10000), FRAMES));
+    },
+    {
+      time: 0,
+      iterations: GROWTH_ROUNDS,
+      warmupTime: 0,
+      warmupIterations: 1,
+      setup: () => {
+        bestMs.delete("grown 100"); // the warm-up round does not count
+        bestMs.delete("grown 10000");
+      },
+    },
+  );
+});
+
 /**
  * The naive use of three's MarchingCubes a user would write: one block over the whole
  * groove's bounding cube, every frame reset, addBall for each ball and the droplet,
@@ -349,7 +372,10 @@ afterAll(() => {
     speedupAt20: round(best("baseline 20") / best("ours 20"), 2),
     msByBalls,
     ballsHeld: Object.fromEntries([...ballCount].map(([k, v]) => [String(k), v])),
-    growth: round(meanMs("balls 10000") / meanMs("balls 100"), 2),
+    // Best rounds of the two, alternating (sub-millisecond frames: a single run of each,
+    // minutes apart, swung the ratio between 0.97 and 1.77 with no change in between).
+    growth: round(best("grown 10000") / best("grown 100"), 2),
+    growthMsByBalls: { "100": round(best("grown 100")), "10000": round(best("grown 10000")) },
     msAt2000: round(meanMs("balls 2000")),
     naiveMsAt2000: round(meanMs("naive 2000")),
     speedupVsNaive: round(meanMs("naive 2000") / meanMs("balls 2000"), 1),
