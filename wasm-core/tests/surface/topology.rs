@@ -2,8 +2,8 @@
 
 use super::*;
 
-#[test]
-fn three_faces_on_one_edge_make_it_non_manifold() {
+/// Three faces on the edge 0–1: two flat wings and a fin.
+fn finned() -> Surface {
     let positions = [
         v(0.0, 0.0, 0.0),
         v(0.0, 0.0, 1.0),
@@ -11,7 +11,12 @@ fn three_faces_on_one_edge_make_it_non_manifold() {
         v(-1.0, 0.0, 0.5),
         v(0.0, 1.0, 0.5),
     ];
-    let s = surface(&soup(&positions, &[[0, 1, 2], [1, 0, 3], [0, 1, 4]]));
+    surface(&soup(&positions, &[[0, 1, 2], [1, 0, 3], [0, 1, 4]]))
+}
+
+#[test]
+fn three_faces_on_one_edge_make_it_non_manifold() {
+    let s = finned();
     let info = s.info();
     assert_eq!((info.non_manifold_edges, info.boundary_edges), (1, 6));
     let spine = s.edge(s.face_edges(0)[0]);
@@ -115,15 +120,8 @@ fn info_reports_bbox_and_skipped_primitives() {
 /// depend on the order), a non-manifold edge at least once.
 #[test]
 fn vertex_edges_are_the_edges_at_the_vertex_in_increasing_id() {
-    let fan = [
-        v(0.0, 0.0, 0.0),
-        v(0.0, 0.0, 1.0),
-        v(1.0, 0.0, 0.5),
-        v(-1.0, 0.0, 0.5),
-        v(0.0, 1.0, 0.5),
-    ];
     let meshes = [
-        surface(&soup(&fan, &[[0, 1, 2], [1, 0, 3], [0, 1, 4]])),
+        finned(),
         surface(&common::grid(
             9,
             0.3,
