@@ -236,8 +236,14 @@ describe("growth: one moving front before 100 balls, then before 10,000, round b
   bench(
     `one round (${FRAMES} frames) before 100 balls, then one before 10,000`,
     () => {
-      keepBest("grown 100", roundMs(() => grooveOf(100), FRAMES));
-      keepBest("grown 10000", roundMs(() => grooveOf(10000), FRAMES));
+      keepBest(
+        "grown 100",
+        roundMs(() => grooveOf(100), FRAMES),
+      );
+      keepBest(
+        "grown 10000",
+        roundMs(() => grooveOf(10000), FRAMES),
+      );
     },
     {
       time: 0,
