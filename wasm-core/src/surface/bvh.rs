@@ -261,15 +261,24 @@ impl Bvh {
         if triangles.is_empty() {
             return Bvh::default();
         }
-        // Centroids relative to the first corner of face 0, in f32: they only
-        // steer the splits (any split is correct), and stay precise far from the origin.
-        let origin = corners(0)[0];
+        // Centroids on a grid of 65,536 steps over the model's largest extent (the same
+        // step on every axis, so spreads compare across axes): they only steer the
+        // splits (any split is correct), and 12-byte items move faster than 16.
+        let (low, high) = super::bounds(positions);
+        let extent = (high - low).max_element();
+        let per_step = if extent > 0.0 {
+            f64::from(u16::MAX) / extent
+        } else {
+            0.0
+        };
+        // `as` saturates: into 0..=65535 (rounding may step just outside).
+        let step_of = |x: f64| (x * per_step) as u16;
         let items = (0..triangles.len() as u32).map(|f| {
-            let c = corners(f).iter().sum::<DVec3>() / 3.0 - origin;
-            (c.as_vec3().to_array(), f)
+            let c = corners(f).iter().sum::<DVec3>() / 3.0 - low;
+            (c.to_array().map(step_of), f)
         });
         let mut laps = super::phase::Laps::start();
-        let mut items: Vec<([f32; 3], u32)> = super::chunks::gathered(items);
+        let mut items: Vec<Item> = super::chunks::gathered(items);
         laps.lap("  bvh centroids");
         let leaf = |start: usize, count: usize| Node {
             first: start as u32,
@@ -399,7 +408,7 @@ impl Bvh {
 /// returns where the second half starts. A function of its own, called once per
 /// node: on a cold WASM load its later calls run optimized (see `chunks`).
 #[inline(never)]
-fn halve(items: &mut [([f32; 3], u32)]) -> usize {
+fn halve(items: &mut [Item]) -> usize {
     let mid = items.len() / 2;
     if mid < items.len() {
         match widest_axis(items) {
@@ -411,15 +420,13 @@ fn halve(items: &mut [([f32; 3], u32)]) -> usize {
     mid
 }
 
+/// A face's centroid on the build's grid, and the face.
+type Item = ([u16; 3], u32);
+
 /// `select_nth_unstable` by the centroids' coordinate `AXIS`: one comparator per
-/// axis, so each comparison is one float compare, no axis lookup (finite keys).
-fn select<const AXIS: usize>(items: &mut [([f32; 3], u32)], nth: usize) {
-    let key = |item: &([f32; 3], u32)| super::corner(item.0, AXIS);
-    items.select_nth_unstable_by(nth, |a, b| {
-        key(a)
-            .partial_cmp(&key(b))
-            .unwrap_or(std::cmp::Ordering::Equal)
-    });
+/// axis, so each comparison is one integer compare, no axis lookup.
+fn select<const AXIS: usize>(items: &mut [Item], nth: usize) {
+    items.select_nth_unstable_by_key(nth, |item| super::corner(item.0, AXIS));
 }
 
 /// Items a node's widest axis is judged from: a large node's spread shows in an
@@ -429,12 +436,11 @@ const AXIS_SAMPLE: usize = 64;
 /// The axis along which the centroids spread most (a function of its own: called
 /// once per node, it is optimized early on a cold WASM load, see `chunks`).
 #[inline(never)]
-fn widest_axis(items: &[([f32; 3], u32)]) -> usize {
-    let (mut min, mut max) = ([f32::INFINITY; 3], [f32::NEG_INFINITY; 3]);
+fn widest_axis(items: &[Item]) -> usize {
+    let (mut min, mut max) = ([u16::MAX; 3], [0u16; 3]);
     let step = (items.len() / AXIS_SAMPLE).max(1);
     for (c, _) in items.iter().step_by(step) {
         for ((lo, hi), &x) in min.iter_mut().zip(max.iter_mut()).zip(c) {
-            // Comparisons, not f32::min/max: those are libm calls in WASM.
             if x < *lo {
                 *lo = x;
             }
