@@ -253,7 +253,12 @@ impl Bvh {
     /// Median split on the widest axis of the faces' centroids, top down over
     /// a compact working array (centroid + face, contiguous, so every level is
     /// one sequential pass); boxes are then filled bottom up from the leaves.
-    pub(crate) fn build(positions: &[DVec3], triangles: &[[u32; 3]]) -> Bvh {
+    /// `bounds`: the positions' box (the surface has it already).
+    pub(crate) fn build(
+        positions: &[DVec3],
+        triangles: &[[u32; 3]],
+        (low, high): (DVec3, DVec3),
+    ) -> Bvh {
         let corners = |f: u32| -> [DVec3; 3] {
             let t = triangles.get(f as usize).copied().unwrap_or([0; 3]);
             t.map(|v| positions.get(v as usize).copied().unwrap_or(DVec3::ZERO))
@@ -264,7 +269,6 @@ impl Bvh {
         // Centroids on a grid of 65,536 steps over the model's largest extent (the same
         // step on every axis, so spreads compare across axes): they only steer the
         // splits (any split is correct), and 12-byte items move faster than 16.
-        let (low, high) = super::bounds(positions);
         let extent = (high - low).max_element();
         let per_step = if extent > 0.0 {
             f64::from(u16::MAX) / extent

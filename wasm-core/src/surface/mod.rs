@@ -223,7 +223,7 @@ impl Surface {
         // The BVH first: its build's scratch fits in what the weld freed, and the
         // adjacency and normals come after it (a lower peak: 200 -> 175 MB of WASM
         // memory on the 1M-triangle organ, each 4 KiB a page fault at first touch).
-        let bvh = Bvh::build(&positions, &triangles);
+        let bvh = Bvh::build(&positions, &triangles, (min, max));
         laps.lap("bvh");
         let adjacency = adjacency::build(positions.len(), &triangles);
         laps.lap("adjacency");

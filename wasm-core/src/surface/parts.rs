@@ -1,12 +1,13 @@
 //! A built surface as flat arrays and back: a worker builds the surface, sends
 //! its parts, and the page adopts them with a copy and a check, not a rebuild.
 //!
-//! `floats`: positions (3 per vertex), vertex normals (3 per vertex), BVH boxes (min xyz, max xyz per node).
+//! `floats`: positions (3 per vertex), vertex normals (3 per vertex), BVH boxes
+//! (min xyz, max xyz per node).
 //! `ints`: a header (`HEADER` values: magic, vertices, faces, edges, vertex-face
-//! items, BVH nodes, BVH order), triangles (3 per face), edges
-//! (v0, v1, face0, face1, non-manifold 0/1), face edges (3 per face), vertex-face
-//! offsets + items, on-boundary 0/1 per vertex,
-//! BVH links (first, count per node), BVH face order.
+//! items, BVH nodes, BVH order), triangles (3 per face), edges (v0, v1, face0,
+//! face1; a non-manifold edge has no faces), face edges (3 per face), vertex-face
+//! offsets + items, on-boundary 0/1 per vertex, BVH links (first, count per
+//! node), BVH face order.
 
 use super::adjacency::Csr;
 use super::bvh::{Bvh, Node};
@@ -15,7 +16,7 @@ use crate::error::{Error, Result};
 use glam::DVec3;
 
 /// "BLS2": marks the layout above (BLS1 also had face normals and vertex edges, now
-/// worked out where they are read).
+/// worked out where they are read, and a non-manifold flag per edge).
 const MAGIC: u32 = 0x424c_5332;
 const HEADER: usize = 7;
 

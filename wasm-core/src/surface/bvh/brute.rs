@@ -3,6 +3,7 @@
 //! after a round trip through the flat parts.
 
 use super::*;
+use crate::surface::bounds;
 use crate::surface::ray::intersect;
 
 /// A deterministic generator in [0, 1).
@@ -109,7 +110,7 @@ fn check(bvh: &Bvh, positions: &[DVec3], triangles: &[[u32; 3]], offset: DVec3) 
 fn closest_points_and_rays_match_a_scan_of_every_face() {
     for offset in [DVec3::ZERO, DVec3::new(1e5, -3e4, 7e3)] {
         let (positions, triangles) = mesh(offset);
-        let bvh = Bvh::build(&positions, &triangles);
+        let bvh = Bvh::build(&positions, &triangles, bounds(&positions));
         check(&bvh, &positions, &triangles, offset);
     }
 }
@@ -117,7 +118,7 @@ fn closest_points_and_rays_match_a_scan_of_every_face() {
 #[test]
 fn the_flat_parts_give_back_the_same_hierarchy() {
     let (positions, triangles) = mesh(DVec3::ZERO);
-    let bvh = Bvh::build(&positions, &triangles);
+    let bvh = Bvh::build(&positions, &triangles, bounds(&positions));
     let (nodes, order) = bvh.raw();
     let mut back = Bvh::from_raw(nodes.clone(), order.to_vec(), &triangles).expect("valid parts");
     // Framed in runs, as an adoption steps.
@@ -125,7 +126,7 @@ fn the_flat_parts_give_back_the_same_hierarchy() {
     assert_eq!(back.raw().0.len(), nodes.len());
     check(&back, &positions, &triangles, DVec3::ZERO);
     for few in 1..=LEAF_SIZE {
-        let bvh = Bvh::build(&positions, &triangles[..few]);
+        let bvh = Bvh::build(&positions, &triangles[..few], bounds(&positions));
         let (nodes, order) = bvh.raw();
         assert_eq!(nodes.len(), 1, "{few} faces are one leaf");
         let mut back =
@@ -143,7 +144,7 @@ fn the_flat_parts_give_back_the_same_hierarchy() {
 fn flat_parts_that_are_not_a_tree_are_refused() {
     let (positions, triangles) = mesh(DVec3::ZERO);
     let (mut nodes, order) = {
-        let bvh = Bvh::build(&positions, &triangles);
+        let bvh = Bvh::build(&positions, &triangles, bounds(&positions));
         let (nodes, order) = bvh.raw();
         (nodes, order.to_vec())
     };
