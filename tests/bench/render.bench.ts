@@ -229,31 +229,26 @@ describe("one moving front in front of a groove of N balls: the cost must not gr
   }
 });
 
-/** Rounds of the growth figure: each a fresh groove of 100 balls, then one of 10,000. */
+/** Rounds of the growth figure: each a fresh groove of each size in turn. */
 const GROWTH_ROUNDS = 5;
+const GROWTH_BALLS = [100, 1000, 10000] as const;
 
-describe("growth: one moving front before 100 balls, then before 10,000, round by round", () => {
+describe("growth: one moving front before 100, 1,000 and 10,000 balls, round by round", () => {
   bench(
-    `one round (${FRAMES} frames) before 100 balls, then one before 10,000`,
+    `one round (${FRAMES} frames) before each groove: 100, 1,000, then 10,000 balls`,
     () => {
-      keepBest(
-        "grown 100",
-        roundMs(() => grooveOf(100), FRAMES),
-      );
-      keepBest(
-        "grown 10000",
-        roundMs(() => grooveOf(10000), FRAMES),
-      );
+      for (const n of GROWTH_BALLS)
+        keepBest(
+          `grown ${n}`,
+          roundMs(() => grooveOf(n), FRAMES),
+        );
     },
     {
       time: 0,
       iterations: GROWTH_ROUNDS,
       warmupTime: 0,
       warmupIterations: 1,
-      setup: () => {
-        bestMs.delete("grown 100"); // the warm-up round does not count
-        bestMs.delete("grown 10000");
-      },
+      setup: () => GROWTH_BALLS.forEach((n) => bestMs.delete(`grown ${n}`)), // the warm-up round does not count
     },
   );
 });
@@ -371,17 +366,16 @@ afterAll(() => {
   const best = (name: string) => bestMs.get(name) ?? Number.NaN;
   const byFronts = (prefix: string) =>
     Object.fromEntries(FRONTS.map((n) => [String(n), round(best(`${prefix} ${n}`))]));
-  const msByBalls = Object.fromEntries([100, 1000, 10000].map((n) => [String(n), round(meanMs(`balls ${n}`))]));
+  // Best rounds of each size, alternating (sub-millisecond frames: a single run of each,
+  // minutes apart, swung the growth between 0.97 and 1.77 with no change in between).
+  const msByBalls = Object.fromEntries(GROWTH_BALLS.map((n) => [String(n), round(best(`grown ${n}`))]));
   const values = {
     msByFronts: byFronts("ours"),
     baselineMsByFronts: byFronts("baseline"),
     speedupAt20: round(best("baseline 20") / best("ours 20"), 2),
     msByBalls,
     ballsHeld: Object.fromEntries([...ballCount].map(([k, v]) => [String(k), v])),
-    // Best rounds of the two, alternating (sub-millisecond frames: a single run of each,
-    // minutes apart, swung the ratio between 0.97 and 1.77 with no change in between).
     growth: round(best("grown 10000") / best("grown 100"), 2),
-    growthMsByBalls: { "100": round(best("grown 100")), "10000": round(best("grown 10000")) },
     msAt2000: round(meanMs("balls 2000")),
     naiveMsAt2000: round(meanMs("naive 2000")),
     speedupVsNaive: round(meanMs("naive 2000") / meanMs("balls 2000"), 1),
