@@ -16,6 +16,14 @@ use glam::DVec3;
 mod common;
 use common::{generator, points_near};
 
+/// A count from the environment variable `name`, or `default` when unset or not a number.
+fn count_from_env(name: &str, default: usize) -> usize {
+    std::env::var(name)
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(default)
+}
+
 /// Folds an answer into a digest (FNV-1a over its bits).
 fn digest(hash: &mut u64, values: &[u64]) {
     for v in values {
@@ -83,10 +91,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .collect();
     let (box_qps, box_hash) = timed(skip, inside.len(), || closest(&inside));
     let centre = (min + max) * 0.5;
-    let ray_count = std::env::var("RAYS")
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(20_000);
+    let ray_count = count_from_env("RAYS", 20_000);
     let rays: Vec<(DVec3, DVec3)> = points_near(&soup, info.meters_per_unit, ray_count, 0.0, 9)
         .into_iter()
         .map(|target| {
@@ -103,10 +108,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             .collect();
         std::fs::write(path, bytes)?;
     }
-    let repeat: usize = std::env::var("REPEAT")
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(1);
+    let repeat = count_from_env("REPEAT", 1);
     let (ray_qps, ray_hash) = timed(rounds, rays.len() * repeat, || {
         for _ in 1..repeat {
             std::hint::black_box(surface.ray_casts(&rays, f64::INFINITY));
