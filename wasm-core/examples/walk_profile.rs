@@ -4,6 +4,11 @@
 //!
 //!   cargo run --release --example walk_profile -- MODEL.glb [TRACES] [same]
 //!
+//! `WALK_OPTIONS` (JSON, as `traceMany` takes it) changes the walk, e.g. `{"gravity":[-1,0,0]}`:
+//! on the bench sphere, gravity along −y runs down the meridians (edges: many vertex
+//! crossings) into the south pole, a vertex of 708 faces that every walk ends at and tests
+//! whole; sideways gravity shows what a crossing costs without them.
+//!
 //! Times are CPU times of this thread, best of 3 (the machine is shared). The digest
 //! is over every number of the tracks (bits): old and new builds must print the same.
 
@@ -41,7 +46,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let surface = Surface::new(&soup, &SurfaceOptions::default())?;
     let same = args.get(3).is_some_and(|a| a == "same");
     let starts = bench_starts(&soup, surface.info().meters_per_unit, traces, same);
-    let options = JsOptions::parse("{}")?;
+    let options = JsOptions::parse(&std::env::var("WALK_OPTIONS").unwrap_or_else(|_| "{}".into()))?;
     let (walk, law, max_time) = (options.walk()?, options.speed()?, options.max_time()?);
     let at: Vec<DVec3> = starts
         .chunks_exact(3)
