@@ -106,18 +106,23 @@ pub(super) enum Side {
 /// `flow` (in the plane of the face, of length `length`: the face's `rate`) relative
 /// to edge a–b, whose face has its third corner at `o`.
 pub(super) fn side(flow: DVec3, length: f64, a: DVec3, b: DVec3, o: DVec3) -> Side {
-    let u = (b - a).normalize_or_zero();
-    let inward = ((o - a) - u * (o - a).dot(u)).normalize_or_zero();
     if !positive(length) {
         return Side::Along;
     }
-    let sine = flow.dot(inward) / length;
-    if sine > DIRECTION_SINE {
-        Side::Into
-    } else if sine < -DIRECTION_SINE {
-        Side::Out
-    } else {
+    // Towards `o`, square to the edge; the sine is compared squared (no square roots
+    // where only the side is asked).
+    let (along, to_o) = (b - a, o - a);
+    let inward = to_o - along * (to_o.dot(along) / along.length_squared());
+    let toward = flow.dot(inward);
+    let limit = DIRECTION_SINE * DIRECTION_SINE * length * length * inward.length_squared();
+    // False for NaN: then it runs along.
+    let clear_of_the_edge = toward * toward > limit;
+    if !clear_of_the_edge {
         Side::Along
+    } else if toward > 0.0 {
+        Side::Into
+    } else {
+        Side::Out
     }
 }
 

@@ -5,6 +5,7 @@ use super::descent::{in_wedge, is_sloped, move_slope, positive, FaceView};
 use super::edge::carries_flow;
 use super::face::cross_face;
 use super::{Carrier, Move, Stop};
+use crate::surface::tolerance::FLAT_SLOPE;
 use crate::surface::{corner as corner_of, Surface, SurfacePoint};
 use glam::DVec3;
 
@@ -21,6 +22,9 @@ pub(super) fn leave_vertex(
     came_from: Option<Carrier>,
 ) -> Result<Move, Stop> {
     let p = surface.position(v);
+    if let Some(stop) = at_a_minimum(surface, gravity, v, p) {
+        return Err(stop);
+    }
     // Ways are ranked by descent per unit length (cosine of the angle with gravity).
     let mut best: Option<(f64, Way)> = None;
     let (mut any_flat, mut any_sloped) = (false, false);
@@ -94,5 +98,47 @@ pub(super) fn leave_vertex(
             slope: move_slope(gravity, p, surface.position(to)),
             end: SurfacePoint::Vertex(to),
         },
+    })
+}
+
+/// (2 × `FLAT_SLOPE`)²: a side rising faster than this (squared, per unit length squared)
+/// leaves no doubt that its face is sloped.
+const SURELY_SLOPED: f64 = 4.0 * FLAT_SLOPE * FLAT_SLOPE;
+
+/// How the walk ends at a vertex none of whose neighbours is lower, or `None` when
+/// one is. No way down starts there: no edge goes down, and a face's downhill
+/// direction d = αe₁ + βe₂ (its sides e₁, e₂ not going down, d·g = rate² > 0) has
+/// α or β negative, which puts it outside the corner by a sine of at least
+/// rate·sin θ / 2 (θ the corner's angle): beyond `DIRECTION_SINE` unless the face is
+/// all but flat or the corner a sliver. So each face is only asked whether it is
+/// sloped, mostly from its sides alone: a pole, with hundreds of faces, costs a pass
+/// over its corners instead of every face's wedge and every edge.
+fn at_a_minimum(surface: &Surface, gravity: DVec3, v: u32, p: DVec3) -> Option<Stop> {
+    let (mut any_flat, mut any_sloped) = (false, false);
+    for &face in surface.vertex_faces(v) {
+        let mut surely_sloped = false;
+        for q in surface.corners(face) {
+            let along = q - p;
+            let drop = along.dot(gravity);
+            if positive(drop) {
+                return None;
+            }
+            // A side rising more than twice `FLAT_SLOPE` per unit length: the face's dip
+            // is at least its sides' slopes (and rounding is far below the margin).
+            surely_sloped |= drop * drop > SURELY_SLOPED * along.length_squared();
+        }
+        if surely_sloped || is_sloped(FaceView::read(surface, gravity, face).rate) {
+            any_sloped = true;
+        } else {
+            any_flat = true;
+        }
+    }
+    // As `leave_vertex` decides when it finds no way down.
+    Some(if any_sloped && surface.is_boundary_vertex(v) {
+        Stop::Boundary
+    } else if any_flat {
+        Stop::Flat
+    } else {
+        Stop::Minimum
     })
 }

@@ -296,6 +296,39 @@ fn flow_exactly_along_grid_lines_runs_straight_down_them() {
     }
 }
 
+/// A fan of `n` faces around a vertex at the origin, its rim at height `rim(k)`;
+/// `open` leaves the last face out (the vertex is then on the boundary).
+fn fan(n: u32, rim: impl Fn(u32) -> f64, open: bool) -> Surface {
+    let mut positions = vec![DVec3::ZERO];
+    let mut triangles = Vec::new();
+    for k in 0..n {
+        let a = k as f64 * std::f64::consts::TAU / n as f64;
+        positions.push(DVec3::new(a.cos(), rim(k), a.sin()));
+        if !(open && k == n - 1) {
+            triangles.push([0, 1 + k, 1 + (k + 1) % n]);
+        }
+    }
+    surface(&soup(&positions, &triangles))
+}
+
+#[test]
+fn a_vertex_with_no_lower_neighbour_ends_the_walk_as_its_faces_say() {
+    let stop_at_centre = |s: &Surface| trace(s, SurfacePoint::Vertex(0), &options(DOWN));
+    // A pole: hundreds of faces, every one rising from it.
+    let pole = stop_at_centre(&fan(708, |k| 0.01 + 0.001 * (k % 3) as f64, false));
+    assert_eq!((pole.stop, pole.segments.len()), (Stop::Minimum, 0));
+    // Two rim vertices level with the centre: the face between them is flat.
+    let level = |k: u32| if k < 2 { 0.0 } else { 0.5 };
+    assert_eq!(stop_at_centre(&fan(7, level, false)).stop, Stop::Flat);
+    // On the border, with sloped faces: the droplet drips off.
+    assert_eq!(stop_at_centre(&fan(7, |_| 0.5, true)).stop, Stop::Boundary);
+    // Barely rising (a slope of 1e-8, above `FLAT_SLOPE`): still a minimum, not flat.
+    assert_eq!(stop_at_centre(&fan(7, |_| 1e-8, false)).stop, Stop::Minimum);
+    // One rim vertex lower: the way down is found, past the minimum test.
+    let dipped = stop_at_centre(&fan(7, |k| if k == 3 { -0.5 } else { 0.5 }, false));
+    assert_ne!(dipped.segments.len(), 0);
+}
+
 #[test]
 fn horizontal_crease_stops_the_droplet_as_flat() {
     let n = 20;
