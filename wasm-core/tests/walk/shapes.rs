@@ -190,14 +190,7 @@ fn terraces_walk_ends_flat_and_never_goes_up() {
 
 #[test]
 fn pit_vertex_is_a_minimum_and_every_way_in_ends_there() {
-    let mut positions = vec![DVec3::ZERO];
-    let mut triangles = Vec::new();
-    for k in 0..7u32 {
-        let a = k as f64 * std::f64::consts::TAU / 7.0;
-        positions.push(DVec3::new(a.cos(), 0.5 + 0.1 * (k % 2) as f64, a.sin()));
-        triangles.push([0, 1 + k, 1 + (k + 1) % 7]);
-    }
-    let s = surface(&soup(&positions, &triangles));
+    let s = fan(7, |k| 0.5 + 0.1 * (k % 2) as f64, false);
     let at_pit = trace(&s, SurfacePoint::Vertex(0), &options(DOWN));
     assert_eq!((at_pit.stop, at_pit.segments.len()), (Stop::Minimum, 0));
     for f in 0..7 {
