@@ -83,8 +83,7 @@ pub(super) fn leave_vertex(
         // The only ways down leave the mesh: the droplet drips off its border.
         _ if any_sloped && surface.is_boundary_vertex(v) => return Err(Stop::Boundary),
         (None, Some((_, way))) => way,
-        (None, None) if any_flat => return Err(Stop::Flat),
-        (None, None) => return Err(Stop::Minimum),
+        (None, None) => return Err(no_way_down(surface, v, any_flat, any_sloped)),
     };
     Ok(match way {
         Way::Face { face, corner } => {
@@ -133,12 +132,17 @@ fn at_a_minimum(surface: &Surface, gravity: DVec3, v: u32, p: DVec3) -> Option<S
             any_flat = true;
         }
     }
-    // As `leave_vertex` decides when it finds no way down.
-    Some(if any_sloped && surface.is_boundary_vertex(v) {
+    Some(no_way_down(surface, v, any_flat, any_sloped))
+}
+
+/// How the walk ends at vertex `v` when no way down leaves it: over the border if a
+/// face is sloped and `v` is on it, else flat if a face is flat, else at a minimum.
+fn no_way_down(surface: &Surface, v: u32, any_flat: bool, any_sloped: bool) -> Stop {
+    if any_sloped && surface.is_boundary_vertex(v) {
         Stop::Boundary
     } else if any_flat {
         Stop::Flat
     } else {
         Stop::Minimum
-    })
+    }
 }
