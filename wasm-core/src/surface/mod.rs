@@ -21,7 +21,7 @@ mod point;
 mod radix;
 mod ray;
 pub mod tolerance;
-mod triangle;
+pub(crate) mod triangle;
 mod weld;
 
 use crate::error::Result;

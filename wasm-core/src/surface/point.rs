@@ -2,7 +2,7 @@
 //! position, and their canonical (snapped) form.
 
 use super::tolerance::SNAP_BARY;
-use super::{triangle, Surface, SurfacePoint};
+use super::{corner, triangle, Surface, SurfacePoint};
 use glam::DVec3;
 
 impl Surface {
@@ -79,13 +79,6 @@ impl Surface {
         let [a, b, c] = self.corners(face);
         triangle::barycentric(p, a, b, c)
     }
-    /// How the barycentric coordinates of a point in `face` change per unit
-    /// move along `direction` (its component in the face plane).
-    pub fn barycentric_direction(&self, face: u32, direction: DVec3) -> DVec3 {
-        let [a, b, c] = self.corners(face);
-        let [g0, g1, g2] = triangle::barycentric_gradients(a, b, c);
-        DVec3::new(direction.dot(g0), direction.dot(g1), direction.dot(g2))
-    }
     /// Is `point` a valid point of this surface (ids in range, finite coordinates)?
     pub fn contains(&self, point: &SurfacePoint) -> bool {
         match *point {
@@ -126,19 +119,73 @@ impl Surface {
                     [true, _, true] => SurfacePoint::Vertex(tri()[1]),
                     [_, true, true] => SurfacePoint::Vertex(tri()[0]),
                     _ => {
-                        let tri = tri();
-                        // One near zero, at corner i: the edge opposite it, [v(i+1)–v(i+2)].
+                        // One near zero, at corner i: the edge opposite it.
                         let i = small.iter().position(|&s| s).unwrap_or(0);
-                        let edge = super::corner(self.face_edges(face), i + 1);
-                        let [e0, e1] = self.edge(edge).vertices;
-                        let weight =
-                            |v: u32| tri.iter().position(|&c| c == v).map_or(0.0, |k| bary[k]);
-                        let (w0, w1) = (weight(e0), weight(e1));
-                        let t = if w0 + w1 > 0.0 { w1 / (w0 + w1) } else { 0.5 };
-                        SurfacePoint::Edge { edge, t }
+                        self.on_side(face, tri(), bary, i).0
                     }
                 }
             }
         })
+    }
+
+    /// Where a point of `face` (corners `triangle`, clamped `bary`) that leaves it over
+    /// the side opposite corner `i` (`bary[i]` = 0) is, snapped as `snap` snaps it, and
+    /// the index of the corner each end of that edge is (the edge's vertices[0], [1]).
+    fn on_side(
+        &self,
+        face: u32,
+        triangle: [u32; 3],
+        bary: DVec3,
+        i: usize,
+    ) -> (SurfacePoint, [Option<usize>; 2]) {
+        // The edge opposite corner i is side i + 1, [v(i+1)–v(i+2)].
+        let edge = corner(self.face_edges(face), i + 1);
+        let ends = self
+            .edge(edge)
+            .vertices
+            .map(|v| triangle.iter().position(|&c| c == v));
+        let weight = |at: Option<usize>| at.map_or(0.0, |k| bary[k]);
+        let (w0, w1) = (weight(ends[0]), weight(ends[1]));
+        let t = if w0 + w1 > 0.0 { w1 / (w0 + w1) } else { 0.5 };
+        (SurfacePoint::Edge { edge, t }, ends)
+    }
+
+    /// `snap` of a point of `face` whose coordinate `i` is 0 (a walk's exit over the
+    /// side opposite corner i), with its position from the face's `corners`: the same
+    /// point and position as `snap` and `point_position` give, without their general cases.
+    pub(crate) fn snap_exit(
+        &self,
+        face: u32,
+        triangle: [u32; 3],
+        corners: [DVec3; 3],
+        bary: DVec3,
+        i: usize,
+    ) -> Option<(SurfacePoint, DVec3)> {
+        if !(bary.is_finite() && face < self.face_count()) {
+            return None;
+        }
+        let bary = triangle::clamp_barycentric(bary);
+        let (j, k) = ((i + 1) % 3, (i + 2) % 3);
+        // Coordinate i is 0; a second near zero leaves the third corner.
+        let at_corner = |c: usize| {
+            (
+                SurfacePoint::Vertex(corner(triangle, c)),
+                corner(corners, c),
+            )
+        };
+        if bary[j] <= SNAP_BARY {
+            return Some(at_corner(k));
+        }
+        if bary[k] <= SNAP_BARY {
+            return Some(at_corner(j));
+        }
+        let (point, ends) = self.on_side(face, triangle, bary, i);
+        let position = match (point, ends) {
+            (SurfacePoint::Edge { t, .. }, [Some(a), Some(b)]) => {
+                corner(corners, a).lerp(corner(corners, b), t)
+            }
+            _ => self.point_position(&point),
+        };
+        Some((point, position))
     }
 }

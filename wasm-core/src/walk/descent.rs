@@ -2,7 +2,7 @@
 //! slopes, and which side of an edge or corner a direction points to.
 
 use crate::surface::tolerance::{DIRECTION_SINE, FLAT_SLOPE, SLOPE_CAP};
-use crate::surface::{Edge, Surface};
+use crate::surface::{triangle, Edge, Surface};
 use glam::DVec3;
 
 /// Height along gravity (`gravity` is unit): lower is further along it.
@@ -26,25 +26,36 @@ pub(super) struct FaceView {
 
 impl FaceView {
     pub fn read(surface: &Surface, gravity: DVec3, face: u32) -> Self {
-        let normal = surface.face_normal(face);
+        Self::read_with_corners(surface, gravity, face).0
+    }
+
+    /// `read`, and the face's corners (what crossing it needs as well).
+    #[inline(always)]
+    pub fn read_with_corners(surface: &Surface, gravity: DVec3, face: u32) -> (Self, [DVec3; 3]) {
+        let triangle = surface.triangle(face);
+        let corners = triangle.map(|v| surface.position(v));
+        (Self::of(face, triangle, corners, gravity), corners)
+    }
+
+    fn of(id: u32, triangle: [u32; 3], corners: [DVec3; 3], gravity: DVec3) -> Self {
+        let normal = triangle::unit_normal(corners);
         let flow = gravity - normal * gravity.dot(normal);
         FaceView {
-            id: face,
-            triangle: surface.triangle(face),
+            id,
+            triangle,
             normal,
             flow,
             rate: flow.length(),
         }
     }
 
-    /// Starts reading, all at once, what crossing this face will read one after
-    /// another: its corners and the edges it may leave by. On a large mesh each is a
-    /// cache miss; issued together they overlap instead of waiting in turn (the
-    /// walk spent most of its time waiting for them). Changes nothing else.
+    /// Starts reading, all at once, the edges crossing this face may leave by (its
+    /// corners were read with it). On a large mesh each is a cache miss; issued
+    /// together they overlap instead of waiting in turn (the walk spent most of its
+    /// time waiting for them). Changes nothing else.
     pub fn warm(&self, surface: &Surface) {
         let edges = surface.face_edges(self.id);
-        let corners = self.triangle.map(|v| surface.position(v));
-        std::hint::black_box((corners, edges.map(|e| surface.edge(e).faces)));
+        std::hint::black_box(edges.map(|e| surface.edge(e).faces));
     }
 
     /// k = tan(dip), capped at `SLOPE_CAP` (vertical faces).

@@ -5,7 +5,7 @@
 use super::descent::{is_sloped, move_slope, side, FaceView, Side};
 use super::face::cross_face;
 use super::{Carrier, Move, Stop};
-use crate::surface::{corner as corner_of, Surface, SurfacePoint, NO_FACE};
+use crate::surface::{corner as corner_of, Edge, Surface, SurfacePoint, NO_FACE};
 use glam::DVec3;
 
 pub(super) fn leave_edge(
@@ -16,9 +16,21 @@ pub(super) fn leave_edge(
     came_from: Option<Carrier>,
 ) -> Result<Move, Stop> {
     let edge = *surface.edge(edge_id);
-    let [a, b] = edge.vertices.map(|v| surface.position(v));
+    let ends = edge.vertices.map(|v| surface.position(v));
     // Only on the mesh boundary does flow leaving over the edge matter (it drips off).
     let missing = edge.faces.contains(&NO_FACE);
+    // Inside the mesh, out of one face of the edge: the other is the only way on (the
+    // face just left is never entered again), so nothing is ranked. Most crossings.
+    if let (Some(Carrier::Face(left)), false) = (came_from, missing) {
+        if let Some(next) = the_other(&edge, left) {
+            let (face, corners) = FaceView::read_with_corners(surface, gravity, next);
+            face.warm(surface);
+            return match flows_into(&face, corners, &edge, ends) {
+                Some(corner) => enter(surface, gravity, &face, corners, &edge, t, corner),
+                None => along(gravity, edge_id, &edge, ends),
+            };
+        }
+    }
     let mut best: Option<(FaceView, usize)> = None;
     let mut flows_over = false;
     for f in edge.faces {
@@ -47,6 +59,7 @@ pub(super) fn leave_edge(
             continue;
         }
         let o = surface.position(corner_of(face.triangle, corner));
+        let [a, b] = ends;
         match side(face.flow, face.rate, a, b, o) {
             Side::Into if candidate => best = Some((face, corner)),
             Side::Out => flows_over = true,
@@ -54,19 +67,61 @@ pub(super) fn leave_edge(
         }
     }
     if let Some((face, corner)) = best {
-        // The edge point in the face's barycentric coordinates.
-        let mut bary = DVec3::ZERO;
-        for (v, weight) in edge.vertices.into_iter().zip([1.0 - t, t]) {
-            let at = face.corner_of(v).ok_or(Stop::Boundary)?;
-            bary[at] = weight;
-        }
-        let exits = [0, 1, 2].map(|i| i != corner);
-        return cross_face(surface, gravity, &face, bary, exits);
+        let corners = surface.corners(face.id);
+        return enter(surface, gravity, &face, corners, &edge, t, corner);
     }
     // An edge with no face across it is the mesh boundary: flow over it drips off.
     if missing && (flows_over || edge.faces == [NO_FACE; 2]) {
         return Err(Stop::Boundary);
     }
+    along(gravity, edge_id, &edge, ends)
+}
+
+/// The face of `edge` other than `face`, if `face` is one of its two.
+fn the_other(edge: &Edge, face: u32) -> Option<u32> {
+    match edge.faces {
+        [f, other] | [other, f] if f == face => Some(other),
+        _ => None,
+    }
+}
+
+/// The corner opposite `edge` of `face` when the face's flow runs into it from the edge.
+fn flows_into(
+    face: &FaceView,
+    corners: [DVec3; 3],
+    edge: &Edge,
+    [a, b]: [DVec3; 2],
+) -> Option<usize> {
+    let corner = face.opposite_corner(edge)?;
+    if !is_sloped(face.rate) {
+        return None;
+    }
+    let o = corner_of(corners, corner);
+    (side(face.flow, face.rate, a, b, o) == Side::Into).then_some(corner)
+}
+
+/// Into `face` from the point at `t` on `edge` (its corner opposite the edge is `corner`).
+fn enter(
+    surface: &Surface,
+    gravity: DVec3,
+    face: &FaceView,
+    corners: [DVec3; 3],
+    edge: &Edge,
+    t: f64,
+    corner: usize,
+) -> Result<Move, Stop> {
+    // The edge point in the face's barycentric coordinates.
+    let mut bary = DVec3::ZERO;
+    for (v, weight) in edge.vertices.into_iter().zip([1.0 - t, t]) {
+        let at = face.corner_of(v).ok_or(Stop::Boundary)?;
+        bary[at] = weight;
+    }
+    let exits = [0, 1, 2].map(|i| i != corner);
+    cross_face(surface, gravity, face, corners, bary, exits)
+}
+
+/// Down the edge itself (a valley or crease), to its lower end.
+fn along(gravity: DVec3, edge_id: u32, edge: &Edge, [a, b]: [DVec3; 2]) -> Result<Move, Stop> {
     let along = b - a;
     let rate = along.dot(gravity) / along.length();
     if !is_sloped(rate.abs()) {
@@ -81,6 +136,7 @@ pub(super) fn leave_edge(
         carrier: Carrier::Edge(edge_id),
         slope: move_slope(gravity, from, to),
         end: SurfacePoint::Vertex(end),
+        position: to,
     })
 }
 

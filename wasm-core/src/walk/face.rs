@@ -3,11 +3,13 @@
 
 use super::descent::{is_sloped, FaceView};
 use super::{Carrier, Move};
-use crate::surface::{Surface, SurfacePoint};
+use crate::surface::triangle::barycentric_gradients;
+use crate::surface::Surface;
 use crate::walk::Stop;
 use glam::DVec3;
 
-/// Moves from `bary` in `face` along its downhill direction to the boundary.
+/// Moves from `bary` in `face` (whose corners are `corners`) along its downhill
+/// direction to the boundary.
 /// `exits[i]` allows leaving where coordinate i reaches 0 (over the edge
 /// opposite corner i); the entry edge, or the edges at the start vertex, are
 /// excluded so that a start on the boundary cannot "exit" where it stands.
@@ -15,13 +17,16 @@ pub(super) fn cross_face(
     surface: &Surface,
     gravity: DVec3,
     face: &FaceView,
+    corners: [DVec3; 3],
     bary: DVec3,
     exits: [bool; 3],
 ) -> Result<Move, Stop> {
     if !is_sloped(face.rate) {
         return Err(Stop::Flat);
     }
-    let rate = surface.barycentric_direction(face.id, face.flow);
+    let rate = DVec3::from(
+        barycentric_gradients(corners[0], corners[1], corners[2]).map(|g| face.flow.dot(g)),
+    );
     let mut exit: Option<(usize, f64)> = None;
     let (rates, barys) = (rate.to_array(), bary.to_array());
     for (i, ((&open, &r), &b)) in exits.iter().zip(&rates).zip(&barys).enumerate() {
@@ -38,15 +43,13 @@ pub(super) fn cross_face(
     };
     let mut end = bary + rate * t;
     end[i] = 0.0;
-    let end = surface
-        .snap(SurfacePoint::Face {
-            face: face.id,
-            bary: end,
-        })
+    let (end, position) = surface
+        .snap_exit(face.id, face.triangle, corners, end, i)
         .ok_or(Stop::Flat)?;
     Ok(Move {
         carrier: Carrier::Face(face.id),
         slope: face.slope(gravity),
         end,
+        position,
     })
 }

@@ -124,6 +124,8 @@ struct Move {
     carrier: Carrier,
     slope: f64,
     end: SurfacePoint,
+    /// Where `end` is (`Surface::point_position` of it, known to the rule already).
+    position: DVec3,
 }
 
 impl Walker {
@@ -172,8 +174,9 @@ impl Walker {
             }
             let decided = match self.point {
                 SurfacePoint::Face { face, bary } => {
-                    let face = descent::FaceView::read(surface, self.gravity, face);
-                    face::cross_face(surface, self.gravity, &face, bary, [true; 3])
+                    let (face, corners) =
+                        descent::FaceView::read_with_corners(surface, self.gravity, face);
+                    face::cross_face(surface, self.gravity, &face, corners, bary, [true; 3])
                 }
                 SurfacePoint::Edge { edge, t } => {
                     edge::leave_edge(surface, self.gravity, edge, t, self.came_from)
@@ -191,7 +194,7 @@ impl Walker {
             };
             self.steps += 1;
             let before = self.position;
-            let after = surface.point_position(&step.end);
+            let after = step.position;
             self.point = step.end;
             self.position = after;
             self.came_from = Some(step.carrier);

@@ -27,10 +27,29 @@ pub(super) fn leave_vertex(
     }
     // Ways are ranked by descent per unit length (cosine of the angle with gravity).
     let mut best: Option<(f64, Way)> = None;
+    // Steepest downhill edge of all (ties to the lower id): the fallback when rounding
+    // matched no way. The edges are the faces' sides at `v`, each seen from both faces.
+    let mut steepest: Option<(f64, u32, u32)> = None;
     let (mut any_flat, mut any_sloped) = (false, false);
-    let beats = |best: &Option<(f64, Way)>, rate: f64| best.is_none_or(|(r, _)| rate > r);
     for &face in surface.vertex_faces(v) {
-        let view = FaceView::read(surface, gravity, face);
+        let (view, corners) = FaceView::read_with_corners(surface, gravity, face);
+        let Some(corner) = view.corner_of(v) else {
+            continue;
+        };
+        let edges = surface.face_edges(face);
+        // Side k runs from corner k to k + 1: the sides at `v` are `corner` and `corner` + 2.
+        for (side, end) in [(corner, corner + 1), (corner + 2, corner + 2)] {
+            let edge = corner_of(edges, side);
+            if came_from == Some(Carrier::Edge(edge)) {
+                continue;
+            }
+            let to = corner_of(view.triangle, end);
+            if let Some(rate) = edge_rate(gravity, corner_of(corners, end) - p) {
+                if steepest.is_none_or(|(r, e, _)| rate > r || (rate == r && edge < e)) {
+                    steepest = Some((rate, edge, to));
+                }
+            }
+        }
         if !is_sloped(view.rate) {
             any_flat = true;
             continue;
@@ -40,44 +59,23 @@ pub(super) fn leave_vertex(
         if came_from == Some(Carrier::Face(face)) || !beats(&best, view.rate) {
             continue;
         }
-        let tri = view.triangle;
-        let Some(corner) = view.corner_of(v) else {
-            continue;
-        };
-        let a = surface.position(corner_of(tri, corner + 1));
-        let b = surface.position(corner_of(tri, corner + 2));
+        let [a, b] = [1, 2].map(|k| corner_of(corners, corner + k));
         if in_wedge(p, a, b, view.flow, view.rate) {
             best = Some((view.rate, Way::Face { face: view, corner }));
         }
     }
-    // Steepest downhill edge of all: the fallback when rounding matched no way.
-    let mut steepest_edge: Option<(f64, Way)> = None;
-    for edge in surface.vertex_edges(v) {
-        if came_from == Some(Carrier::Edge(edge)) {
-            continue;
-        }
-        let [e0, e1] = surface.edge(edge).vertices;
-        let to = if e0 == v { e1 } else { e0 };
-        let along = surface.position(to) - p;
-        let drop = along.dot(gravity);
-        // Not going down (or NaN): its rate could not be sloped, so it is not worked out
-        // (at a minimum no edge goes down, and a pole vertex has hundreds).
-        if !positive(drop) {
-            continue;
-        }
-        let rate = drop / along.length();
-        if !is_sloped(rate) {
-            continue;
-        }
-        let way = Way::Edge { edge, to };
-        if beats(&steepest_edge, rate) {
-            steepest_edge = Some((rate, way));
-        }
-        // Whether it is a valley only matters if it would be the steepest way.
-        if beats(&best, rate) && carries_flow(surface, gravity, edge) {
-            best = Some((rate, way));
+    // The steepest edge is the way if it beats every face and is a valley; when it is
+    // not a valley, a less steep edge still may be (every edge is looked at again).
+    if let Some((rate, edge, to)) = steepest {
+        if beats(&best, rate) {
+            if carries_flow(surface, gravity, edge) {
+                best = Some((rate, Way::Edge { edge, to }));
+            } else {
+                best = steepest_valley(surface, gravity, v, p, came_from, best);
+            }
         }
     }
+    let steepest_edge = steepest.map(|(rate, edge, to)| (rate, Way::Edge { edge, to }));
     let way = match (best, steepest_edge) {
         (Some((_, way)), _) => way,
         // The only ways down leave the mesh: the droplet drips off its border.
@@ -90,14 +88,68 @@ pub(super) fn leave_vertex(
             let mut bary = DVec3::ZERO;
             bary[corner] = 1.0;
             let exits = [0, 1, 2].map(|i| i == corner);
-            return cross_face(surface, gravity, &face, bary, exits);
+            return cross_face(
+                surface,
+                gravity,
+                &face,
+                surface.corners(face.id),
+                bary,
+                exits,
+            );
         }
-        Way::Edge { edge, to } => Move {
-            carrier: Carrier::Edge(edge),
-            slope: move_slope(gravity, p, surface.position(to)),
-            end: SurfacePoint::Vertex(to),
-        },
+        Way::Edge { edge, to } => {
+            let position = surface.position(to);
+            Move {
+                carrier: Carrier::Edge(edge),
+                slope: move_slope(gravity, p, position),
+                end: SurfacePoint::Vertex(to),
+                position,
+            }
+        }
     })
+}
+
+/// Does the way with this rate beat the best so far (strictly: the first found wins ties)?
+fn beats(best: &Option<(f64, Way)>, rate: f64) -> bool {
+    best.is_none_or(|(r, _)| rate > r)
+}
+
+/// Descent per unit length along an edge `along` from the vertex, when it goes down
+/// and is sloped. Not going down (or NaN): its rate is not worked out (at a minimum no
+/// edge goes down, and a pole vertex has hundreds).
+fn edge_rate(gravity: DVec3, along: DVec3) -> Option<f64> {
+    let drop = along.dot(gravity);
+    if !positive(drop) {
+        return None;
+    }
+    let rate = drop / along.length();
+    is_sloped(rate).then_some(rate)
+}
+
+/// `best`, or the steepest valley edge going down from `v` that beats it.
+fn steepest_valley(
+    surface: &Surface,
+    gravity: DVec3,
+    v: u32,
+    p: DVec3,
+    came_from: Option<Carrier>,
+    mut best: Option<(f64, Way)>,
+) -> Option<(f64, Way)> {
+    for edge in surface.vertex_edges(v) {
+        if came_from == Some(Carrier::Edge(edge)) {
+            continue;
+        }
+        let [e0, e1] = surface.edge(edge).vertices;
+        let to = if e0 == v { e1 } else { e0 };
+        let Some(rate) = edge_rate(gravity, surface.position(to) - p) else {
+            continue;
+        };
+        // Whether it is a valley only matters if it would be the steepest way.
+        if beats(&best, rate) && carries_flow(surface, gravity, edge) {
+            best = Some((rate, Way::Edge { edge, to }));
+        }
+    }
+    best
 }
 
 /// (2 × `FLAT_SLOPE`)²: a side rising faster than this (squared, per unit length squared)
