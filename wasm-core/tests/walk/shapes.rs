@@ -322,6 +322,25 @@ fn a_vertex_with_no_lower_neighbour_ends_the_walk_as_its_faces_say() {
     assert_ne!(dipped.segments.len(), 0);
 }
 
+/// On the border, the steepest edge down is the open fan's last side, and its one face
+/// sheds its flow over it (off the mesh): not a valley. The walk takes the valley below the
+/// vertex instead, a gentler edge (the case where every edge is looked at again).
+#[test]
+fn a_border_vertex_whose_steepest_edge_sheds_its_flow_takes_the_valley() {
+    // Rim 2 is a valley between higher rims 1 and 3; rim 5 is lower still, on the border.
+    let rims = [0.3, 0.3, -0.5, 0.3, 0.5, -1.0];
+    let s = fan(6, |k| rims[k as usize], true);
+    let track = trace(&s, SurfacePoint::Vertex(0), &options(DOWN));
+    check_track(&s, &track, DOWN);
+    let first = track.segments.first().expect("a move down");
+    assert!(
+        matches!(first.carrier, Carrier::Edge(_)),
+        "along an edge: {first:?}"
+    );
+    // Vertex 1 + k is rim k: down the valley to rim 2, not the border's steeper side to rim 5.
+    assert_eq!(first.end, SurfacePoint::Vertex(3));
+}
+
 #[test]
 fn horizontal_crease_stops_the_droplet_as_flat() {
     let n = 20;
