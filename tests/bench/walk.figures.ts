@@ -60,7 +60,11 @@ describe("walk figures", () => {
   it("traces the native bench's starts in WASM with identical tracks", async () => {
     await initNode();
     const figures = native();
-    const walkOnly = figures as NativeFigures & { nativeClosestMs: number; nativeWalkOnlyCrossingsPerSec: number };
+    const walkOnly = figures as NativeFigures & {
+      nativeClosestMs: number;
+      nativeWalkOnlyCrossingsPerSec: number;
+      nativeSidewaysCrossingsPerSec: number;
+    };
     const starts = f64File("starts.f64");
     const expected = f64File("tracks.f64");
     const surface = Surface.fromBytes(sphereBytes());
@@ -94,6 +98,9 @@ describe("walk figures", () => {
       // same order): the walk itself.
       nativeClosestMs: walkOnly.nativeClosestMs,
       nativeWalkOnlyCrossingsPerSec: walkOnly.nativeWalkOnlyCrossingsPerSec,
+      // The same starts with gravity along −x (CPU time, native bench): the −y figure
+      // runs down the bench sphere's meridians, edge by edge, into its 708-face pole.
+      nativeSidewaysCrossingsPerSec: walkOnly.nativeSidewaysCrossingsPerSec,
       wasmCrossingsPerSec,
       ratio: +(wasmCrossingsPerSec / nativeCrossingsPerSec).toFixed(2),
       timing: `CPU time, best of ${ROUNDS} rounds, native and WASM alternating`,

@@ -83,6 +83,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         );
         return Ok(());
     }
+    // The same starts walked with gravity across the sphere's axis (its meridians and
+    // poles no longer lead every walk): what a crossing costs apart from that layout.
+    let across = JsOptions::parse(r#"{"gravity":[-1,0,0]}"#)?;
+    let sideways = timed_traces(&surface, &starts, &across)?;
+    let sideways_per_s = crate::crossings(&sideways.flat) as f64 / sideways.cpu_s;
     // The closest points alone (the same starts, the same order as the traces walk
     // them): what of the traces' time is finding where to start, not walking.
     let start_points: Vec<DVec3> = starts
@@ -136,6 +141,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         "{{\"triangles\":{},\"parseMs\":{parse_ms:.1},\"buildMs\":{build_ms:.1},\"nativeMs\":{:.1},\
          \"traces\":{traces},\"crossings\":{crossings},\"nativeCrossingsPerSec\":{:.0},\
          \"nativeClosestMs\":{:.1},\"nativeWalkOnlyCrossingsPerSec\":{:.0},\
+         \"nativeSidewaysCrossingsPerSec\":{sideways_per_s:.0},\
          \"closestQps\":{closest_qps:.0},\"raycastQps\":{ray_qps:.0},\"sink\":{sink:.3}}}",
         info.triangles,
         parse_ms + build_ms,
