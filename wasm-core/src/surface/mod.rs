@@ -123,6 +123,17 @@ pub fn corner<T: Copy>(values: [T; 3], i: usize) -> T {
     }
 }
 
+/// A triangle's three values starting at corner `i` (mod 3), in order: one choice
+/// where `corner` would make three.
+pub fn from_corner<T: Copy>(values: [T; 3], i: usize) -> [T; 3] {
+    let [a, b, c] = values;
+    match i % 3 {
+        0 => [a, b, c],
+        1 => [b, c, a],
+        _ => [c, a, b],
+    }
+}
+
 /// Componentwise minimum of finite vectors by scalar comparisons (`DVec3::min`
 /// is a libm call per component in WASM, and a mask `select` is slower there
 /// than these, which compile to plain selects).

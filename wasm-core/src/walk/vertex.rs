@@ -6,7 +6,7 @@ use super::edge::carries_flow;
 use super::face::cross_face;
 use super::{Carrier, Move, Stop};
 use crate::surface::tolerance::FLAT_SLOPE;
-use crate::surface::{corner as corner_of, Surface, SurfacePoint};
+use crate::surface::{from_corner, Surface, SurfacePoint};
 use glam::DVec3;
 
 #[derive(Clone, Copy)]
@@ -36,15 +36,16 @@ pub(super) fn leave_vertex(
         let Some(corner) = view.corner_of(v) else {
             continue;
         };
-        let edges = surface.face_edges(face);
-        // Side k runs from corner k to k + 1: the sides at `v` are `corner` and `corner` + 2.
-        for (side, end) in [(corner, corner + 1), (corner + 2, corner + 2)] {
-            let edge = corner_of(edges, side);
+        let [_, a, b] = from_corner(corners, corner);
+        let [_, a_id, b_id] = from_corner(view.triangle, corner);
+        // Side k runs from corner k to k + 1: the sides at `v` are `corner` (to a) and
+        // `corner` + 2 (from b).
+        let [to_a, _, from_b] = from_corner(surface.face_edges(face), corner);
+        for (edge, to, q) in [(to_a, a_id, a), (from_b, b_id, b)] {
             if came_from == Some(Carrier::Edge(edge)) {
                 continue;
             }
-            let to = corner_of(view.triangle, end);
-            if let Some(rate) = edge_rate(gravity, corner_of(corners, end) - p) {
+            if let Some(rate) = edge_rate(gravity, q - p) {
                 if steepest.is_none_or(|(r, e, _)| rate > r || (rate == r && edge < e)) {
                     steepest = Some((rate, edge, to));
                 }
@@ -59,7 +60,6 @@ pub(super) fn leave_vertex(
         if came_from == Some(Carrier::Face(face)) || !beats(&best, view.rate) {
             continue;
         }
-        let [a, b] = [1, 2].map(|k| corner_of(corners, corner + k));
         if in_wedge(p, a, b, view.flow, view.rate) {
             best = Some((view.rate, Way::Face { face: view, corner }));
         }
