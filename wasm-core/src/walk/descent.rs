@@ -37,7 +37,8 @@ impl FaceView {
         (Self::of(face, triangle, corners, gravity), corners)
     }
 
-    fn of(id: u32, triangle: [u32; 3], corners: [DVec3; 3], gravity: DVec3) -> Self {
+    /// The view of face `id` from its vertices and their positions, read already.
+    pub fn of(id: u32, triangle: [u32; 3], corners: [DVec3; 3], gravity: DVec3) -> Self {
         let normal = triangle::unit_normal(corners);
         let flow = gravity - normal * gravity.dot(normal);
         FaceView {

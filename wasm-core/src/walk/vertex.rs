@@ -31,13 +31,16 @@ pub(super) fn leave_vertex(
     // matched no way. The edges are the faces' sides at `v`, each seen from both faces.
     let mut steepest: Option<(f64, u32, u32)> = None;
     let (mut any_flat, mut any_sloped) = (false, false);
+    // Faces passed over unread: whether they are sloped is asked only if no way is found.
+    let mut unread = false;
     for &face in surface.vertex_faces(v) {
-        let (view, corners) = FaceView::read_with_corners(surface, gravity, face);
-        let Some(corner) = view.corner_of(v) else {
+        let triangle = surface.triangle(face);
+        let corners = triangle.map(|q| surface.position(q));
+        let Some(corner) = triangle.iter().position(|&q| q == v) else {
             continue;
         };
         let [_, a, b] = from_corner(corners, corner);
-        let [_, a_id, b_id] = from_corner(view.triangle, corner);
+        let [_, a_id, b_id] = from_corner(triangle, corner);
         // Side k runs from corner k to k + 1: the sides at `v` are `corner` (to a) and
         // `corner` + 2 (from b).
         let [to_a, _, from_b] = from_corner(surface.face_edges(face), corner);
@@ -51,6 +54,15 @@ pub(super) fn leave_vertex(
                 }
             }
         }
+        // Neither side going down: the face's downhill direction cannot start in this
+        // corner (see `at_a_minimum`; only an all but flat face or a sliver corner, whose
+        // sines cannot tell a direction from its opposite, could pass the wedge test), so
+        // its dip is not worked out.
+        if ![a, b].iter().any(|&q| positive((q - p).dot(gravity))) {
+            unread = true;
+            continue;
+        }
+        let view = FaceView::of(face, triangle, corners, gravity);
         if !is_sloped(view.rate) {
             any_flat = true;
             continue;
@@ -74,6 +86,9 @@ pub(super) fn leave_vertex(
                 best = steepest_valley(surface, gravity, v, p, came_from, best);
             }
         }
+    }
+    if best.is_none() && unread {
+        (any_flat, any_sloped) = slopes(surface, gravity, v);
     }
     let steepest_edge = steepest.map(|(rate, edge, to)| (rate, Way::Edge { edge, to }));
     let way = match (best, steepest_edge) {
@@ -107,6 +122,13 @@ pub(super) fn leave_vertex(
             }
         }
     })
+}
+
+/// Whether any face at `v` is flat, and whether any is sloped.
+fn slopes(surface: &Surface, gravity: DVec3, v: u32) -> (bool, bool) {
+    let sloped = |&face: &u32| is_sloped(FaceView::read(surface, gravity, face).rate);
+    let faces = surface.vertex_faces(v);
+    (!faces.iter().all(sloped), faces.iter().any(sloped))
 }
 
 /// Does the way with this rate beat the best so far (strictly: the first found wins ties)?
