@@ -67,7 +67,9 @@ describe("exercise: pulsing arterial bleed", () => {
     expect((await state()).running).toBe(false);
     // Four logged steps a frame: software WebGL draws about one frame a second.
     await page.evaluate(() => window.bloodstream!.look.fastForward(4));
-    await page.locator("#intro button").click();
+    // A click waits for the page's next frame: seconds each under software WebGL, far more
+    // on a loaded machine (a fresh clone's run here once missed Playwright's 30 s default).
+    await page.locator("#intro button").click({ timeout: 120_000 });
     const s = await state();
     expect(s.running).toBe(true);
     expect(s.wounds).toHaveLength(1);
@@ -87,6 +89,8 @@ describe("exercise: pulsing arterial bleed", () => {
     await shot("exercise-1-bleeding");
   });
 
+  // Some thirty page round trips at software WebGL's pace: 346 s on a quiet 2-core machine
+  // (the suite's 360 s limit was missed once), so a limit of its own.
   it("suction along the rivulet leaves less blood on screen", async () => {
     await page.evaluate(() => window.bloodstreamDemo!.showCursor(false));
     // Let the rivulet grow 25 mm or more.
@@ -142,7 +146,7 @@ describe("exercise: pulsing arterial bleed", () => {
     // The bleed went on meanwhile (a longer rivulet, a hanging drop): still, clearly less blood.
     expect(before.count).toBeGreaterThan(100);
     expect(after.count).toBeLessThan(before.count * 0.75);
-  }, 360_000);
+  }, 720_000);
 
   it("a clip on the bleeding point stops it: haemostasis, and the summary shows the logged totals", async () => {
     await page.evaluate(() => window.bloodstream!.look.fastForward(4));
