@@ -44,11 +44,17 @@ pub(super) fn leave_vertex(
         // Side k runs from corner k to k + 1: the sides at `v` are `corner` (to a) and
         // `corner` + 2 (from b).
         let [to_a, _, from_b] = from_corner(surface.face_edges(face), corner);
-        for (edge, to, q) in [(to_a, a_id, a), (from_b, b_id, b)] {
+        let [along_a, along_b] = [a - p, b - p];
+        let drops = [along_a.dot(gravity), along_b.dot(gravity)];
+        let sides = [
+            (to_a, a_id, along_a, drops[0]),
+            (from_b, b_id, along_b, drops[1]),
+        ];
+        for (edge, to, along, drop) in sides {
             if came_from == Some(Carrier::Edge(edge)) {
                 continue;
             }
-            if let Some(rate) = edge_rate(gravity, q - p) {
+            if let Some(rate) = edge_rate(along, drop) {
                 if steepest.is_none_or(|(r, e, _)| rate > r || (rate == r && edge < e)) {
                     steepest = Some((rate, edge, to));
                 }
@@ -58,7 +64,7 @@ pub(super) fn leave_vertex(
         // corner (see `at_a_minimum`; only an all but flat face or a sliver corner, whose
         // sines cannot tell a direction from its opposite, could pass the wedge test), so
         // its dip is not worked out.
-        if ![a, b].iter().any(|&q| positive((q - p).dot(gravity))) {
+        if !drops.into_iter().any(positive) {
             unread = true;
             continue;
         }
@@ -136,11 +142,10 @@ fn beats(best: &Option<(f64, Way)>, rate: f64) -> bool {
     best.is_none_or(|(r, _)| rate > r)
 }
 
-/// Descent per unit length along an edge `along` from the vertex, when it goes down
-/// and is sloped. Not going down (or NaN): its rate is not worked out (at a minimum no
-/// edge goes down, and a pole vertex has hundreds).
-fn edge_rate(gravity: DVec3, along: DVec3) -> Option<f64> {
-    let drop = along.dot(gravity);
+/// Descent per unit length along an edge `along` from the vertex (`drop` = along · gravity),
+/// when it goes down and is sloped. Not going down (or NaN): its rate is not worked out
+/// (at a minimum no edge goes down, and a pole vertex has hundreds).
+fn edge_rate(along: DVec3, drop: f64) -> Option<f64> {
     if !positive(drop) {
         return None;
     }
@@ -163,7 +168,8 @@ fn steepest_valley(
         }
         let [e0, e1] = surface.edge(edge).vertices;
         let to = if e0 == v { e1 } else { e0 };
-        let Some(rate) = edge_rate(gravity, surface.position(to) - p) else {
+        let along = surface.position(to) - p;
+        let Some(rate) = edge_rate(along, along.dot(gravity)) else {
             continue;
         };
         // Whether it is a valley only matters if it would be the steepest way.
