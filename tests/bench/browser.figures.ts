@@ -3,6 +3,7 @@
 //   fpsNoBleed / fpsFiveBleeds: the demo's frames per second (requestAnimationFrame count over
 //     a window) with no cut, then with 5 cuts bleeding; ratio = five / none.
 //   timeToFirstBloodMs: from a click on the organ to the first frame that has blood.
+//   pickMs: a pick (click or pointer move) on the 1M-triangle organ, in the page.
 //   longestTaskMs: the longest main-thread task (PerformanceObserver "longtask", over 50 ms;
 //     0 when there is none) while <bloodstream-organ> loads the 1M-triangle bench organ
 //     through the surface worker (longestLoadTaskMs: from setting src to its load event), and
@@ -222,6 +223,20 @@ describe("browser figures", () => {
     const longestLoadTaskMs = loadTasks.all;
     const longestFirstDrawTaskMs = (await longTasks(page, load.end)).all;
     const triangles = await page.evaluate(() => (document.getElementById("organ") as BloodstreamOrgan).info?.triangles);
+    // What a click or a pointer move costs the page on that organ: the stage's pick (the
+    // camera's ray through the surface's BVH), at 100 points round the element's middle.
+    const pick = await page.evaluate(() => {
+      const organ = document.getElementById("organ") as BloodstreamOrgan;
+      const r = organ.getBoundingClientRect();
+      const start = performance.now();
+      let hits = 0;
+      for (let i = 0; i < 100; i++) {
+        const [x, y] = [r.left + r.width / 2 + (i % 10) - 5, r.top + r.height / 2 + Math.floor(i / 10) - 5];
+        if (organ.pick(x, y)) hits++;
+      }
+      return { ms: (performance.now() - start) / 100, hits };
+    });
+    expect(pick.hits).toBe(100);
 
     const figures = {
       fpsNoBleed: round(fpsNoBleed),
@@ -241,6 +256,7 @@ describe("browser figures", () => {
       loadTriangles: triangles,
       loadMs: round(loadMs),
       timeToFirstBloodMs: round(timeToFirstBloodMs),
+      pickMs: round(pick.ms, 4),
       renderer: "SwiftShader (software WebGL), headless Chromium",
     };
     console.log(figures);

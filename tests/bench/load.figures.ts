@@ -52,6 +52,42 @@ function lcg(seed: number): () => number {
   return () => (s = (Math.imul(s, 1103515245) + 12345) >>> 1) / 2 ** 31;
 }
 
+/** Picks timed against three.js's Raycaster on the drawn mesh (no BVH: every triangle tested). */
+const PICKS = 10;
+
+/**
+ * Ms a pick, one ray a call: `Surface.rayCast` (what the stage asks on every pointer move)
+ * against `Raycaster.intersectObject` on a Mesh of the same geometry, which the stage used
+ * before (each side best of 3 alternating rounds; both hit every ray).
+ */
+function pickMs(surface: Surface, geometry: THREE.BufferGeometry, rays: Float64Array): { ours: number; mesh: number } {
+  const mesh = new THREE.Mesh(geometry, new THREE.MeshBasicMaterial({ side: THREE.DoubleSide }));
+  const raycaster = new THREE.Raycaster();
+  const at = (i: number) => Array.from(rays.subarray(6 * i, 6 * i + 6));
+  let hits = 0;
+  const ours = () => {
+    for (let i = 0; i < PICKS; i++) {
+      const r = at(i);
+      if (surface.rayCast([r[0], r[1], r[2]], [r[3], r[4], r[5]])) hits++;
+    }
+  };
+  const theirs = () => {
+    for (let i = 0; i < PICKS; i++) {
+      raycaster.ray.origin.fromArray(rays, 6 * i);
+      raycaster.ray.direction.fromArray(rays, 6 * i + 3).normalize();
+      if (raycaster.intersectObject(mesh, false).length > 0) hits++;
+    }
+  };
+  const best = { ours: Infinity, mesh: Infinity };
+  for (let round = 0; round < 3; round++) {
+    // Ours is far too quick to time once: a thousand passes a round.
+    best.ours = Math.min(best.ours, timeMs(() => Array.from({ length: 1000 }, ours)) / 1000);
+    best.mesh = Math.min(best.mesh, timeMs(theirs));
+  }
+  expect(hits).toBe(3 * 1001 * PICKS);
+  return { ours: best.ours / PICKS, mesh: best.mesh / PICKS };
+}
+
 /** Deterministic points in a box. */
 function pointsIn(min: number[], max: number[], count: number, seed = 11): Float64Array {
   const next = lcg(seed);
@@ -153,6 +189,7 @@ describe("surface figures", () => {
         }
       },
     );
+    const pick = pickMs(surface, geometry, rays);
     surface.free();
     expect(hitsOurs).toBe(QUERIES);
     expect(hitsBvh).toBe(QUERIES);
@@ -179,6 +216,10 @@ describe("surface figures", () => {
       raycastOursQps: qps(raycastMs.ours),
       raycastBvhQps: qps(raycastMs.theirs),
       raycastSpeedup: +(raycastMs.theirs / raycastMs.ours).toFixed(2),
+      pickRays: `one ray a call, as a click or pointer move asks (the first ${PICKS} picking rays)`,
+      pickOursMs: +pick.ours.toFixed(4),
+      pickMeshMs: +pick.mesh.toFixed(1),
+      pickSpeedup: Math.round(pick.mesh / pick.ours),
       // The native bench's own load, best of its 3 rounds in one process (after the first,
       // the allocator reuses memory the last round freed: not cold).
       nativeInProcessMs: Math.round(figures.nativeMs),

@@ -3,7 +3,7 @@
 // blood follows the mesh, units say what a scene unit is, events tell what happened, and
 // dispose frees the WASM memory it made.
 import { afterEach, beforeAll, describe, expect, it } from "vitest";
-import { Group, Mesh, MeshBasicMaterial, PlaneGeometry, Points, Vector3, type BufferGeometry } from "three";
+import { Group, Mesh, MeshBasicMaterial, PlaneGeometry, Points, Raycaster, Vector3, type BufferGeometry } from "three";
 import { initCore, type StopReason } from "../../web/src/core/node.js";
 import { BleedingView, type MeshBleedingOptions } from "../../web/src/render/BleedingView.js";
 import { surfaceFromMesh } from "../../web/src/render/meshSurface.js";
@@ -162,6 +162,31 @@ describe("BleedingView on a Mesh", () => {
     expect(() => new BleedingView(empty)).toThrow(/no 3D position attribute/);
     const flat = tiltedPlate(plate(), 0).mesh;
     expect(() => new BleedingView(flat)).toThrow(/world scale is 0/);
+  });
+});
+
+describe("BleedingView.pick", () => {
+  it("picks what three.js's Raycaster picks on the host's mesh, in millimetres under a scaled parent", () => {
+    const { parent, mesh } = tiltedPlate(plate(200), 0.001);
+    const view = make(mesh, { units: "mm" });
+    const raycaster = new Raycaster();
+    let hits = 0;
+    for (let i = 0; i <= 40; i++) {
+      // Straight down onto the tilted plate, across it and past its edges (some miss).
+      const x = -160 + 8 * i;
+      raycaster.ray.set(parent.localToWorld(new Vector3(x, 300, 20)), DOWN);
+      const theirs = raycaster.intersectObject(mesh, false)[0];
+      const ours = view.pick(raycaster.ray);
+      expect(ours === null).toBe(theirs === undefined);
+      if (!ours || !theirs) continue;
+      hits++;
+      expect(ours.world.distanceTo(theirs.point)).toBeLessThan(1e-7);
+      // In the view's frame, meters: where a cut there starts.
+      expect(ours.local.distanceTo(view.worldToLocal(theirs.point.clone()))).toBeLessThan(1e-6);
+      expect(Math.abs(ours.normal.dot(new Vector3(0, 0, 1).transformDirection(mesh.matrixWorld)))).toBeCloseTo(1, 9);
+    }
+    expect(hits).toBeGreaterThan(20);
+    expect(hits).toBeLessThan(41);
   });
 });
 

@@ -269,6 +269,40 @@ impl RawSurface {
         );
         Ok([at.to_array(), normal.to_array()].concat())
     }
+
+    /// The first hit of the ray from (ox, oy, oz) along (dx, dy, dz) within `max_distance`
+    /// ray lengths, either side of a face: `[distance, x, y, z, nx, ny, nz]` (the smooth
+    /// normal there), or empty for a miss. What a click picks.
+    #[wasm_bindgen(js_name = rayCast)]
+    #[allow(clippy::too_many_arguments)]
+    pub fn ray_cast(
+        &self,
+        ox: f64,
+        oy: f64,
+        oz: f64,
+        dx: f64,
+        dy: f64,
+        dz: f64,
+        max_distance: f64,
+    ) -> JsResult<Vec<f64>> {
+        let origin = finite_point(ox, oy, oz)?;
+        let direction = DVec3::new(dx, dy, dz);
+        if !direction.is_finite() || direction == DVec3::ZERO {
+            return Err(Error::argument(format!(
+                "ray direction must be finite and not zero, got ({dx}, {dy}, {dz})"
+            ))
+            .into());
+        }
+        Ok(match self.inner.ray_cast(origin, direction, max_distance) {
+            Some(hit) => [
+                [hit.distance].as_slice(),
+                &hit.position.to_array(),
+                &self.inner.point_normal(&hit.point).to_array(),
+            ]
+            .concat(),
+            None => Vec::new(),
+        })
+    }
 }
 
 /// Batched queries: points and rays cross the boundary as one typed array each way.

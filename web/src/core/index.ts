@@ -7,6 +7,7 @@ export type {
   SurfaceOptions,
   SurfaceLimits,
   SurfaceHit,
+  RayHit,
   SurfaceParts,
   AdoptionSteps,
   MeshArrays,

@@ -68,6 +68,11 @@ export interface SurfaceHit {
   normal: Vec3;
 }
 
+/** Where a ray first meets the surface: `distance` in lengths of its direction, the point and its smooth normal. */
+export interface RayHit extends SurfaceHit {
+  distance: number;
+}
+
 /** The core's default surface options. */
 export function defaultSurfaceOptions(): Required<SurfaceLimits> {
   return JSON.parse(raw.defaultSurfaceOptionsJson());
@@ -198,6 +203,18 @@ export class Surface {
     const [x, y, z] = vec3Arg(p, "point");
     const r = this.raw.closestPoint(x, y, z);
     return { position: [r[0], r[1], r[2]], normal: [r[3], r[4], r[5]] };
+  }
+
+  /**
+   * The first hit of the ray `origin + t · direction`, 0 < t ≤ `maxDistance`, either side of a
+   * face, through the surface's BVH (what a click picks); null for a miss.
+   */
+  rayCast(origin: Vec3, direction: Vec3, maxDistance = Infinity): RayHit | null {
+    const [ox, oy, oz] = vec3Arg(origin, "ray origin");
+    const [dx, dy, dz] = vec3Arg(direction, "ray direction");
+    const r = this.raw.rayCast(ox, oy, oz, dx, dy, dz, maxDistance);
+    if (r.length === 0) return null;
+    return { distance: r[0], position: [r[1], r[2], r[3]], normal: [r[4], r[5], r[6]] };
   }
 
   /** Closest points of many: xyz per point in, `[x, y, z, nx, ny, nz]` per point out (no JSON, one call). */

@@ -20,7 +20,7 @@
 // drawn beside. It tells what happens as events (start, stop, pool, drip, error: see
 // events.ts). `removeBalls` takes blood out (suction) and redoes only the tiles it was in.
 
-import { Group, Matrix4, Object3D, Vector3, type Material, type Mesh } from "three";
+import { Group, Matrix4, Object3D, Vector3, type Material, type Mesh, type Ray } from "three";
 import { bloodstreamError, errorMessage, isBloodstreamError } from "../core/errors.js";
 import { Bleeding, SOURCE_BALL_STRIDE, type FlowOptions } from "../core/stream.js";
 import type { Surface } from "../core/surface.js";
@@ -33,6 +33,7 @@ import { reach, type FieldBall } from "./field.js";
 import { FrontBlock } from "./FrontBlock.js";
 import { createBloodMaterial } from "./materials.js";
 import { surfaceFromMesh, worldScale } from "./meshSurface.js";
+import { pickSurface, type Picked } from "./pick.js";
 import type { StainSink } from "./stain.js";
 import { TileGrid, type Tile } from "./TileGrid.js";
 import { BYTES_PER_VERTEX, TileMeshes } from "./TileMeshes.js";
@@ -188,6 +189,15 @@ export class BleedingView extends Object3D<BleedingViewEventMap> {
     const p = Array.isArray(world) ? new Vector3(...world) : world.clone();
     const local = this.worldToLocal(p);
     return this.addSource([local.x, local.y, local.z], flow);
+  }
+
+  /**
+   * The first point of the surface a world ray meets (e.g. `raycaster.ray` from a click),
+   * through the surface's BVH: on a large mesh far quicker than `Raycaster.intersectObject`.
+   * Null for a miss, or on a Bleeding given without its surface.
+   */
+  pick(ray: Ray): Picked | null {
+    return this.surface ? pickSurface(this.surface, this, ray) : null;
   }
 
   /** Sets the world direction of gravity: new cuts and moving fronts follow it, drops fall along it. */

@@ -15,6 +15,8 @@ export type {
 } from "./events.js";
 export { surfaceFromMesh, worldScale } from "./meshSurface.js";
 export { geometryFromMesh } from "./surfaceGeometry.js";
+export { pickSurface } from "./pick.js";
+export type { Picked } from "./pick.js";
 export { createTissueMaterial, createBloodMaterial, createWoundMaterial } from "./materials.js";
 export { setBloodTime, setBloodAgeScale, BLOOD_AGEING } from "./materials.js";
 export { TissueStain } from "./stain.js";

@@ -23,13 +23,14 @@ import type { Vec3 } from "../core/types.js";
 import type { BleedingViewStats } from "../render/BleedingView.js";
 import { FloorPools } from "../render/FloorPools.js";
 import { createBloodMaterial, createTissueMaterial, setBloodAgeScale, setBloodTime } from "../render/materials.js";
+import { pickSurface, type Picked } from "../render/pick.js";
 import { TissueStain, type StainSink } from "../render/stain.js";
 import { geometryFromMesh } from "../render/surfaceGeometry.js";
 import { BloodPrograms } from "./bloodPrograms.js";
 import { listenForClicks } from "./clicks.js";
 import { Layers, emptyStats, type LayerListener } from "./Layers.js";
 import { frameCamera, lightScene } from "./lights.js";
-import { pickAt } from "./screen.js";
+import { cameraRay } from "./screen.js";
 import { Drape } from "./setting.js";
 
 /** Load options: the model's `units` (default "auto"), `maxBytes` (default 256 MiB), an abort signal, `onProgress` (phase + fraction: the surface is built in a worker where the page has one; stage/progressBar.ts shows it). */
@@ -230,13 +231,14 @@ export class OrganStage {
 
   /**
    * The organ point under a client (CSS px) point of the attached target, or null: in the
-   * world and in the model's frame, with the world normal of the face there.
+   * world and in the model's frame, with the world normal of the surface there (smooth).
+   * Cast through the surface's BVH: a million-triangle organ answers a pointer move at once,
+   * and a click lands exactly on the surface that blood walks.
    */
-  pick(clientX: number, clientY: number): { world: Vector3; local: Vector3; normal: Vector3 } | null {
-    const tissue = this.tissue;
-    if (!tissue || !this.target) return null;
-    const hit = pickAt(this.raycaster, this.camera, this.target, tissue, { x: clientX, y: clientY });
-    return hit ? { world: hit.point, local: this.model.worldToLocal(hit.point.clone()), normal: hit.normal } : null;
+  pick(clientX: number, clientY: number): Picked | null {
+    const shown = this.shown;
+    const ray = shown && this.target && cameraRay(this.raycaster, this.camera, this.target, { x: clientX, y: clientY });
+    return shown && ray ? pickSurface(shown.surface, this.model, ray) : null;
   }
 
   /** Cuts where a client point lands on the organ, as a click does; returns whether it hit. A failure is an "error" event. */

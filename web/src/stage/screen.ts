@@ -1,5 +1,5 @@
 // Client (CSS px) points and the 3D view: what a click hits, and where a point shows.
-import { Vector2, Vector3, type Box3, type Camera, type Object3D, type Raycaster } from "three";
+import { Vector2, Vector3, type Box3, type Camera, type Object3D, type Ray, type Raycaster } from "three";
 
 export interface ClientPoint {
   x: number;
@@ -13,20 +13,8 @@ export interface ClientBox {
   bottom: number;
 }
 
-/** A point of an object on screen and the world normal of the face there. */
-export interface ScreenHit {
-  point: Vector3;
-  normal: Vector3;
-}
-
-/** The world point (and face normal) of `object` under a client point of `canvas`, or null. */
-export function pickAt(
-  raycaster: Raycaster,
-  camera: Camera,
-  canvas: HTMLElement,
-  object: Object3D,
-  client: ClientPoint,
-): ScreenHit | null {
+/** The camera's ray (world) through a client point of `canvas`, or null while the canvas has no size. */
+export function cameraRay(raycaster: Raycaster, camera: Camera, canvas: HTMLElement, client: ClientPoint): Ray | null {
   const rect = canvas.getBoundingClientRect();
   if (rect.width === 0 || rect.height === 0) return null;
   const ndc = new Vector2(
@@ -34,10 +22,7 @@ export function pickAt(
     -((client.y - rect.top) / rect.height) * 2 + 1,
   );
   raycaster.setFromCamera(ndc, camera);
-  const hit = raycaster.intersectObject(object, false)[0];
-  if (!hit) return null;
-  const normal = (hit.face?.normal.clone() ?? new Vector3()).transformDirection(object.matrixWorld);
-  return { point: hit.point.clone(), normal };
+  return raycaster.ray;
 }
 
 /** Where a world point shows on `canvas`, client px. */

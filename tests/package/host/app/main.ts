@@ -81,7 +81,9 @@ async function addonScene(): Promise<void> {
   // The test clicks where the organ's top shows (tissue facing up, so blood runs over it).
   const raycaster = new Raycaster();
   raycaster.set(new Vector3(centre.x, box.max.y + 1, centre.z), new Vector3(0, -1, 0));
-  const top = raycaster.intersectObject(organ)[0]?.point ?? centre;
+  // Picked as a host would on a large mesh: through the view's surface BVH (the same hit as
+  // `raycaster.intersectObject(organ)`, without testing every triangle).
+  const top = view.pick(raycaster.ray)?.world ?? centre;
   canvas.addEventListener("click", (e) => {
     const rect = canvas.getBoundingClientRect();
     const ndc = new Vector2(
@@ -89,8 +91,8 @@ async function addonScene(): Promise<void> {
       -((e.clientY - rect.top) / rect.height) * 2 + 1,
     );
     raycaster.setFromCamera(ndc, camera);
-    const hit = raycaster.intersectObject(organ)[0];
-    if (hit) view.cut(hit.point, { rate: 8 }); // a venous cut: a film wide enough to see from this far
+    const hit = view.pick(raycaster.ray);
+    if (hit) view.cut(hit.world, { rate: 8 }); // a venous cut: a film wide enough to see from this far
   });
   const onScreen = top.clone().project(camera);
   const rect = canvas.getBoundingClientRect();
