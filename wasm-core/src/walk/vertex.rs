@@ -25,63 +25,13 @@ pub(super) fn leave_vertex(
     if let Some(stop) = at_a_minimum(surface, gravity, v, p) {
         return Err(stop);
     }
-    // Ways are ranked by descent per unit length (cosine of the angle with gravity).
-    let mut best: Option<(f64, Way)> = None;
-    // Steepest downhill edge of all (ties to the lower id): the fallback when rounding
-    // matched no way. The edges are the faces' sides at `v`, each seen from both faces.
-    let mut steepest: Option<(f64, u32, u32)> = None;
-    let (mut any_flat, mut any_sloped) = (false, false);
-    // Faces passed over unread: whether they are sloped is asked only if no way is found.
-    let mut unread = false;
-    for &face in surface.vertex_faces(v) {
-        let triangle = surface.triangle(face);
-        let corners = triangle.map(|q| surface.position(q));
-        let Some(corner) = triangle.iter().position(|&q| q == v) else {
-            continue;
-        };
-        let [_, a, b] = from_corner(corners, corner);
-        let [_, a_id, b_id] = from_corner(triangle, corner);
-        // Side k runs from corner k to k + 1: the sides at `v` are `corner` (to a) and
-        // `corner` + 2 (from b).
-        let [to_a, _, from_b] = from_corner(surface.face_edges(face), corner);
-        let [along_a, along_b] = [a - p, b - p];
-        let drops = [along_a.dot(gravity), along_b.dot(gravity)];
-        let sides = [
-            (to_a, a_id, along_a, drops[0]),
-            (from_b, b_id, along_b, drops[1]),
-        ];
-        for (edge, to, along, drop) in sides {
-            if came_from == Some(Carrier::Edge(edge)) {
-                continue;
-            }
-            if let Some(rate) = edge_rate(along, drop) {
-                if steepest.is_none_or(|(r, e, _)| rate > r || (rate == r && edge < e)) {
-                    steepest = Some((rate, edge, to));
-                }
-            }
-        }
-        // Neither side going down: the face's downhill direction cannot start in this
-        // corner (see `at_a_minimum`; only an all but flat face or a sliver corner, whose
-        // sines cannot tell a direction from its opposite, could pass the wedge test), so
-        // its dip is not worked out.
-        if !drops.into_iter().any(positive) {
-            unread = true;
-            continue;
-        }
-        let view = FaceView::of(face, triangle, corners, gravity);
-        if !is_sloped(view.rate) {
-            any_flat = true;
-            continue;
-        }
-        any_sloped = true;
-        // A face no steeper than the best way so far cannot win: skip its wedge test.
-        if came_from == Some(Carrier::Face(face)) || !beats(&best, view.rate) {
-            continue;
-        }
-        if in_wedge(p, a, b, view.flow, view.rate) {
-            best = Some((view.rate, Way::Face { face: view, corner }));
-        }
-    }
+    let Offers {
+        mut best,
+        steepest,
+        mut any_flat,
+        mut any_sloped,
+        unread,
+    } = offers(surface, gravity, v, p, came_from);
     // The steepest edge is the way if it beats every face and is a valley; when it is
     // not a valley, a less steep edge still may be (every edge is looked at again).
     if let Some((rate, edge, to)) = steepest {
@@ -104,30 +54,120 @@ pub(super) fn leave_vertex(
         (None, Some((_, way))) => way,
         (None, None) => return Err(no_way_down(surface, v, any_flat, any_sloped)),
     };
-    Ok(match way {
+    take(surface, gravity, p, way)
+}
+
+/// What the faces round a vertex offer. Ways are ranked by descent per unit length
+/// (cosine of the angle with gravity).
+struct Offers {
+    /// The steepest way over a face whose downhill direction starts in its corner.
+    best: Option<(f64, Way)>,
+    /// Steepest downhill edge of all (rate, edge, far end; ties to the lower id): the
+    /// fallback when rounding matched no way. The edges are the faces' sides at `v`,
+    /// each seen from both faces.
+    steepest: Option<(f64, u32, u32)>,
+    any_flat: bool,
+    any_sloped: bool,
+    /// Faces passed over unread: whether they are sloped is asked only if no way is found.
+    unread: bool,
+}
+
+/// One pass over the faces at `v` (at `p`): their sides and, where a side goes down,
+/// their downhill directions.
+fn offers(
+    surface: &Surface,
+    gravity: DVec3,
+    v: u32,
+    p: DVec3,
+    came_from: Option<Carrier>,
+) -> Offers {
+    let mut o = Offers {
+        best: None,
+        steepest: None,
+        any_flat: false,
+        any_sloped: false,
+        unread: false,
+    };
+    for &face in surface.vertex_faces(v) {
+        let triangle = surface.triangle(face);
+        let corners = triangle.map(|q| surface.position(q));
+        let Some(corner) = triangle.iter().position(|&q| q == v) else {
+            continue;
+        };
+        let [_, a, b] = from_corner(corners, corner);
+        let [_, a_id, b_id] = from_corner(triangle, corner);
+        // Side k runs from corner k to k + 1: the sides at `v` are `corner` (to a) and
+        // `corner` + 2 (from b).
+        let [to_a, _, from_b] = from_corner(surface.face_edges(face), corner);
+        let [along_a, along_b] = [a - p, b - p];
+        let drops = [along_a.dot(gravity), along_b.dot(gravity)];
+        let sides = [
+            (to_a, a_id, along_a, drops[0]),
+            (from_b, b_id, along_b, drops[1]),
+        ];
+        for (edge, to, along, drop) in sides {
+            if came_from == Some(Carrier::Edge(edge)) {
+                continue;
+            }
+            if let Some(rate) = edge_rate(along, drop) {
+                if o.steepest
+                    .is_none_or(|(r, e, _)| rate > r || (rate == r && edge < e))
+                {
+                    o.steepest = Some((rate, edge, to));
+                }
+            }
+        }
+        // Neither side going down: the face's downhill direction cannot start in this
+        // corner (see `at_a_minimum`; only an all but flat face or a sliver corner, whose
+        // sines cannot tell a direction from its opposite, could pass the wedge test), so
+        // its dip is not worked out.
+        if !drops.into_iter().any(positive) {
+            o.unread = true;
+            continue;
+        }
+        let view = FaceView::of(face, triangle, corners, gravity);
+        if !is_sloped(view.rate) {
+            o.any_flat = true;
+            continue;
+        }
+        o.any_sloped = true;
+        // A face no steeper than the best way so far cannot win: skip its wedge test.
+        if came_from == Some(Carrier::Face(face)) || !beats(&o.best, view.rate) {
+            continue;
+        }
+        if in_wedge(p, a, b, view.flow, view.rate) {
+            o.best = Some((view.rate, Way::Face { face: view, corner }));
+        }
+    }
+    o
+}
+
+/// The move from the vertex at `p` along `way`.
+fn take(surface: &Surface, gravity: DVec3, p: DVec3, way: Way) -> Result<Move, Stop> {
+    match way {
         Way::Face { face, corner } => {
             let mut bary = DVec3::ZERO;
             bary[corner] = 1.0;
             let exits = [0, 1, 2].map(|i| i == corner);
-            return cross_face(
+            cross_face(
                 surface,
                 gravity,
                 &face,
                 surface.corners(face.id),
                 bary,
                 exits,
-            );
+            )
         }
         Way::Edge { edge, to } => {
             let position = surface.position(to);
-            Move {
+            Ok(Move {
                 carrier: Carrier::Edge(edge),
                 slope: move_slope(gravity, p, position),
                 end: SurfacePoint::Vertex(to),
                 position,
-            }
+            })
         }
-    })
+    }
 }
 
 /// Whether any face at `v` is flat, and whether any is sloped.
