@@ -123,6 +123,11 @@ pub fn corner<T: Copy>(values: [T; 3], i: usize) -> T {
     }
 }
 
+/// Which corner of `triangle` vertex `v` is, if any.
+pub fn corner_index(triangle: [u32; 3], v: u32) -> Option<usize> {
+    triangle.iter().position(|&c| c == v)
+}
+
 /// A triangle's three values starting at corner `i` (mod 3), in order: one choice
 /// where `corner` would make three.
 pub fn from_corner<T: Copy>(values: [T; 3], i: usize) -> [T; 3] {
@@ -366,7 +371,7 @@ impl Surface {
             let (corners, edges) = (self.triangle(face), self.face_edges(face));
             // Side k runs from corner k to k + 1: corner k is on sides k and k + 2,
             // listed in side order (the order the edges were numbered in).
-            let sides = match corners.iter().position(|&c| c == vertex) {
+            let sides = match corner_index(corners, vertex) {
                 Some(0) => [0, 2],
                 Some(1) => [0, 1],
                 Some(2) => [1, 2],

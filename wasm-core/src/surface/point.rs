@@ -143,7 +143,7 @@ impl Surface {
         let ends = self
             .edge(edge)
             .vertices
-            .map(|v| triangle.iter().position(|&c| c == v));
+            .map(|v| super::corner_index(triangle, v));
         let weight = |at: Option<usize>| at.map_or(0.0, |k| bary[k]);
         let (w0, w1) = (weight(ends[0]), weight(ends[1]));
         let t = if w0 + w1 > 0.0 { w1 / (w0 + w1) } else { 0.5 };

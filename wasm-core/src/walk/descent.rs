@@ -2,7 +2,7 @@
 //! slopes, and which side of an edge or corner a direction points to.
 
 use crate::surface::tolerance::{DIRECTION_SINE, FLAT_SLOPE, SLOPE_CAP};
-use crate::surface::{triangle, Edge, Surface};
+use crate::surface::{corner_index, triangle, Edge, Surface};
 use glam::DVec3;
 
 /// Height along gravity (`gravity` is unit): lower is further along it.
@@ -73,7 +73,7 @@ impl FaceView {
 
     /// Which corner vertex `v` is.
     pub fn corner_of(&self, v: u32) -> Option<usize> {
-        self.triangle.iter().position(|&c| c == v)
+        corner_index(self.triangle, v)
     }
 }
 

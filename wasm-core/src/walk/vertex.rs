@@ -6,7 +6,7 @@ use super::edge::carries_flow;
 use super::face::cross_face;
 use super::{Carrier, Move, Stop};
 use crate::surface::tolerance::FLAT_SLOPE;
-use crate::surface::{from_corner, Surface, SurfacePoint};
+use crate::surface::{corner_index, from_corner, Surface, SurfacePoint};
 use glam::DVec3;
 
 #[derive(Clone, Copy)]
@@ -91,7 +91,7 @@ fn offers(
     for &face in surface.vertex_faces(v) {
         let triangle = surface.triangle(face);
         let corners = triangle.map(|q| surface.position(q));
-        let Some(corner) = triangle.iter().position(|&q| q == v) else {
+        let Some(corner) = corner_index(triangle, v) else {
             continue;
         };
         let [_, a, b] = from_corner(corners, corner);

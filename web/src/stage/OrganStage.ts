@@ -237,8 +237,9 @@ export class OrganStage {
    */
   pick(clientX: number, clientY: number): Picked | null {
     const shown = this.shown;
-    const ray = shown && this.target && cameraRay(this.raycaster, this.camera, this.target, { x: clientX, y: clientY });
-    return shown && ray ? pickSurface(shown.surface, this.model, ray) : null;
+    if (!shown || !this.target) return null;
+    const ray = cameraRay(this.raycaster, this.camera, this.target, { x: clientX, y: clientY });
+    return ray ? pickSurface(shown.surface, this.model, ray) : null;
   }
 
   /** Cuts where a client point lands on the organ, as a click does; returns whether it hit. A failure is an "error" event. */
