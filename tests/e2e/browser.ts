@@ -1,7 +1,7 @@
 // Headless Debian Chromium for the end-to-end tests, driven by playwright-core: software
 // WebGL (SwiftShader), a throw-away profile, every console error, page error and failed
 // HTTP response recorded, and screenshots saved to tests/output/.
-import { chromium, type BrowserContext, type Page } from "playwright-core";
+import { chromium, type BrowserContext, type CDPSession, type Page } from "playwright-core";
 import { mkdirSync, mkdtempSync, rmSync, writeFileSync } from "node:fs";
 import { tmpdir } from "node:os";
 import { join } from "node:path";
@@ -42,6 +42,23 @@ export interface Browser {
   close(): Promise<void>;
 }
 
+const sessions = new WeakMap<Page, Promise<CDPSession>>();
+
+/**
+ * A PNG of the viewport, straight from the DevTools protocol: Playwright's `screenshot()`
+ * first hides the caret and waits for fonts and frames, some 7 frames in all, and a frame
+ * under software WebGL takes a second or more (8–12 s a shot against 2–3 s).
+ */
+export async function capture(page: Page): Promise<Buffer> {
+  let session = sessions.get(page);
+  if (!session) {
+    session = page.context().newCDPSession(page);
+    sessions.set(page, session);
+  }
+  const { data } = await (await session).send("Page.captureScreenshot", { format: "png" });
+  return Buffer.from(data, "base64");
+}
+
 export async function launch(viewport = { width: 960, height: 640 }): Promise<Browser> {
   mkdirSync(OUTPUT, { recursive: true });
   const profile = mkdtempSync(join(tmpdir(), "bloodstream-e2e-"));
@@ -65,7 +82,7 @@ export async function launch(viewport = { width: 960, height: 640 }): Promise<Br
     page,
     problems,
     async shot(name) {
-      const png = await page.screenshot();
+      const png = await capture(page);
       writeFileSync(join(OUTPUT, `${name}.png`), png);
       return png;
     },

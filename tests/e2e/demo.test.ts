@@ -52,7 +52,7 @@ describe("demo page", () => {
     expect(await page.evaluate(({ x, y }) => window.bloodstream!.hits(x, y), first)).toBe(true);
 
     const beforeShot = await shot("e2e-0-before");
-    const before = await bloodPixels(page, beforeShot, [first]);
+    const before = bloodPixels(beforeShot, [first]);
     // Count only new blood: dark tissue at the silhouette is blood-coloured already (the camera stays put).
     const options = { baseline: beforeShot };
     const programsBefore = await page.evaluate(() => window.bloodstream!.shaderPrograms());
@@ -60,12 +60,12 @@ describe("demo page", () => {
     await page.waitForFunction(() => window.bloodstream!.sourceCount() === 1, null, { timeout: 30_000 });
 
     await wait(5_000);
-    const early = await bloodPixels(page, await shot("e2e-1-early"), [first], options);
+    const early = bloodPixels(await shot("e2e-1-early"), [first], options);
     // The blood's and the wound's programs were compiled with the stage: the first cut drew without compiling one.
     expect(early.count).toBeGreaterThan(40);
     expect(await page.evaluate(() => window.bloodstream!.shaderPrograms())).toBe(programsBefore);
     await wait(12_000);
-    const late = await bloodPixels(page, await shot("e2e-2-late"), [first], options);
+    const late = bloodPixels(await shot("e2e-2-late"), [first], options);
     console.log("blood pixels", { before, early, late });
 
     // Blood appears at the cut (new blood-coloured pixels: the liver's shaded red-brown may count as blood in `before`)…
@@ -86,11 +86,11 @@ describe("demo page", () => {
     const open = await page.evaluate((spots) => spots.map((p) => window.bloodstream!.cuttable(p.x, p.y)), beside);
     const second = beside[open.indexOf(true)];
     expect(second).toBeDefined();
-    const beforeSecond = await bloodPixels(page, await shot("e2e-3-before-second"), [second], options);
+    const beforeSecond = bloodPixels(await shot("e2e-3-before-second"), [second], options);
     await page.mouse.click(second.x, second.y);
     await page.waitForFunction(() => window.bloodstream!.sourceCount() === 2, null, { timeout: 30_000 });
     await wait(8_000);
-    const after = await bloodPixels(page, await shot("e2e-4-two-streams"), [first, second], options);
+    const after = bloodPixels(await shot("e2e-4-two-streams"), [first, second], options);
     console.log("second stream", { beforeSecond, after });
     expect(beforeSecond.near[0]).toBeLessThan(10);
     expect(after.near[1]).toBeGreaterThan(15);
@@ -154,7 +154,7 @@ describe("demo page", () => {
     await page.waitForFunction(() => window.bloodstream!.sourceCount() === 1, null, { timeout: 30_000 });
     // 2 mm balls every 0.5 mm, as on an organ in meters: wait for 6 mm of track.
     await page.waitForFunction(() => window.bloodstream!.stats().balls >= 12, null, { timeout: 90_000 });
-    const blood = await bloodPixels(page, await shot("e2e-7-mm-blood"), [cut!], { baseline: before });
+    const blood = bloodPixels(await shot("e2e-7-mm-blood"), [cut!], { baseline: before });
     console.log("mm model blood pixels", blood);
     expect(blood.count).toBeGreaterThan(40);
     expect(blood.near[0]).toBeGreaterThan(15);

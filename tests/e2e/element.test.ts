@@ -89,11 +89,11 @@ describe("element page", () => {
     const laid = (balls: number) =>
       page.waitForFunction((n) => (window.organ("organ").stats()?.balls ?? 0) >= n, balls, { timeout: 90_000 });
     await laid(12); // 6 mm of track
-    const early = await bloodPixels(page, await browser.shot("element-1-early"), [middle], options);
+    const early = bloodPixels(await browser.shot("element-1-early"), [middle], options);
     await laid(50); // 2.5 cm
     const lateShot = await browser.shot("element-2-late");
-    const late = await bloodPixels(page, lateShot, [middle], options);
-    const wholePage = await bloodPixels(page, lateShot, [], { baseline: beforeShot });
+    const late = bloodPixels(lateShot, [middle], options);
+    const wholePage = bloodPixels(lateShot, [], { baseline: beforeShot });
     console.log("element blood pixels", { early, late, wholePage: wholePage.count });
 
     // Blood appears at the cut…

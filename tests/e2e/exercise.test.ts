@@ -110,14 +110,16 @@ describe("exercise: pulsing arterial bleed", () => {
       width: Math.max(...xs) - Math.min(...xs) + 2 * margin,
       height: Math.max(...ys) - Math.min(...ys) + 2 * margin,
     };
-    const before = await bloodPixels(page, await shot("exercise-2-before-suction"), [wound], { region });
+    const before = bloodPixels(await shot("exercise-2-before-suction"), [wound], { region });
     await page.evaluate(() => window.bloodstream!.look.fastForward(1)); // the tip's walk up: as little re-forms as may
     await page.keyboard.press("s");
     expect((await state()).tool).toBe("suction");
     await page.evaluate(() => window.bloodstreamDemo!.settings({ suctionRate: 5, suctionRadius: 0.008 }));
     // Up the rivulet from its front to the cut, a moment at each point, then held at the cut,
     // where what the wound gives is taken at once.
-    // Eight stops, each a few frames (a page round trip costs seconds under software WebGL).
+    // Eight stops, each a few frames, the pointer jumping from one to the next: under software
+    // WebGL each pointer event waits seconds for its frame (three a stop took 18 s), and the
+    // stops lie well within the suction's reach of each other.
     const stops = 8;
     const path = Array.from(
       { length: stops },
@@ -126,11 +128,11 @@ describe("exercise: pulsing arterial bleed", () => {
     await page.mouse.move(path[0].x, path[0].y);
     await page.mouse.down();
     for (const p of path.concat(wound)) {
-      await page.mouse.move(p.x, p.y, { steps: 3 });
+      await page.mouse.move(p.x, p.y);
       await waitExercise(0.1);
     }
     await waitExercise(0.5);
-    const after = await bloodPixels(page, await shot("exercise-3-suction-at-the-cut"), [wound], { region });
+    const after = bloodPixels(await shot("exercise-3-suction-at-the-cut"), [wound], { region });
     await page.mouse.up();
     const s = await state();
     console.log(

@@ -9,7 +9,7 @@ import { afterAll, beforeAll, describe, expect, inject, it } from "vitest";
 import { mkdirSync, writeFileSync } from "node:fs";
 import { join } from "node:path";
 import type { Page } from "playwright-core";
-import { launch, OUTPUT, type Browser } from "./browser.js";
+import { capture, launch, OUTPUT, type Browser } from "./browser.js";
 import { regionColors, streak, type Mask, type RegionColors } from "./lookPixels.js";
 import type { BloodstreamHook } from "../../web/src/demo/main.js";
 
@@ -47,7 +47,7 @@ function onScreen(box: { left: number; top: number; right: number; bottom: numbe
 }
 
 async function shot(name: string): Promise<Buffer> {
-  const png = await page.screenshot();
+  const png = await capture(page);
   writeFileSync(join(SHOTS, `${name}.png`), png);
   shots.set(name, png);
   return png;
@@ -66,7 +66,7 @@ async function withoutBlood(): Promise<Buffer> {
     window.bloodstream!.look.showBlood(false);
   });
   await frames(2);
-  const bare = await page.screenshot();
+  const bare = await capture(page);
   await page.evaluate(() => {
     window.bloodstream!.look.showBlood(true);
     window.bloodstream!.look.pause(false);
@@ -229,10 +229,10 @@ describe("the look of blood on the liver", () => {
     for (const yaw of GRAZING_YAWS) {
       await page.evaluate((yaw) => window.bloodstream!.look.turn(yaw, 0), yaw);
       await frames(3);
-      const png = await page.screenshot();
+      const png = await capture(page);
       await page.evaluate(() => window.bloodstream!.look.showBlood(false));
       await frames(2);
-      const bare = await page.screenshot();
+      const bare = await capture(page);
       await page.evaluate(() => window.bloodstream!.look.showBlood(true));
       const box = onScreen((await page.evaluate(() => window.bloodstream!.organScreenBox()))!);
       const where = await regionColors(page, png, null, { changedFrom: bare, box });

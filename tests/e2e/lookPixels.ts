@@ -1,6 +1,7 @@
-// Colours in screenshots for the look test, measured inside the browser (no PNG decoder
-// in node). A mask is a list of pixel indices (y · width + x) of one screenshot size.
+// Colours in screenshots for the look test, measured in node (pngjs decodes them). A mask
+// is a list of pixel indices (y · width + x) of one screenshot size.
 import type { Page } from "playwright-core";
+import { decodePng } from "./pixels.js";
 
 export type Mask = number[];
 export interface Rgb {
@@ -52,109 +53,87 @@ export async function regionColors(
       return out;
     }, options.box!);
   }
-  return page.evaluate(
-    async ({ b64, base64, changed64, box, organ, mask, near }) => {
-      const decode = async (png: string) => {
-        const bytes = Uint8Array.from(atob(png), (c) => c.charCodeAt(0));
-        const bitmap = await createImageBitmap(new Blob([bytes], { type: "image/png" }));
-        const canvas = new OffscreenCanvas(bitmap.width, bitmap.height);
-        const ctx = canvas.getContext("2d")!;
-        ctx.drawImage(bitmap, 0, 0);
-        return ctx.getImageData(0, 0, bitmap.width, bitmap.height);
-      };
-      const img = await decode(b64);
-      const { data, width, height } = img;
-      const base = base64 ? (await decode(base64)).data : null;
-      const changed = changed64 ? (await decode(changed64)).data : null;
-      let pick: number[] = [];
-      if (mask) pick = mask;
-      else if (organ) pick = organ;
-      else {
-        const x0 = box ? Math.max(0, Math.ceil(box.left)) : 0;
-        const x1 = box ? Math.min(width, Math.floor(box.right)) : width;
-        const y0 = box ? Math.max(0, Math.ceil(box.top)) : 0;
-        const y1 = box ? Math.min(height, Math.floor(box.bottom)) : height;
-        const differs = (i: number) =>
-          !changed ||
-          Math.abs(data[4 * i] - changed[4 * i]) +
-            Math.abs(data[4 * i + 1] - changed[4 * i + 1]) +
-            Math.abs(data[4 * i + 2] - changed[4 * i + 2]) >
-            45;
-        if (near && changed) {
-          // Grow from the pixels changed near the point, through changed pixels (the connected stain of blood).
-          const seen = new Uint8Array(width * height);
-          const stack: number[] = [];
-          for (let y = Math.max(0, near.y - 40); y < Math.min(height, near.y + 40); y++) {
-            for (let x = Math.max(0, near.x - 40); x < Math.min(width, near.x + 40); x++) {
-              const i = y * width + x;
-              if (differs(i)) {
-                seen[i] = 1;
-                stack.push(i);
-              }
-            }
+  const { data, width, height } = decodePng(png);
+  const base = baseline ? decodePng(baseline).data : null;
+  const changed = options.changedFrom ? decodePng(options.changedFrom).data : null;
+  const { box, mask, near } = options;
+  let pick: number[] = [];
+  if (mask) pick = mask;
+  else if (organ) pick = organ;
+  else {
+    const x0 = box ? Math.max(0, Math.ceil(box.left)) : 0;
+    const x1 = box ? Math.min(width, Math.floor(box.right)) : width;
+    const y0 = box ? Math.max(0, Math.ceil(box.top)) : 0;
+    const y1 = box ? Math.min(height, Math.floor(box.bottom)) : height;
+    const differs = (i: number) =>
+      !changed ||
+      Math.abs(data[4 * i] - changed[4 * i]) +
+        Math.abs(data[4 * i + 1] - changed[4 * i + 1]) +
+        Math.abs(data[4 * i + 2] - changed[4 * i + 2]) >
+        45;
+    if (near && changed) {
+      // Grow from the pixels changed near the point, through changed pixels (the connected stain of blood).
+      const seen = new Uint8Array(width * height);
+      const stack: number[] = [];
+      for (let y = Math.max(0, near.y - 40); y < Math.min(height, near.y + 40); y++) {
+        for (let x = Math.max(0, near.x - 40); x < Math.min(width, near.x + 40); x++) {
+          const i = y * width + x;
+          if (differs(i)) {
+            seen[i] = 1;
+            stack.push(i);
           }
-          while (stack.length) {
-            const i = stack.pop()!;
-            pick.push(i);
-            const x = i % width;
-            const y = (i - x) / width;
-            for (const [dx, dy] of [
-              [1, 0],
-              [-1, 0],
-              [0, 1],
-              [0, -1],
-            ]) {
-              const nx = x + dx;
-              const ny = y + dy;
-              if (nx < x0 || ny < y0 || nx >= x1 || ny >= y1) continue;
-              const j = ny * width + nx;
-              if (!seen[j] && differs(j)) {
-                seen[j] = 1;
-                stack.push(j);
-              }
-            }
-          }
-        } else {
-          for (let y = y0; y < y1; y++)
-            for (let x = x0; x < x1; x++) if (differs(y * width + x)) pick.push(y * width + x);
         }
       }
-      const sum = { r: 0, g: 0, b: 0 };
-      const was = { r: 0, g: 0, b: 0 };
-      let greyish = 0;
-      for (const i of pick) {
-        const r = data[4 * i];
-        const g = data[4 * i + 1];
-        const b = data[4 * i + 2];
-        sum.r += r;
-        sum.g += g;
-        sum.b += b;
-        if (Math.max(r, g, b) > 110 && Math.max(r, g, b) - Math.min(r, g, b) < 30) greyish++;
-        if (base) {
-          was.r += base[4 * i];
-          was.g += base[4 * i + 1];
-          was.b += base[4 * i + 2];
+      while (stack.length) {
+        const i = stack.pop()!;
+        pick.push(i);
+        const x = i % width;
+        const y = (i - x) / width;
+        for (const [dx, dy] of [
+          [1, 0],
+          [-1, 0],
+          [0, 1],
+          [0, -1],
+        ]) {
+          const nx = x + dx;
+          const ny = y + dy;
+          if (nx < x0 || ny < y0 || nx >= x1 || ny >= y1) continue;
+          const j = ny * width + nx;
+          if (!seen[j] && differs(j)) {
+            seen[j] = 1;
+            stack.push(j);
+          }
         }
       }
-      const n = Math.max(1, pick.length);
-      return {
-        count: pick.length,
-        mean: { r: sum.r / n, g: sum.g / n, b: sum.b / n },
-        around: { r: was.r / n, g: was.g / n, b: was.b / n },
-        greyish,
-        mask: pick,
-      };
-    },
-    {
-      b64: png.toString("base64"),
-      base64: baseline?.toString("base64") ?? null,
-      changed64: options.changedFrom?.toString("base64") ?? null,
-      box: options.box ?? null,
-      organ,
-      mask: options.mask ?? null,
-      near: options.near ?? null,
-    },
-  );
+    } else {
+      for (let y = y0; y < y1; y++) for (let x = x0; x < x1; x++) if (differs(y * width + x)) pick.push(y * width + x);
+    }
+  }
+  const sum = { r: 0, g: 0, b: 0 };
+  const was = { r: 0, g: 0, b: 0 };
+  let greyish = 0;
+  for (const i of pick) {
+    const r = data[4 * i];
+    const g = data[4 * i + 1];
+    const b = data[4 * i + 2];
+    sum.r += r;
+    sum.g += g;
+    sum.b += b;
+    if (Math.max(r, g, b) > 110 && Math.max(r, g, b) - Math.min(r, g, b) < 30) greyish++;
+    if (base) {
+      was.r += base[4 * i];
+      was.g += base[4 * i + 1];
+      was.b += base[4 * i + 2];
+    }
+  }
+  const n = Math.max(1, pick.length);
+  return {
+    count: pick.length,
+    mean: { r: sum.r / n, g: sum.g / n, b: sum.b / n },
+    around: { r: was.r / n, g: was.g / n, b: was.b / n },
+    greyish,
+    mask: pick,
+  };
 }
 
 /**

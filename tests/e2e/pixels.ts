@@ -1,5 +1,5 @@
-// Blood pixels in a screenshot, counted inside the browser (no PNG decoder needed in node).
-import type { Page } from "playwright-core";
+// Blood pixels in a screenshot, counted in node (pngjs decodes it).
+import { PNG } from "pngjs";
 
 /**
  * Blood is a saturated red on screen: green and blue each under 0.22 of red. The liver's
@@ -39,77 +39,69 @@ export interface BloodPixelOptions {
   baseline?: Buffer;
 }
 
-export async function bloodPixels(
-  page: Page,
+/** A screenshot's pixels, RGBA row by row (decoded here: a decode in the page waits on its slow frames). */
+export interface Pixels {
+  data: Uint8Array;
+  width: number;
+  height: number;
+}
+
+export function decodePng(png: Buffer): Pixels {
+  const { data, width, height } = PNG.sync.read(png);
+  return { data, width, height };
+}
+
+export function bloodPixels(
   png: Buffer,
   probes: { x: number; y: number }[] = [],
   { radius = 30, region, baseline }: BloodPixelOptions = {},
-): Promise<BloodPixels> {
-  return page.evaluate(
-    async ({ b64, before64, probes, radius, region, t }) => {
-      const decode = async (png: string) => {
-        const bytes = Uint8Array.from(atob(png), (c) => c.charCodeAt(0));
-        const bitmap = await createImageBitmap(new Blob([bytes], { type: "image/png" }));
-        const canvas = new OffscreenCanvas(bitmap.width, bitmap.height);
-        const ctx = canvas.getContext("2d")!;
-        ctx.drawImage(bitmap, 0, 0);
-        return ctx.getImageData(0, 0, bitmap.width, bitmap.height);
-      };
-      const { data, width, height } = await decode(b64);
-      const before = before64 ? (await decode(before64)).data : null;
-      const isBlood = (d: Uint8ClampedArray, i: number) =>
-        d[i] > t.minRed && d[i + 1] < t.maxGreenOfRed * d[i] && d[i + 2] < t.maxBlueOfRed * d[i];
-      let count = 0;
-      let sx = 0;
-      let sy = 0;
-      const rows = new Uint32Array(height);
-      const near = probes.map(() => 0);
-      const x0 = region ? Math.max(0, Math.ceil(region.x)) : 0;
-      const y0 = region ? Math.max(0, Math.ceil(region.y)) : 0;
-      const x1 = region ? Math.min(width, Math.floor(region.x + region.width)) : width;
-      const y1 = region ? Math.min(height, Math.floor(region.y + region.height)) : height;
-      for (let y = y0; y < y1; y++) {
-        for (let x = x0; x < x1; x++) {
-          const i = (y * width + x) * 4;
-          if (isBlood(data, i) && !(before && isBlood(before, i))) {
-            count++;
-            sx += x;
-            sy += y;
-            rows[y]++;
-            probes.forEach((p, k) => {
-              if ((x - p.x) ** 2 + (y - p.y) ** 2 <= radius * radius) near[k]++;
-            });
-          }
-        }
+): BloodPixels {
+  const { data, width, height } = decodePng(png);
+  const before = baseline ? decodePng(baseline).data : null;
+  const t = BLOOD;
+  const isBlood = (d: Uint8Array, i: number) =>
+    d[i] > t.minRed && d[i + 1] < t.maxGreenOfRed * d[i] && d[i + 2] < t.maxBlueOfRed * d[i];
+  let count = 0;
+  let sx = 0;
+  let sy = 0;
+  const rows = new Uint32Array(height);
+  const near = probes.map(() => 0);
+  const x0 = region ? Math.max(0, Math.ceil(region.x)) : 0;
+  const y0 = region ? Math.max(0, Math.ceil(region.y)) : 0;
+  const x1 = region ? Math.min(width, Math.floor(region.x + region.width)) : width;
+  const y1 = region ? Math.min(height, Math.floor(region.y + region.height)) : height;
+  for (let y = y0; y < y1; y++) {
+    for (let x = x0; x < x1; x++) {
+      const i = (y * width + x) * 4;
+      if (isBlood(data, i) && !(before && isBlood(before, i))) {
+        count++;
+        sx += x;
+        sy += y;
+        rows[y]++;
+        probes.forEach((p, k) => {
+          if ((x - p.x) ** 2 + (y - p.y) ** 2 <= radius * radius) near[k]++;
+        });
       }
-      const cut = Math.floor(count * 0.01);
-      let seen = 0;
-      let bottom = -1;
-      for (let y = height - 1; y >= 0; y--) {
-        seen += rows[y];
-        if (seen > cut) {
-          bottom = y;
-          break;
-        }
-      }
-      seen = 0;
-      let top = -1;
-      for (let y = 0; y < height; y++) {
-        seen += rows[y];
-        if (seen > cut) {
-          top = y;
-          break;
-        }
-      }
-      return { count, cx: count ? sx / count : NaN, cy: count ? sy / count : NaN, bottom, top, near };
-    },
-    {
-      b64: png.toString("base64"),
-      before64: baseline?.toString("base64") ?? null,
-      probes,
-      radius,
-      region: region ?? null,
-      t: BLOOD,
-    },
-  );
+    }
+  }
+  const cut = Math.floor(count * 0.01);
+  let seen = 0;
+  let bottom = -1;
+  for (let y = height - 1; y >= 0; y--) {
+    seen += rows[y];
+    if (seen > cut) {
+      bottom = y;
+      break;
+    }
+  }
+  seen = 0;
+  let top = -1;
+  for (let y = 0; y < height; y++) {
+    seen += rows[y];
+    if (seen > cut) {
+      top = y;
+      break;
+    }
+  }
+  return { count, cx: count ? sx / count : NaN, cy: count ? sy / count : NaN, bottom, top, near };
 }

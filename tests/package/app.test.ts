@@ -106,7 +106,7 @@ describe("a host's vite app, under a strict CSP", () => {
     }
     const after = await browser.shot("host-1-bleeding");
     for (const id of ["glb", "obj"]) {
-      const blood = await bloodPixels(page, after, [], { region: boxes[id], baseline: before });
+      const blood = bloodPixels(after, [], { region: boxes[id], baseline: before });
       console.log(`#${id} blood pixels`, blood.count);
       expect(blood.count).toBeGreaterThan(20);
       const starts = await events(id, "start");
@@ -138,7 +138,7 @@ describe("a host's vite app, under a strict CSP", () => {
     const target = (await page.evaluate(() => window.host.sceneTarget))!;
     await page.mouse.click(Math.round(target.x), Math.round(target.y));
     await page.waitForFunction(() => (window.host.view?.stats().balls ?? 0) >= 60, null, { timeout: 120_000 });
-    const blood = await bloodPixels(page, await browser.shot("host-3-scene-bleeding"), [target], {
+    const blood = bloodPixels(await browser.shot("host-3-scene-bleeding"), [target], {
       region: boxes.scene,
       baseline: before,
     });

@@ -62,10 +62,16 @@ const stages = [
   ["vitest (package: packed, installed in a host, under a strict CSP)", () => vitest(["package", "vitest.config.ts"])],
 ];
 
+/** Seconds each stage took, printed at the end: where a slow run spent its time. */
+const took = [];
+const seconds = (since) => Math.round((Date.now() - since) / 1000);
+
 for (const [name, stage] of stages) {
   console.log(`\n=== ${name} ===`);
+  const start = Date.now();
   try {
     await stage();
+    took.push(`${name}: ${seconds(start)} s`);
   } catch (error) {
     console.error(`\nnpm test failed at "${name}": ${error.message}`);
     console.log(`total: ${totals.passed} passed, ${Math.max(1, totals.failed)} failed`);
@@ -73,4 +79,5 @@ for (const [name, stage] of stages) {
   }
 }
 console.log(`\nall ${stages.length} stages passed`);
+console.log(took.map((line) => `  ${line}`).join("\n"));
 console.log(`total: ${totals.passed} passed, ${totals.failed} failed`);
