@@ -17,6 +17,18 @@ let browser: Browser;
 let page: Page;
 const shot = (name: string) => browser.shot(name);
 const wait = (ms: number) => browser.wait(ms);
+const bleedingTime = () => page.evaluate(() => window.bloodstream!.look.bleedingTime());
+/**
+ * Waits until the bleeding has run `seconds` more (simulation time): under software WebGL a
+ * frame steps the blood 1/20 s and takes most of a second, more on a loaded machine.
+ */
+async function bleedFor(seconds: number): Promise<void> {
+  const until = (await bleedingTime()) + seconds;
+  await page.waitForFunction((t) => window.bloodstream!.look.bleedingTime() >= t, until, {
+    timeout: 240_000,
+    polling: 200,
+  });
+}
 
 beforeAll(async () => {
   browser = await launch();
@@ -59,12 +71,12 @@ describe("demo page", () => {
     await page.mouse.click(first.x, first.y);
     await page.waitForFunction(() => window.bloodstream!.sourceCount() === 1, null, { timeout: 30_000 });
 
-    await wait(5_000);
+    await bleedFor(0.3);
     const early = bloodPixels(await shot("e2e-1-early"), [first], options);
     // The blood's and the wound's programs were compiled with the stage: the first cut drew without compiling one.
     expect(early.count).toBeGreaterThan(40);
     expect(await page.evaluate(() => window.bloodstream!.shaderPrograms())).toBe(programsBefore);
-    await wait(12_000);
+    await bleedFor(0.6);
     const late = bloodPixels(await shot("e2e-2-late"), [first], options);
     console.log("blood pixels", { before, early, late });
 
@@ -89,7 +101,7 @@ describe("demo page", () => {
     const beforeSecond = bloodPixels(await shot("e2e-3-before-second"), [second], options);
     await page.mouse.click(second.x, second.y);
     await page.waitForFunction(() => window.bloodstream!.sourceCount() === 2, null, { timeout: 30_000 });
-    await wait(8_000);
+    await bleedFor(0.7);
     const after = bloodPixels(await shot("e2e-4-two-streams"), [first, second], options);
     console.log("second stream", { beforeSecond, after });
     expect(beforeSecond.near[0]).toBeLessThan(10);
