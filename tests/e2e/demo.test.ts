@@ -3,6 +3,7 @@
 import { afterAll, beforeAll, describe, expect, inject, it } from "vitest";
 import type { Page } from "playwright-core";
 import { launch, webglRenderer, type Browser } from "./browser.js";
+import { bleedingReaches, bleedingTime } from "./bleedingClock.js";
 import { bloodPixels } from "./pixels.js";
 import { corpusPath } from "../corpus.js";
 import type { BloodstreamHook } from "../../web/src/demo/main.js";
@@ -17,18 +18,8 @@ let browser: Browser;
 let page: Page;
 const shot = (name: string) => browser.shot(name);
 const wait = (ms: number) => browser.wait(ms);
-const bleedingTime = () => page.evaluate(() => window.bloodstream!.look.bleedingTime());
-/**
- * Waits until the bleeding has run `seconds` more (simulation time): under software WebGL a
- * frame steps the blood 1/20 s and takes most of a second, more on a loaded machine.
- */
-async function bleedFor(seconds: number): Promise<void> {
-  const until = (await bleedingTime()) + seconds;
-  await page.waitForFunction((t) => window.bloodstream!.look.bleedingTime() >= t, until, {
-    timeout: 240_000,
-    polling: 200,
-  });
-}
+/** Waits until the bleeding has run `seconds` more. */
+const bleedFor = async (seconds: number) => bleedingReaches(page, (await bleedingTime(page)) + seconds, 240_000);
 
 beforeAll(async () => {
   browser = await launch();

@@ -9,6 +9,7 @@ import { afterAll, beforeAll, describe, expect, inject, it } from "vitest";
 import { mkdirSync, writeFileSync } from "node:fs";
 import { join } from "node:path";
 import type { Page } from "playwright-core";
+import { bleedingReaches, bleedingTime } from "./bleedingClock.js";
 import { capture, launch, OUTPUT, type Browser } from "./browser.js";
 import { regionColors, streak, type Mask, type RegionColors } from "./lookPixels.js";
 import type { BloodstreamHook } from "../../web/src/demo/main.js";
@@ -53,10 +54,10 @@ async function shot(name: string): Promise<Buffer> {
   return png;
 }
 
-const time = () => page.evaluate(() => window.bloodstream!.look.bleedingTime());
+const time = () => bleedingTime(page);
 /** Waits until the bleeding has run `seconds` (simulation time), and one more frame is drawn. */
 async function bleedUntil(seconds: number, timeout = 300_000): Promise<void> {
-  await page.waitForFunction((s) => window.bloodstream!.look.bleedingTime() >= s, seconds, { timeout, polling: 200 });
+  await bleedingReaches(page, seconds, timeout);
   await frames(2);
 }
 /** A screenshot of the same moment without the blood on the organ (its stain stays): the bleeding pauses for it. */

@@ -58,9 +58,8 @@ export function bloodPixels(
 ): BloodPixels {
   const { data, width, height } = decodePng(png);
   const before = baseline ? decodePng(baseline).data : null;
-  const t = BLOOD;
   const isBlood = (d: Uint8Array, i: number) =>
-    d[i] > t.minRed && d[i + 1] < t.maxGreenOfRed * d[i] && d[i + 2] < t.maxBlueOfRed * d[i];
+    d[i] > BLOOD.minRed && d[i + 1] < BLOOD.maxGreenOfRed * d[i] && d[i + 2] < BLOOD.maxBlueOfRed * d[i];
   let count = 0;
   let sx = 0;
   let sy = 0;
