@@ -250,9 +250,11 @@ impl Bvh {
         }
     }
 
-    /// Median split on the widest axis of the faces' centroids, top down over
-    /// a compact working array (centroid + face, contiguous, so every level is
-    /// one sequential pass); boxes are then filled bottom up from the leaves.
+    /// Faces sorted once along a Morton curve of their centroids, then split top
+    /// down where a range's codes first differ (halving the grid cell they share,
+    /// as an octree would); boxes are then filled bottom up from the leaves. The
+    /// sort is a few sequential radix passes: splitting needs no more passes over
+    /// the faces (a median split on the widest axis took one per level: 3x slower).
     /// `bounds`: the positions' box (the surface has it already).
     pub(crate) fn build(
         positions: &[DVec3],
@@ -266,23 +268,23 @@ impl Bvh {
         if triangles.is_empty() {
             return Bvh::default();
         }
-        // Centroids on a grid of 65,536 steps over the model's largest extent (the same
-        // step on every axis, so spreads compare across axes): they only steer the
-        // splits (any split is correct), and 12-byte items move faster than 16.
+        // Centroids on a grid of 1,024 steps over the model's largest extent (the same
+        // step on every axis, so that a halved cell is halved along a real axis).
         let extent = (high - low).max_element();
         let per_step = if extent > 0.0 {
-            f64::from(u16::MAX) / extent
+            f64::from(GRID_STEPS - 1) / extent
         } else {
             0.0
         };
-        // `as` saturates: into 0..=65535 (rounding may step just outside).
-        let step_of = |x: f64| (x * per_step) as u16;
+        // `as` saturates below; rounding may step just past the top.
+        let step_of = |x: f64| ((x * per_step) as u32).min(GRID_STEPS - 1);
         let items = (0..triangles.len() as u32).map(|f| {
             let c = corners(f).iter().sum::<DVec3>() / 3.0 - low;
-            (c.to_array().map(step_of), f)
+            (morton(c.to_array().map(step_of)), f)
         });
         let mut laps = super::phase::Laps::start();
         let mut items: Vec<Item> = super::chunks::gathered(items);
+        super::radix::sort_by(&mut items, |(code, _)| u64::from(code), 3 * GRID_BITS);
         laps.lap("  bvh centroids");
         let leaf = |start: usize, count: usize| Node {
             first: start as u32,
@@ -297,7 +299,7 @@ impl Bvh {
         // Ranges and pair ids below come from this code itself, never from input.
         #[allow(clippy::indexing_slicing)]
         {
-            let mut split = |start: usize, end: usize| start + halve(&mut items[start..end]);
+            let split = |start: usize, end: usize| start + split_point(&items[start..end]);
             let n = triangles.len();
             if n <= LEAF_SIZE {
                 pairs[0].0[0] = leaf(0, n);
@@ -408,59 +410,44 @@ impl Bvh {
     }
 }
 
-/// Halves a node's items at the median centroid along their widest axis and
-/// returns where the second half starts. A function of its own, called once per
-/// node: on a cold WASM load its later calls run optimized (see `chunks`).
-#[inline(never)]
-fn halve(items: &mut [Item]) -> usize {
-    let mid = items.len() / 2;
-    if mid < items.len() {
-        match widest_axis(items) {
-            0 => select::<0>(items, mid),
-            1 => select::<1>(items, mid),
-            _ => select::<2>(items, mid),
-        }
-    }
-    mid
+/// Bits per axis of the centroids' grid: a 30-bit code, three radix passes.
+const GRID_BITS: u32 = 10;
+const GRID_STEPS: u32 = 1 << GRID_BITS;
+
+/// A face's centroid's Morton code on the build's grid, and the face.
+type Item = (u32, u32);
+
+/// The grid cell `[x, y, z]` (each below `GRID_STEPS`) as a Morton code: the
+/// axes' bits interleaved, x lowest.
+fn morton(cell: [u32; 3]) -> u32 {
+    // Spreads the low 10 bits of v three apart.
+    let spread = |v: u32| {
+        let v = (v | (v << 16)) & 0x0300_00ff;
+        let v = (v | (v << 8)) & 0x0300_f00f;
+        let v = (v | (v << 4)) & 0x030c_30c3;
+        (v | (v << 2)) & 0x0924_9249
+    };
+    let [x, y, z] = cell.map(spread);
+    x | (y << 1) | (z << 2)
 }
 
-/// A face's centroid on the build's grid, and the face.
-type Item = ([u16; 3], u32);
-
-/// `select_nth_unstable` by the centroids' coordinate `AXIS`: one comparator per
-/// axis, so each comparison is one integer compare, no axis lookup.
-fn select<const AXIS: usize>(items: &mut [Item], nth: usize) {
-    items.select_nth_unstable_by_key(nth, |item| super::corner(item.0, AXIS));
-}
-
-/// Items a node's widest axis is judged from: a large node's spread shows in an
-/// even sample of its centroids (a misjudged axis costs quality, not correctness).
-const AXIS_SAMPLE: usize = 64;
-
-/// The axis along which the centroids spread most (a function of its own: called
-/// once per node, it is optimized early on a cold WASM load, see `chunks`).
-#[inline(never)]
-fn widest_axis(items: &[Item]) -> usize {
-    let (mut min, mut max) = ([u16::MAX; 3], [0u16; 3]);
-    let step = (items.len() / AXIS_SAMPLE).max(1);
-    for (c, _) in items.iter().step_by(step) {
-        for ((lo, hi), &x) in min.iter_mut().zip(max.iter_mut()).zip(c) {
-            if x < *lo {
-                *lo = x;
-            }
-            if x > *hi {
-                *hi = x;
-            }
-        }
+/// Where a range of items sorted by code splits: at the first code with the
+/// highest bit in which its first and last codes differ (the cell they share,
+/// halved). A range within one cell splits at its middle. Splitting cells, not
+/// counts, down to the leaves measured best on the bench sphere: against
+/// middle splits below 32 faces, 4% fewer instructions in closest points and
+/// 11% fewer in ray casts (below 64: 13% and 10% more).
+fn split_point(items: &[Item]) -> usize {
+    let middle = items.len() / 2;
+    let (Some(&(first, _)), Some(&(last, _))) = (items.first(), items.last()) else {
+        return middle;
+    };
+    let differ = first ^ last;
+    if differ == 0 {
+        return middle;
     }
-    let [x, y, z] = [0, 1, 2].map(|k| super::corner(max, k) - super::corner(min, k));
-    if x >= y && x >= z {
-        0
-    } else if y >= z {
-        1
-    } else {
-        2
-    }
+    let bit = 1u32 << (31 - differ.leading_zeros());
+    items.partition_point(|&(code, _)| code & bit == 0)
 }
 
 /// Is face abc (normal `n`, |n|² = `nn`, `height` = n·(p − a)) farther from `p`

@@ -119,9 +119,10 @@ impl Bvh {
     }
 }
 
-/// Nodes still to visit, with where the ray enters them. Median splits halve
-/// the faces per level, so a u32 face count gives at most 33 levels and 34
-/// entries; a push past the end (impossible) is dropped rather than trapping.
+/// Nodes still to visit, with where the ray enters them. A split halves a cell
+/// of the 30-bit centroid grid or, within one cell, the faces, so the build's
+/// trees are at most 30 + 32 levels deep and a query holds at most 63 entries;
+/// a push past the end (impossible) is dropped rather than trapping.
 pub(crate) struct Stack {
     items: [((u32, u32), f64); 64],
     len: usize,

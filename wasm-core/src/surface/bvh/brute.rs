@@ -115,6 +115,32 @@ fn closest_points_and_rays_match_a_scan_of_every_face() {
     }
 }
 
+/// Hundreds of small faces inside one cell of the build's centroid grid, beside one
+/// face as large as the model: ranges within a cell split by count, and every
+/// answer is still the scan's.
+#[test]
+fn faces_sharing_one_grid_cell_match_a_scan() {
+    let mut rng = Lcg(5);
+    let mut positions = vec![
+        DVec3::new(-20.0, -20.0, -20.0),
+        DVec3::new(20.0, -20.0, 20.0),
+        DVec3::new(0.0, 20.0, 0.0),
+    ];
+    let mut triangles = vec![[0, 1, 2]];
+    // Cells are 40/1023 wide: centroids within ±0.002 of 0.3 share one.
+    let knot = DVec3::splat(0.3);
+    for _ in 0..600 {
+        let base = positions.len() as u32;
+        let c = knot + rng.vec(1e-3);
+        for _ in 0..3 {
+            positions.push(c + rng.vec(1e-3));
+        }
+        triangles.push([base, base + 1, base + 2]);
+    }
+    let bvh = Bvh::build(&positions, &triangles, bounds(&positions));
+    check(&bvh, &positions, &triangles, knot);
+}
+
 #[test]
 fn the_flat_parts_give_back_the_same_hierarchy() {
     let (positions, triangles) = mesh(DVec3::ZERO);
