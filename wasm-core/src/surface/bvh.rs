@@ -261,10 +261,6 @@ impl Bvh {
         triangles: &[[u32; 3]],
         (low, high): (DVec3, DVec3),
     ) -> Bvh {
-        let corners = |f: u32| -> [DVec3; 3] {
-            let t = triangles.get(f as usize).copied().unwrap_or([0; 3]);
-            t.map(|v| positions.get(v as usize).copied().unwrap_or(DVec3::ZERO))
-        };
         if triangles.is_empty() {
             return Bvh::default();
         }
@@ -276,11 +272,12 @@ impl Bvh {
         } else {
             0.0
         };
-        // `as` saturates below; rounding may step just past the top.
-        let step_of = |x: f64| ((x * per_step) as u32).min(GRID_STEPS - 1);
-        let items = (0..triangles.len() as u32).map(|f| {
-            let c = corners(f).iter().sum::<DVec3>() / 3.0 - low;
-            (morton(c.to_array().map(step_of)), f)
+        // The corners' sum, scaled: the centroid's grid steps (a third folded in).
+        let (scale, origin) = (per_step / 3.0, low * 3.0);
+        let at = |v: u32| positions.get(v as usize).copied().unwrap_or(DVec3::ZERO);
+        let items = triangles.iter().zip(0u32..).map(|(&[a, b, c], f)| {
+            let steps = (at(a) + at(b) + at(c) - origin) * scale;
+            (morton(steps.to_array().map(grid_step)), f)
         });
         let mut laps = super::phase::Laps::start();
         let mut items: Vec<Item> = super::chunks::gathered(items);
@@ -417,19 +414,36 @@ const GRID_STEPS: u32 = 1 << GRID_BITS;
 /// A face's centroid's Morton code on the build's grid, and the face.
 type Item = (u32, u32);
 
+/// The grid step of a centroid coordinate given in steps: `as` saturates below
+/// 0; rounding may step just past the top.
+fn grid_step(x: f64) -> u32 {
+    (x as u32).min(GRID_STEPS - 1)
+}
+
 /// The grid cell `[x, y, z]` (each below `GRID_STEPS`) as a Morton code: the
 /// axes' bits interleaved, x lowest.
-fn morton(cell: [u32; 3]) -> u32 {
-    // Spreads the low 10 bits of v three apart.
-    let spread = |v: u32| {
-        let v = (v | (v << 16)) & 0x0300_00ff;
-        let v = (v | (v << 8)) & 0x0300_f00f;
-        let v = (v | (v << 4)) & 0x030c_30c3;
-        (v | (v << 2)) & 0x0924_9249
-    };
-    let [x, y, z] = cell.map(spread);
-    x | (y << 1) | (z << 2)
+fn morton([x, y, z]: [u32; 3]) -> u32 {
+    let spread = |v: u32| SPREAD.get(v as usize).copied().unwrap_or(0);
+    spread(x) | (spread(y) << 1) | (spread(z) << 2)
 }
+
+/// Each step's 10 bits spread three apart (a table: three loads a face, where
+/// shifts and masks took some 30 instructions). Indexed below its length, at
+/// compile time (`get_mut` is not const).
+#[allow(clippy::indexing_slicing)]
+const SPREAD: [u32; GRID_STEPS as usize] = {
+    let mut table = [0u32; GRID_STEPS as usize];
+    let mut v = 0;
+    while v < GRID_STEPS as usize {
+        let mut bit = 0;
+        while bit < GRID_BITS {
+            table[v] |= ((v as u32 >> bit) & 1) << (3 * bit);
+            bit += 1;
+        }
+        v += 1;
+    }
+    table
+};
 
 /// Where a range of items sorted by code splits: at the first code with the
 /// highest bit in which its first and last codes differ (the cell they share,
@@ -485,6 +499,23 @@ fn box_distance_squared(p: DVec3, min: DVec3, max: DVec3) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Morton codes interleave the axes' bits, x lowest: nearby cells get nearby
+    /// codes, and a code's highest differing bit halves a shared cell.
+    #[test]
+    fn morton_codes_interleave_the_axes_bits() {
+        assert_eq!(morton([1, 0, 0]), 0b001);
+        assert_eq!(morton([0, 1, 0]), 0b010);
+        assert_eq!(morton([0, 0, 1]), 0b100);
+        assert_eq!(morton([0b11, 0b01, 0b10]), 0b101_011);
+        let top = GRID_STEPS - 1;
+        assert_eq!(morton([top, 0, 0]), 0x0924_9249);
+        assert_eq!(morton([top; 3]), (1 << (3 * GRID_BITS)) - 1);
+        // Every cell of the lower half in x (the top x bit clear) before any of the upper.
+        let half = GRID_STEPS / 2;
+        assert!(morton([half - 1, top, top]) & (1 << (3 * GRID_BITS - 3)) == 0);
+        assert!(morton([half, 0, 0]) & (1 << (3 * GRID_BITS - 3)) != 0);
+    }
 
     /// f32 boxes rounded outward still hold the f64 box: a face on the box's
     /// edge must never fall outside it (queries would miss it).
