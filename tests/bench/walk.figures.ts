@@ -37,6 +37,12 @@ function compareTracks(
 
 /** Rounds of native and WASM walks, alternating: both see the same machine, minute by minute. */
 const ROUNDS = 3;
+/**
+ * Walks per round on each side: the native `--walk-only` run times the best of its
+ * WALK_ROUNDS (2, examples/bench.rs), so WASM walks as often; with one walk a round, its
+ * best came from half as many tries as native's (ratios 0.51-0.87 run to run).
+ */
+const WALKS_PER_ROUND = 2;
 
 /** The native bench's walk of the same starts (`--walk-only`: loads once, best of its rounds). */
 interface NativeWalk {
@@ -76,12 +82,14 @@ describe("walk figures", () => {
       expect(nativeWalk.crossings).toBe(figures.crossings);
       best.nativeCpu = Math.min(best.nativeCpu, nativeWalk.walkCpuMs);
       best.nativeWall = Math.min(best.nativeWall, nativeWalk.walkMs);
-      let wall = 0;
-      best.cpu = Math.min(
-        best.cpu,
-        cpuMs(() => (wall = timeMs(() => (tracks = traceMany(surface, starts))))),
-      );
-      best.wall = Math.min(best.wall, wall);
+      for (let walk = 0; walk < WALKS_PER_ROUND; walk++) {
+        let wall = 0;
+        best.cpu = Math.min(
+          best.cpu,
+          cpuMs(() => (wall = timeMs(() => (tracks = traceMany(surface, starts))))),
+        );
+        best.wall = Math.min(best.wall, wall);
+      }
     }
     surface.free();
     const { identicalTracks, speedsMaxRelDiff } = compareTracks(tracks, expected);
@@ -103,7 +111,7 @@ describe("walk figures", () => {
       nativeSidewaysCrossingsPerSec: walkOnly.nativeSidewaysCrossingsPerSec,
       wasmCrossingsPerSec,
       ratio: +(wasmCrossingsPerSec / nativeCrossingsPerSec).toFixed(2),
-      timing: `CPU time, best of ${ROUNDS} rounds, native and WASM alternating`,
+      timing: `CPU time, best of ${ROUNDS} rounds of ${WALKS_PER_ROUND} walks a side, native and WASM alternating`,
       nativeWallCrossingsPerSec: perSec(best.nativeWall),
       wasmWallCrossingsPerSec: perSec(best.wall),
       identicalTracks,
