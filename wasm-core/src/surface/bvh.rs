@@ -254,7 +254,8 @@ impl Bvh {
     /// down where a range's codes first differ (halving the grid cell they share,
     /// as an octree would); boxes are then filled bottom up from the leaves. The
     /// sort is a few sequential radix passes: splitting needs no more passes over
-    /// the faces (a median split on the widest axis took one per level: 3x slower).
+    /// the faces (a median split on the widest axis took one per level: centroids
+    /// and splits 139 ms profiled on the bench sphere, against 63 now).
     /// `bounds`: the positions' box (the surface has it already).
     pub(crate) fn build(
         positions: &[DVec3],
@@ -449,8 +450,8 @@ const SPREAD: [u32; GRID_STEPS as usize] = {
 /// highest bit in which its first and last codes differ (the cell they share,
 /// halved). A range within one cell splits at its middle. Splitting cells, not
 /// counts, down to the leaves measured best on the bench sphere: against
-/// middle splits below 32 faces, 4% fewer instructions in closest points and
-/// 11% fewer in ray casts (below 64: 13% and 10% more).
+/// middle splits below 32 faces, 5% fewer instructions in closest points and
+/// 4% fewer in ray casts; against middle splits below 64, 13% and 11% fewer.
 fn split_point(items: &[Item]) -> usize {
     let middle = items.len() / 2;
     let (Some(&(first, _)), Some(&(last, _))) = (items.first(), items.last()) else {
