@@ -54,7 +54,6 @@ async function shot(name: string): Promise<Buffer> {
   return png;
 }
 
-const time = () => bleedingTime(page);
 /** Waits until the bleeding has run `seconds` (simulation time), and one more frame is drawn. */
 async function bleedUntil(seconds: number, timeout = 300_000): Promise<void> {
   await bleedingReaches(page, seconds, timeout);
@@ -206,7 +205,7 @@ describe("the look of blood on the liver", () => {
   it("ages: old blood is darker and browner than fresh", async () => {
     const freshColors = await regionColors(page, shots.get("3-rivulet-30s")!, null, { mask: fresh });
     await page.evaluate((k) => window.bloodstream!.look.ageScale(k), AGE_SCALE);
-    const t = await time();
+    const t = await bleedingTime(page);
     await bleedUntil(t + 0.5);
     const png = await shot("6-old-blood");
     const old = await regionColors(page, png, null, { mask: fresh });
@@ -292,7 +291,7 @@ describe("the look of blood on the liver", () => {
     await frames(3);
     expect(await page.evaluate((at) => window.bloodstream!.look.cutModel(at), ABOVE_HOLLOW)).toBe(true);
     await page.waitForFunction(() => window.bloodstream!.stats().pools > 0, null, { timeout: 300_000, polling: 200 });
-    await bleedUntil((await time()) + 2);
+    await bleedUntil((await bleedingTime(page)) + 2);
     await shot("4b-pool-on-organ");
     const s = await page.evaluate(() => window.bloodstream!.stats());
     console.log("pool on the organ", s);

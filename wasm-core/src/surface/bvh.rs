@@ -15,7 +15,8 @@ use leaf::Leaf;
 /// the frames reject most leaves in reach before their faces are read, so a
 /// level less wins: against 8, closest points near the surface 1.1x, in the box
 /// 1.4x, ray casts 1.25x (native), and half the leaves to frame at load. With
-/// 32, ray casts lose (0.9x).
+/// 32, ray casts lose (0.9x). (Measured on median splits; on the Morton tree,
+/// leaves of 12 and 24 were no better either: README, Performance.)
 const LEAF_SIZE: usize = 16;
 
 /// A box and what it holds: a leaf's run of `order` (`count` > 0), or the
@@ -283,7 +284,7 @@ impl Bvh {
         let mut laps = super::phase::Laps::start();
         let mut items: Vec<Item> = super::chunks::gathered(items);
         super::radix::sort_by(&mut items, |(code, _)| u64::from(code), 3 * GRID_BITS);
-        laps.lap("  bvh centroids");
+        laps.lap("  bvh centroids + sort");
         let leaf = |start: usize, count: usize| Node {
             first: start as u32,
             count: count as u32,

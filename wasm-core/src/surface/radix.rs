@@ -1,5 +1,5 @@
-//! LSD radix sort of items by a key: the weld's cell sort in a few sequential
-//! passes instead of a comparison sort's random accesses. Stable: equal keys
+//! LSD radix sort of items by a key: the weld's cell sort and the BVH's Morton
+//! order in a few sequential passes instead of a comparison sort's random accesses. Stable: equal keys
 //! keep their order.
 
 use super::chunks::chunked;
