@@ -5,9 +5,11 @@
 //!   cargo run --release --example queries -- MODEL.glb [ROUNDS [ANSWERS_OUT]]
 //!
 //! For ray casts alone (profiling): RAYS_ONLY=1 skips the closest points; RAYS=N
-//! casts N rays (20,000), each round REPEAT times over (CPU time is counted in
-//! scheduler ticks: 2,000 rays, as the WASM figures cast, need REPEAT=20 or so);
-//! RAYS_OUT=FILE writes them as f64 (origin, direction) for a WASM run alongside.
+//! casts N rays (20,000), POINTS=N asks N closest points near the surface (20,000),
+//! each round REPEAT times over (CPU time is counted in scheduler ticks: 2,000, as
+//! the WASM figures ask, need REPEAT=20 or so; 200 repeated stay in cache, the
+//! compute alone); RAYS_OUT=FILE writes the rays as f64 (origin, direction) for a
+//! WASM run alongside.
 
 use bloodstream_core::load::{self, no_files, LoadLimits};
 use bloodstream_core::surface::{Surface, SurfaceOptions, SurfacePoint};
@@ -78,13 +80,19 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let near = points_near(
         &soup,
         info.meters_per_unit,
-        20_000,
+        count_from_env("POINTS", 20_000),
         0.02 * surface.scale(),
         5,
     );
     let only_rays = std::env::var_os("RAYS_ONLY").is_some();
+    let repeat = count_from_env("REPEAT", 1);
     let skip = if only_rays { 0 } else { rounds };
-    let (near_qps, near_hash) = timed(skip, near.len(), || closest(&near));
+    let (near_qps, near_hash) = timed(skip, near.len() * repeat, || {
+        for _ in 1..repeat {
+            std::hint::black_box(closest(&near));
+        }
+        closest(&near)
+    });
     let mut next = generator(11);
     let inside: Vec<DVec3> = (0..2_000)
         .map(|_| min + (max - min) * DVec3::new(next(), next(), next()))
@@ -108,7 +116,6 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             .collect();
         std::fs::write(path, bytes)?;
     }
-    let repeat = count_from_env("REPEAT", 1);
     let (ray_qps, ray_hash) = timed(rounds, rays.len() * repeat, || {
         for _ in 1..repeat {
             std::hint::black_box(surface.ray_casts(&rays, f64::INFINITY));
@@ -137,8 +144,17 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             .collect();
         std::fs::write(path, lines.join("\n"))?;
     }
+    // A run too short for the CPU clock's ticks has no rate: null, not `inf` (not JSON).
+    let rate = |qps: f64| {
+        if qps.is_finite() {
+            format!("{qps:.0}")
+        } else {
+            "null".into()
+        }
+    };
+    let (near_qps, box_qps, ray_qps) = (rate(near_qps), rate(box_qps), rate(ray_qps));
     println!(
-        "{{\"closestQps\":{near_qps:.0},\"closestInBoxQps\":{box_qps:.0},\"raycastQps\":{ray_qps:.0},\
+        "{{\"closestQps\":{near_qps},\"closestInBoxQps\":{box_qps},\"raycastQps\":{ray_qps},\
          \"digests\":\"{near_hash:016x} {box_hash:016x} {ray_hash:016x}\"}}"
     );
     Ok(())

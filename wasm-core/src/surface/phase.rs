@@ -3,7 +3,21 @@
 //! `performance.now`). Without the feature they compile to nothing.
 
 #[cfg(all(feature = "profile", not(target_arch = "wasm32")))]
-pub(crate) struct Laps(std::time::Instant, f64);
+pub(crate) struct Laps(std::time::Instant, f64, u64);
+
+/// Minor page faults of this process so far (Linux; 0 where unknown): on this VM a
+/// first touch of a fresh page costs 1.5-2.8 µs, a third of a native cold load.
+#[cfg(all(feature = "profile", not(target_arch = "wasm32")))]
+fn minor_faults() -> u64 {
+    let stat = std::fs::read_to_string("/proc/self/stat").unwrap_or_default();
+    // After the command's closing parenthesis: the state is field 3, minflt field 10.
+    let fields = stat.rsplit_once(')').map_or("", |(_, rest)| rest);
+    fields
+        .split_whitespace()
+        .nth(7)
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(0)
+}
 
 /// Seconds this thread has run on a CPU (Linux), so that other processes'
 /// time on a shared machine does not count; 0 where unknown.
@@ -21,16 +35,17 @@ fn cpu_seconds() -> f64 {
 #[cfg(all(feature = "profile", not(target_arch = "wasm32")))]
 impl Laps {
     pub(crate) fn start() -> Self {
-        Self(std::time::Instant::now(), cpu_seconds())
+        Self(std::time::Instant::now(), cpu_seconds(), minor_faults())
     }
     pub(crate) fn lap(&mut self, phase: &str) {
-        let cpu = cpu_seconds();
+        let (cpu, faults) = (cpu_seconds(), minor_faults());
         eprintln!(
-            "phase {phase}: {:.1} ms (cpu {:.1})",
+            "phase {phase}: {:.1} ms (cpu {:.1}, {} page faults)",
             self.0.elapsed().as_secs_f64() * 1e3,
-            (cpu - self.1) * 1e3
+            (cpu - self.1) * 1e3,
+            faults.saturating_sub(self.2)
         );
-        *self = Self(std::time::Instant::now(), cpu);
+        *self = Self(std::time::Instant::now(), cpu, faults);
     }
 }
 
