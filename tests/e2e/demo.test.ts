@@ -100,6 +100,24 @@ describe("demo page", () => {
     expect(after.near[0]).toBeGreaterThan(15);
     expect(after.count).toBeGreaterThan(late.count);
 
+    // The bar's text, with the last event (a stream's front stopped), ends left of the
+    // settings panel instead of running under it, and the HUD starts below the bar.
+    const layout = await page.evaluate(() => {
+      const box = (e: Element | null) => e!.getBoundingClientRect();
+      const texts = [...document.querySelectorAll("#bar > *")].map(box).filter((r) => r.width > 0);
+      return {
+        event: document.getElementById("event")!.textContent,
+        textRight: Math.max(...texts.map((r) => r.right)),
+        barBottom: Math.max(...texts.map((r) => r.bottom)),
+        panelLeft: box(document.querySelector(".lil-gui.lil-auto-place")).left,
+        hudTop: box(document.getElementById("hud-column")).top,
+      };
+    });
+    console.log("top bar", layout);
+    expect(layout.event).toMatch(/^cut \d: the blood /);
+    expect(layout.textRight).toBeLessThanOrEqual(layout.panelLeft);
+    expect(layout.hudTop).toBeGreaterThanOrEqual(layout.barBottom);
+
     const stats = await page.evaluate(() => window.bloodstream!.stats());
     console.log("stats", stats);
     expect(stats.sources).toBe(2);

@@ -12,7 +12,7 @@
 import { Timer, Vector3, type WebGLRenderer } from "three";
 import { errorMessage } from "../core/errors.js";
 import type { Surface, Unit } from "../core/surface.js";
-import type { SpeedModel } from "../core/types.js";
+import type { SpeedModel, StopReason } from "../core/types.js";
 import type { BleedingEventDetails, BleedingEventType } from "../render/events.js";
 import { addReflections, createRenderer } from "../stage/lights.js";
 import { OrganStage, type CutOptions } from "../stage/OrganStage.js";
@@ -23,6 +23,18 @@ import { Training } from "./Training.js";
 
 /** Longest step of the blood, seconds: a slow frame runs the blood slower, not coarser (the views' own cap). */
 const MAX_STEP = 1 / 20;
+
+/** Why a stream's front stopped, as the event line tells the trainee. */
+const STOP_WORDS: Record<StopReason, string> = {
+  minimum: "came to rest in a hollow",
+  flat: "came to rest where the tissue is flat",
+  boundary: "ran over the organ's edge",
+  overhang: "hangs where the organ faces down",
+  "max-steps": "stopped at the walk's step limit",
+  "max-length": "stopped at the walk's length limit",
+  "max-time": "stopped at the walk's time limit",
+  dry: "ran dry",
+};
 
 export interface DemoParams {
   /** The model's unit: "auto" guesses it from the organ's size. */
@@ -211,9 +223,9 @@ export class Demo {
       const d = detail as BleedingEventDetails["stop"];
       // A stream that ran dry (a re-formed stretch of groove, a spill) is no news to the trainee.
       if (d.reason === "dry") return;
-      this.ui.event(
-        `cut ${d.source + 1}: stopped (${d.reason}) after ${(d.length * 100).toFixed(1)} cm, ${d.time.toFixed(1)} s`,
-      );
+      // What the blood did, not that the cut stopped: the wound bleeds on.
+      const where = `after ${(d.length * 100).toFixed(1)} cm, ${d.time.toFixed(1)} s`;
+      this.ui.event(`cut ${d.source + 1}: the blood ${STOP_WORDS[d.reason]} ${where}`);
     } else if (type === "pool") this.ui.event(`cut ${(detail as BleedingEventDetails["pool"]).source + 1}: pooling`);
   }
 

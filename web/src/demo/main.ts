@@ -153,7 +153,9 @@ async function main(): Promise<void> {
   }
   // The bleed presets are the core's: the panel is made once it is loaded.
   demo.setBleedType(demo.params.bleedType);
-  demo.fitView(setupGui(demo).domElement);
+  const panel = setupGui(demo).domElement;
+  demo.fitView(panel);
+  keepBarBeside(panel);
   // public/organ.glb, next to the page (relative: the built site works from any folder).
   const shown = await show(demo, { url: new URL("organ.glb", document.baseURI), name: "organ.glb" });
   if (shown) hook.ready = true;
@@ -194,6 +196,24 @@ async function hashOf(bytes: Promise<BufferSource>): Promise<string | null> {
   } catch {
     return null;
   }
+}
+
+/**
+ * Ends the top bar left of the settings panel, so its text wraps there instead of running
+ * under it, and starts the HUD's column below the bar, however many lines it takes.
+ */
+function keepBarBeside(panel: Element): void {
+  const bar = $("bar");
+  // On a phone the folded panel is a title bar; the bar's text wraps at the screen's edge.
+  const place = () => {
+    const left = panel.getBoundingClientRect().left;
+    bar.style.right = `${innerWidth > 640 && left > 0 ? Math.max(12, innerWidth - left + 12) : 12}px`;
+  };
+  place();
+  addEventListener("resize", place);
+  const below = () =>
+    document.documentElement.style.setProperty("--hud-top", `${bar.getBoundingClientRect().bottom + 8}px`);
+  new ResizeObserver(below).observe(bar);
 }
 
 function showEvent(text: string): void {

@@ -3,7 +3,7 @@
 export const HUD_CSS = `
 #hud { position: fixed; inset: 0; pointer-events: none; font: 14px/1.35 system-ui, sans-serif; color: #ece6e0; }
 #hud > *, #hud-column > * { pointer-events: auto; }
-#hud-column { position: absolute; left: 12px; top: 44px; display: flex; flex-direction: column; align-items: flex-start; gap: 8px; pointer-events: none; max-height: calc(100% - 120px); }
+#hud-column { position: absolute; left: 12px; top: var(--hud-top, 44px); display: flex; flex-direction: column; align-items: flex-start; gap: 8px; pointer-events: none; max-height: calc(100% - 120px); }
 #hud .card, #measures, #tools { background: rgba(22, 25, 29, 0.86); border: 1px solid #3a4047; border-radius: 8px; }
 #measures { width: 270px; box-sizing: border-box; padding: 10px 12px; }
 #measures .measure { display: flex; justify-content: space-between; align-items: baseline; }
@@ -37,7 +37,7 @@ export const HUD_CSS = `
 #hud .card .row { display: flex; gap: 8px; justify-content: flex-end; flex-wrap: wrap; }
 #hud [hidden] { display: none !important; }
 @media (max-width: 640px) {
-  #hud-column { top: 64px; }
+  #hud-column { top: var(--hud-top, 64px); }
   #measures { width: 200px; padding: 6px 8px; font-size: 12px; }
   #measures .value { font-size: 15px; }
   #hud button { padding: 4px 6px; }
