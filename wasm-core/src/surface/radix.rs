@@ -1,6 +1,6 @@
 //! LSD radix sort of items by a key: the weld's cell sort and the BVH's Morton
-//! order in a few sequential passes instead of a comparison sort's random accesses. Stable: equal keys
-//! keep their order.
+//! order in a few sequential passes instead of a comparison sort's random
+//! accesses. Stable: equal keys keep their order.
 
 use super::chunks::chunked;
 
