@@ -7,7 +7,7 @@ import * as THREE from "three";
 import { beforeAll, describe, expect, it } from "vitest";
 import type { MeshBVH } from "three-mesh-bvh";
 import { initNode, Surface } from "../../web/src/core/node.js";
-import { native, nativeRun, SPHERE_PATH, sphereBytes, threeStack } from "./core-fixture.js";
+import { f64File, native, nativeRun, SPHERE_PATH, sphereBytes, threeStack } from "./core-fixture.js";
 import { timeMs } from "./timing.js";
 import { recordResults } from "./results.js";
 
@@ -94,31 +94,6 @@ function pointsIn(min: number[], max: number[], count: number, seed = 11): Float
   return Float64Array.from({ length: 3 * count }, (_, i) => min[i % 3] + next() * (max[i % 3] - min[i % 3]));
 }
 
-/**
- * Deterministic points on the surface: a uniformly random face (of the welded geometry, the
- * same faces as ours), a uniformly random point of it, each coordinate moved by up to ±`spread`.
- */
-function pointsNear(geometry: THREE.BufferGeometry, count: number, spread: number, seed = 5): Float64Array {
-  const next = lcg(seed);
-  const index = geometry.index!.array;
-  const position = geometry.getAttribute("position");
-  const faces = index.length / 3;
-  const out = new Float64Array(3 * count);
-  const corner = new THREE.Vector3();
-  for (let i = 0; i < count; i++) {
-    const f = Math.min(faces - 1, Math.floor(next() * faces));
-    let [u, v] = [next(), next()];
-    if (u + v > 1) [u, v] = [1 - u, 1 - v];
-    const weights = [1 - u - v, u, v];
-    for (let c = 0; c < 3; c++) {
-      corner.fromBufferAttribute(position, index[3 * f + c]);
-      for (let k = 0; k < 3; k++) out[3 * i + k] += weights[c] * corner.getComponent(k);
-    }
-    for (let k = 0; k < 3; k++) out[3 * i + k] += (2 * next() - 1) * spread;
-  }
-  return out;
-}
-
 /** Closest-point queries per second, ours and MeshBVH's, on the same points. */
 function closestQps(surface: Surface, bvh: MeshBVH, points: Float64Array): { ours: number; bvh: number } {
   const count = points.length / 3;
@@ -153,25 +128,19 @@ describe("surface figures", () => {
     const surface = Surface.fromBytes(sphereBytes());
     const { bbox } = surface.info();
     const { geometry, bvh } = await threeStack(sphereBytes());
-    const diagonal = Math.hypot(...bbox.max.map((m, k) => m - bbox.min[k]));
-    // Closest points where they are asked for (a cut, a tool tip, a drop): near the surface,
-    // within ±2% of the model's size. Points spread through the box are kept as a second
+    // The native bench's own queries (bench.rs writes them), so that ours in WASM, MeshBVH's
+    // and the native ones answer the very same. Closest points where they are asked for (a
+    // cut, a tool tip, a drop): near the surface, a random point of a random face moved by
+    // up to ±2% of the model's size per axis. Points spread through the box are a second
     // figure: inside a closed organ they are far from every face at once, the worst case.
-    const near = closestQps(surface, bvh, pointsNear(geometry, QUERIES, 0.02 * diagonal));
+    const nearPoints = f64File("closest.f64");
+    expect(nearPoints.length).toBe(3 * QUERIES);
+    const near = closestQps(surface, bvh, nearPoints);
     const spread = closestQps(surface, bvh, pointsIn(bbox.min, bbox.max, QUERIES));
     // Picking rays: from one model size outside, along the outward direction from the
-    // centre, aimed at a point on the surface (so every ray hits).
-    const centre = bbox.min.map((m, k) => (m + bbox.max[k]) / 2);
-    const targets = pointsNear(geometry, QUERIES, 0, 9);
-    const rays = new Float64Array(6 * QUERIES);
-    for (let i = 0; i < QUERIES; i++) {
-      const out = [0, 1, 2].map((k) => targets[3 * i + k] - centre[k]);
-      const length = Math.hypot(...out) || 1;
-      for (let k = 0; k < 3; k++) {
-        rays[6 * i + k] = targets[3 * i + k] + (out[k] / length) * diagonal;
-        rays[6 * i + 3 + k] = targets[3 * i + k] - rays[6 * i + k];
-      }
-    }
+    // centre, aimed at a random point of a random face (so every ray hits).
+    const rays = f64File("rays.f64");
+    expect(rays.length).toBe(6 * QUERIES);
     let [hitsOurs, hitsBvh] = [0, 0];
     const ray = new THREE.Ray();
     const raycastMs = bestMsSideBySide(
@@ -225,8 +194,11 @@ describe("surface figures", () => {
       nativeInProcessMs: Math.round(figures.nativeMs),
       nativeParseMs: Math.round(nativeLoad.parseMs),
       nativeBuildMs: Math.round(nativeLoad.buildMs),
+      // The same queries natively, one batch each as here, best of as many rounds.
       nativeClosestQps: figures.closestQps,
       nativeRaycastQps: figures.raycastQps,
+      closestWasmToNative: +(near.ours / figures.closestQps).toFixed(2),
+      raycastWasmToNative: +(qps(raycastMs.ours) / figures.raycastQps).toFixed(2),
     };
     recordResults("surface", surfaceFigures);
     console.table(surfaceFigures);

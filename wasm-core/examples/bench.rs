@@ -6,7 +6,9 @@
 //! With `--walk-only` for OUT_DIR, it loads once and prints only the walk's time; with
 //! `--load-only`, only the load's (one cold load).
 //! With OUT_DIR, writes starts.f64 (the xyz of every start) and tracks.f64 (the flat
-//! tracks, as `traceMany` returns them), little-endian f64, for the WASM comparison.
+//! tracks, as `traceMany` returns them), closest.f64 (the closest-point queries, xyz) and
+//! rays.f64 (each picking ray's origin and direction), little-endian f64, for the WASM
+//! and MeshBVH figures to ask the same.
 
 use bloodstream_core::load::{self, no_files, LoadLimits, TriangleSoup};
 use bloodstream_core::options::JsOptions;
@@ -20,6 +22,11 @@ use common::points_near;
 
 const ROUNDS: usize = 3;
 const WALK_ROUNDS: usize = 2;
+/// Closest points and ray casts a batch, as tests/bench/load.figures.ts asks them (of
+/// these very points: it reads the files written here).
+const QUERIES: usize = 2_000;
+/// Rounds of each batch, as the WASM figures time theirs.
+const QUERY_ROUNDS: usize = 15;
 /// Third argument: load once and time the walk only (one JSON line, no files).
 const WALK_ONLY: &str = "--walk-only";
 /// Third argument: load once (a cold load: the first in this process) and stop.
@@ -104,39 +111,50 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         closest_s = closest_s.min(ms(t) / 1e3);
     }
     if let Some(dir) = args.get(3) {
-        let bytes =
-            |values: &[f64]| -> Vec<u8> { values.iter().flat_map(|v| v.to_le_bytes()).collect() };
-        std::fs::write(format!("{dir}/starts.f64"), bytes(&starts))?;
-        std::fs::write(format!("{dir}/tracks.f64"), bytes(&flat))?;
+        std::fs::write(format!("{dir}/starts.f64"), f64_bytes(&starts))?;
+        std::fs::write(format!("{dir}/tracks.f64"), f64_bytes(&flat))?;
     }
 
-    // Queries as tests/bench/load.figures.ts asks them: closest points near the surface
-    // (a random point of a random face, moved by up to ±2% of the model size per axis),
-    // picking rays from one model size outside toward a random point of a random face.
-    let points = points_near(&loaded, meters, 20_000, 0.02 * surface.scale(), 5);
-    // As one batch, as the WASM figures ask them (`closestPoints`, `rayCasts`).
-    let t = Instant::now();
-    for point in surface.closest_points(&points) {
-        sink += surface.point_position(&point).x;
-    }
-    let closest_qps = points.len() as f64 / (ms(t) / 1e3);
+    // The queries tests/bench/load.figures.ts asks, ours in WASM and MeshBVH's, of these
+    // same points (written beside the starts): closest points near the surface (a random
+    // point of a random face, moved by up to ±2% of the model size per axis), picking rays
+    // from one model size outside toward a random point of a random face.
+    let points = points_near(&loaded, meters, QUERIES, 0.02 * surface.scale(), 5);
     let centre = (DVec3::from(info.bbox.min) + DVec3::from(info.bbox.max)) * 0.5;
-    let rays: Vec<(DVec3, DVec3)> = points_near(&loaded, meters, 20_000, 0.0, 9)
+    let rays: Vec<(DVec3, DVec3)> = points_near(&loaded, meters, QUERIES, 0.0, 9)
         .into_iter()
         .map(|target| {
             let origin = target + (target - centre).normalize_or_zero() * surface.scale();
             (origin, target - origin)
         })
         .collect();
-    let t = Instant::now();
-    for hit in surface
-        .ray_casts(&rays, f64::INFINITY)
-        .into_iter()
-        .flatten()
-    {
-        sink += hit.distance;
+    // As one batch each, as the WASM figures ask them (`closestPoints`, `rayCasts`), best
+    // of as many rounds.
+    let closest_s = best_seconds(|| {
+        for point in surface.closest_points(&points) {
+            sink += surface.point_position(&point).x;
+        }
+    });
+    let ray_s = best_seconds(|| {
+        for hit in surface
+            .ray_casts(&rays, f64::INFINITY)
+            .into_iter()
+            .flatten()
+        {
+            sink += hit.distance;
+        }
+    });
+    let (closest_qps, ray_qps) = (QUERIES as f64 / closest_s, QUERIES as f64 / ray_s);
+    if let Some(dir) = args.get(3) {
+        let near: Vec<f64> = points.iter().flat_map(|p| p.to_array()).collect();
+        std::fs::write(format!("{dir}/closest.f64"), f64_bytes(&near))?;
+        let cast: Vec<f64> = rays
+            .iter()
+            .flat_map(|(o, d)| [o.to_array(), d.to_array()])
+            .flatten()
+            .collect();
+        std::fs::write(format!("{dir}/rays.f64"), f64_bytes(&cast))?;
     }
-    let ray_qps = rays.len() as f64 / (ms(t) / 1e3);
     println!(
         "{{\"triangles\":{},\"parseMs\":{parse_ms:.1},\"buildMs\":{build_ms:.1},\"nativeMs\":{:.1},\
          \"traces\":{traces},\"crossings\":{crossings},\"nativeCrossingsPerSec\":{:.0},\
@@ -150,6 +168,22 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         crossings as f64 / (walk_s - closest_s).max(f64::MIN_POSITIVE),
     );
     Ok(())
+}
+
+/// Little-endian f64s, as tests/bench/core-fixture.ts `f64File` reads them.
+fn f64_bytes(values: &[f64]) -> Vec<u8> {
+    values.iter().flat_map(|v| v.to_le_bytes()).collect()
+}
+
+/// The least disturbed of `QUERY_ROUNDS` runs of `run` (seconds, wall time: a batch takes
+/// a few ms, finer than the CPU clock's ticks), after one untimed run.
+fn best_seconds(mut run: impl FnMut()) -> f64 {
+    run();
+    (0..QUERY_ROUNDS).fold(f64::INFINITY, |best, _| {
+        let t = Instant::now();
+        run();
+        best.min(t.elapsed().as_secs_f64())
+    })
 }
 
 /// How long the traces of `starts` took, best of `WALK_ROUNDS` (seconds), and the tracks.
