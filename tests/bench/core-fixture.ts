@@ -34,10 +34,11 @@ const NATIVE_BENCH = fileURLToPath(new URL("../../wasm-core/target/release/examp
 
 /**
  * One more run of the native bench binary on the bench organ, in a fresh process, for a
- * figure to alternate with its WASM or three.js counterpart: `--load-only` (one cold load)
- * or `--walk-only` (load once, time the walk of `traces` starts). Its JSON line.
+ * figure to alternate with its WASM or three.js counterpart: `--load-only` (one cold load),
+ * `--walk-only` (load once, time the walk of `traces` starts) or `--queries-only` (load once,
+ * time the closest points and ray casts). Its JSON line.
  */
-export function nativeRun<T>(mode: "--load-only" | "--walk-only", traces = 2000): T {
+export function nativeRun<T>(mode: "--load-only" | "--walk-only" | "--queries-only", traces = 2000): T {
   const run = spawnSync(NATIVE_BENCH, [SPHERE_PATH, String(traces), mode], { encoding: "utf8" });
   if (run.status !== 0) throw new Error(`native bench ${mode} failed: ${run.stderr}`);
   return JSON.parse(run.stdout) as T;

@@ -34,6 +34,12 @@ function bestMsSideBySide(ours: () => void, theirs: () => void): { ours: number;
   return best;
 }
 
+/** The native bench's query rates (`--queries-only`: the same queries as here, one batch each, best of 15). */
+interface NativeQueries {
+  closestQps: number;
+  raycastQps: number;
+}
+
 /** The native bench's one cold load (`--load-only`), in ms. */
 interface NativeLoad {
   triangles: number;
@@ -135,7 +141,11 @@ describe("surface figures", () => {
     // figure: inside a closed organ they are far from every face at once, the worst case.
     const nearPoints = f64File("closest.f64");
     expect(nearPoints.length).toBe(3 * QUERIES);
+    // The native queries take turns with ours (a fresh native process before, between and
+    // after ours; the best of its three), so that their ratio is measured side by side.
+    const nativeQueries = [nativeRun<NativeQueries>("--queries-only")];
     const near = closestQps(surface, bvh, nearPoints);
+    nativeQueries.push(nativeRun<NativeQueries>("--queries-only"));
     const spread = closestQps(surface, bvh, pointsIn(bbox.min, bbox.max, QUERIES));
     // Picking rays: from one model size outside, along the outward direction from the
     // centre, aimed at a random point of a random face (so every ray hits).
@@ -158,6 +168,9 @@ describe("surface figures", () => {
         }
       },
     );
+    nativeQueries.push(nativeRun<NativeQueries>("--queries-only"));
+    const nativeClosestQps = Math.max(...nativeQueries.map((q) => q.closestQps));
+    const nativeRaycastQps = Math.max(...nativeQueries.map((q) => q.raycastQps));
     const pick = pickMs(surface, geometry, rays);
     surface.free();
     expect(hitsOurs).toBe(QUERIES);
@@ -194,11 +207,10 @@ describe("surface figures", () => {
       nativeInProcessMs: Math.round(figures.nativeMs),
       nativeParseMs: Math.round(nativeLoad.parseMs),
       nativeBuildMs: Math.round(nativeLoad.buildMs),
-      // The same queries natively, one batch each as here, best of as many rounds.
-      nativeClosestQps: figures.closestQps,
-      nativeRaycastQps: figures.raycastQps,
-      closestWasmToNative: +(near.ours / figures.closestQps).toFixed(2),
-      raycastWasmToNative: +(qps(raycastMs.ours) / figures.raycastQps).toFixed(2),
+      // The same queries natively, one batch each as here, best of as many rounds, in a
+      // process of their own (no MeshBVH between its rounds to take the caches: not a ratio).
+      nativeClosestQps: Math.round(nativeClosestQps),
+      nativeRaycastQps: Math.round(nativeRaycastQps),
     };
     recordResults("surface", surfaceFigures);
     console.table(surfaceFigures);

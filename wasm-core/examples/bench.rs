@@ -4,7 +4,8 @@
 //!   cargo run --release --example bench -- MODEL.glb TRACES [OUT_DIR]
 //!
 //! With `--walk-only` for OUT_DIR, it loads once and prints only the walk's time; with
-//! `--load-only`, only the load's (one cold load).
+//! `--load-only`, only the load's (one cold load); with `--queries-only`, only the
+//! closest points' and ray casts' rates.
 //! With OUT_DIR, writes starts.f64 (the xyz of every start) and tracks.f64 (the flat
 //! tracks, as `traceMany` returns them), closest.f64 (the closest-point queries, xyz) and
 //! rays.f64 (each picking ray's origin and direction), little-endian f64, for the WASM
@@ -31,6 +32,8 @@ const QUERY_ROUNDS: usize = 15;
 const WALK_ONLY: &str = "--walk-only";
 /// Third argument: load once (a cold load: the first in this process) and stop.
 const LOAD_ONLY: &str = "--load-only";
+/// Third argument: load once and time the closest points and ray casts only.
+const QUERIES_ONLY: &str = "--queries-only";
 
 fn ms(since: Instant) -> f64 {
     since.elapsed().as_secs_f64() * 1e3
@@ -45,11 +48,16 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let bytes = std::fs::read(path)?;
     let walk_only = args.get(3).is_some_and(|a| a == WALK_ONLY);
     let load_only = args.get(3).is_some_and(|a| a == LOAD_ONLY);
+    let queries_only = args.get(3).is_some_and(|a| a == QUERIES_ONLY);
 
     // Best of ROUNDS: the machine is shared, the least disturbed round is the figure.
     let (mut parse_ms, mut build_ms, mut surface) = (f64::INFINITY, f64::INFINITY, None);
     let mut loaded = TriangleSoup::default();
-    for _ in 0..if walk_only || load_only { 1 } else { ROUNDS } {
+    for _ in 0..if walk_only || load_only || queries_only {
+        1
+    } else {
+        ROUNDS
+    } {
         let t = Instant::now();
         let soup = load::load(&bytes, &no_files, &LoadLimits::default())?;
         parse_ms = parse_ms.min(ms(t));
@@ -61,6 +69,15 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     }
     let surface = surface.ok_or("no rounds")?;
     let info = surface.info();
+    if queries_only {
+        // For tests/bench/load.figures.ts to alternate with the WASM queries.
+        let queries = Queries::timed(&surface, &loaded);
+        println!(
+            "{{\"closestQps\":{:.0},\"raycastQps\":{:.0},\"sink\":{:.3}}}",
+            queries.closest_qps, queries.ray_qps, queries.sink
+        );
+        return Ok(());
+    }
     if load_only {
         // For tests/bench/load.figures.ts to alternate with the WASM and three.js cold loads.
         println!(
@@ -110,45 +127,16 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         }
         closest_s = closest_s.min(ms(t) / 1e3);
     }
+
+    let queries = Queries::timed(&surface, &loaded);
+    let (closest_qps, ray_qps) = (queries.closest_qps, queries.ray_qps);
     if let Some(dir) = args.get(3) {
         std::fs::write(format!("{dir}/starts.f64"), f64_bytes(&starts))?;
         std::fs::write(format!("{dir}/tracks.f64"), f64_bytes(&flat))?;
-    }
-
-    // The queries tests/bench/load.figures.ts asks, ours in WASM and MeshBVH's, of these
-    // same points (written beside the starts): closest points near the surface (a random
-    // point of a random face, moved by up to ±2% of the model size per axis), picking rays
-    // from one model size outside toward a random point of a random face.
-    let points = points_near(&loaded, meters, QUERIES, 0.02 * surface.scale(), 5);
-    let centre = (DVec3::from(info.bbox.min) + DVec3::from(info.bbox.max)) * 0.5;
-    let rays: Vec<(DVec3, DVec3)> = points_near(&loaded, meters, QUERIES, 0.0, 9)
-        .into_iter()
-        .map(|target| {
-            let origin = target + (target - centre).normalize_or_zero() * surface.scale();
-            (origin, target - origin)
-        })
-        .collect();
-    // As one batch each, as the WASM figures ask them (`closestPoints`, `rayCasts`), best
-    // of as many rounds.
-    let closest_s = best_seconds(|| {
-        for point in surface.closest_points(&points) {
-            sink += surface.point_position(&point).x;
-        }
-    });
-    let ray_s = best_seconds(|| {
-        for hit in surface
-            .ray_casts(&rays, f64::INFINITY)
-            .into_iter()
-            .flatten()
-        {
-            sink += hit.distance;
-        }
-    });
-    let (closest_qps, ray_qps) = (QUERIES as f64 / closest_s, QUERIES as f64 / ray_s);
-    if let Some(dir) = args.get(3) {
-        let near: Vec<f64> = points.iter().flat_map(|p| p.to_array()).collect();
+        let near: Vec<f64> = queries.points.iter().flat_map(|p| p.to_array()).collect();
         std::fs::write(format!("{dir}/closest.f64"), f64_bytes(&near))?;
-        let cast: Vec<f64> = rays
+        let cast: Vec<f64> = queries
+            .rays
             .iter()
             .flat_map(|(o, d)| [o.to_array(), d.to_array()])
             .flatten()
@@ -160,14 +148,68 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
          \"traces\":{traces},\"crossings\":{crossings},\"nativeCrossingsPerSec\":{:.0},\
          \"nativeClosestMs\":{:.1},\"nativeWalkOnlyCrossingsPerSec\":{:.0},\
          \"nativeSidewaysCrossingsPerSec\":{sideways_per_s:.0},\
-         \"closestQps\":{closest_qps:.0},\"raycastQps\":{ray_qps:.0},\"sink\":{sink:.3}}}",
+         \"closestQps\":{closest_qps:.0},\"raycastQps\":{ray_qps:.0},\"sink\":{:.3}}}",
         info.triangles,
         parse_ms + build_ms,
         crossings as f64 / walk_s,
         closest_s * 1e3,
         crossings as f64 / (walk_s - closest_s).max(f64::MIN_POSITIVE),
+        sink + queries.sink,
     );
     Ok(())
+}
+
+/// The queries tests/bench/load.figures.ts asks, ours in WASM and MeshBVH's, of these same
+/// points (the full run writes them beside the starts): closest points near the surface (a
+/// random point of a random face, moved by up to ±2% of the model size per axis), picking
+/// rays from one model size outside toward a random point of a random face. Each timed as
+/// one batch, as the WASM figures ask them (`closestPoints`, `rayCasts`), best of as many
+/// rounds.
+struct Queries {
+    points: Vec<DVec3>,
+    rays: Vec<(DVec3, DVec3)>,
+    closest_qps: f64,
+    ray_qps: f64,
+    /// Folded from every answer, so that none is optimized away.
+    sink: f64,
+}
+
+impl Queries {
+    fn timed(surface: &Surface, loaded: &TriangleSoup) -> Queries {
+        let info = surface.info();
+        let meters = info.meters_per_unit;
+        let points = points_near(loaded, meters, QUERIES, 0.02 * surface.scale(), 5);
+        let centre = (DVec3::from(info.bbox.min) + DVec3::from(info.bbox.max)) * 0.5;
+        let rays: Vec<(DVec3, DVec3)> = points_near(loaded, meters, QUERIES, 0.0, 9)
+            .into_iter()
+            .map(|target| {
+                let origin = target + (target - centre).normalize_or_zero() * surface.scale();
+                (origin, target - origin)
+            })
+            .collect();
+        let mut sink = 0.0;
+        let closest_s = best_seconds(|| {
+            for point in surface.closest_points(&points) {
+                sink += surface.point_position(&point).x;
+            }
+        });
+        let ray_s = best_seconds(|| {
+            for hit in surface
+                .ray_casts(&rays, f64::INFINITY)
+                .into_iter()
+                .flatten()
+            {
+                sink += hit.distance;
+            }
+        });
+        Queries {
+            points,
+            rays,
+            closest_qps: QUERIES as f64 / closest_s,
+            ray_qps: QUERIES as f64 / ray_s,
+            sink,
+        }
+    }
 }
 
 /// Little-endian f64s, as tests/bench/core-fixture.ts `f64File` reads them.
