@@ -55,6 +55,7 @@ describe("demo page", () => {
     expect(await page.evaluate(({ x, y }) => window.bloodstream!.hits(x, y), first)).toBe(true);
 
     const beforeShot = await shot("e2e-0-before");
+    const hudTopBefore = await page.evaluate(() => document.getElementById("hud-column")!.getBoundingClientRect().top);
     const before = bloodPixels(beforeShot, [first]);
     // Count only new blood: dark tissue at the silhouette is blood-coloured already (the camera stays put).
     const options = { baseline: beforeShot };
@@ -117,6 +118,8 @@ describe("demo page", () => {
     expect(layout.event).toMatch(/^cut \d: the blood /);
     expect(layout.textRight).toBeLessThanOrEqual(layout.panelLeft);
     expect(layout.hudTop).toBeGreaterThanOrEqual(layout.barBottom);
+    // The event has its line in the bar before it comes: the HUD stays where it was.
+    expect(layout.hudTop).toBe(hudTopBefore);
 
     const stats = await page.evaluate(() => window.bloodstream!.stats());
     console.log("stats", stats);
