@@ -26,8 +26,6 @@ export interface NativeFigures {
   traces: number;
   crossings: number;
   nativeCrossingsPerSec: number;
-  closestQps: number;
-  raycastQps: number;
 }
 
 const NATIVE_BENCH = fileURLToPath(new URL("../../wasm-core/target/release/examples/bench", import.meta.url));

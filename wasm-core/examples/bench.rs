@@ -71,10 +71,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let info = surface.info();
     if queries_only {
         // For tests/bench/load.figures.ts to alternate with the WASM queries.
-        let queries = Queries::timed(&surface, &loaded);
+        let (closest_qps, ray_qps, sink) = Queries::new(&surface, &loaded).rates(&surface);
         println!(
-            "{{\"closestQps\":{:.0},\"raycastQps\":{:.0},\"sink\":{:.3}}}",
-            queries.closest_qps, queries.ray_qps, queries.sink
+            "{{\"closestQps\":{closest_qps:.0},\"raycastQps\":{ray_qps:.0},\"sink\":{sink:.3}}}"
         );
         return Ok(());
     }
@@ -128,11 +127,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         closest_s = closest_s.min(ms(t) / 1e3);
     }
 
-    let queries = Queries::timed(&surface, &loaded);
-    let (closest_qps, ray_qps) = (queries.closest_qps, queries.ray_qps);
     if let Some(dir) = args.get(3) {
         std::fs::write(format!("{dir}/starts.f64"), f64_bytes(&starts))?;
         std::fs::write(format!("{dir}/tracks.f64"), f64_bytes(&flat))?;
+        // The queries' inputs only: their rates are `--queries-only`'s, taking turns with ours.
+        let queries = Queries::new(&surface, &loaded);
         let near: Vec<f64> = queries.points.iter().flat_map(|p| p.to_array()).collect();
         std::fs::write(format!("{dir}/closest.f64"), f64_bytes(&near))?;
         let cast: Vec<f64> = queries
@@ -148,13 +147,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
          \"traces\":{traces},\"crossings\":{crossings},\"nativeCrossingsPerSec\":{:.0},\
          \"nativeClosestMs\":{:.1},\"nativeWalkOnlyCrossingsPerSec\":{:.0},\
          \"nativeSidewaysCrossingsPerSec\":{sideways_per_s:.0},\
-         \"closestQps\":{closest_qps:.0},\"raycastQps\":{ray_qps:.0},\"sink\":{:.3}}}",
+         \"sink\":{sink:.3}}}",
         info.triangles,
         parse_ms + build_ms,
         crossings as f64 / walk_s,
         closest_s * 1e3,
         crossings as f64 / (walk_s - closest_s).max(f64::MIN_POSITIVE),
-        sink + queries.sink,
     );
     Ok(())
 }
@@ -162,53 +160,48 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
 /// The queries tests/bench/load.figures.ts asks, ours in WASM and MeshBVH's, of these same
 /// points (the full run writes them beside the starts): closest points near the surface (a
 /// random point of a random face, moved by up to ±2% of the model size per axis), picking
-/// rays from one model size outside toward a random point of a random face. Each timed as
-/// one batch, as the WASM figures ask them (`closestPoints`, `rayCasts`), best of as many
-/// rounds.
+/// rays from one model size outside toward a random point of a random face.
 struct Queries {
     points: Vec<DVec3>,
     rays: Vec<(DVec3, DVec3)>,
-    closest_qps: f64,
-    ray_qps: f64,
-    /// Folded from every answer, so that none is optimized away.
-    sink: f64,
 }
 
 impl Queries {
-    fn timed(surface: &Surface, loaded: &TriangleSoup) -> Queries {
+    fn new(surface: &Surface, loaded: &TriangleSoup) -> Queries {
         let info = surface.info();
         let meters = info.meters_per_unit;
         let points = points_near(loaded, meters, QUERIES, 0.02 * surface.scale(), 5);
         let centre = (DVec3::from(info.bbox.min) + DVec3::from(info.bbox.max)) * 0.5;
-        let rays: Vec<(DVec3, DVec3)> = points_near(loaded, meters, QUERIES, 0.0, 9)
+        let rays = points_near(loaded, meters, QUERIES, 0.0, 9)
             .into_iter()
             .map(|target| {
                 let origin = target + (target - centre).normalize_or_zero() * surface.scale();
                 (origin, target - origin)
             })
             .collect();
+        Queries { points, rays }
+    }
+
+    /// Closest points and ray casts a second, each timed as one batch, as the WASM figures
+    /// ask them (`closestPoints`, `rayCasts`), best of as many rounds; and a sum folded
+    /// from every answer, so that none is optimized away.
+    fn rates(&self, surface: &Surface) -> (f64, f64, f64) {
         let mut sink = 0.0;
         let closest_s = best_seconds(|| {
-            for point in surface.closest_points(&points) {
+            for point in surface.closest_points(&self.points) {
                 sink += surface.point_position(&point).x;
             }
         });
         let ray_s = best_seconds(|| {
             for hit in surface
-                .ray_casts(&rays, f64::INFINITY)
+                .ray_casts(&self.rays, f64::INFINITY)
                 .into_iter()
                 .flatten()
             {
                 sink += hit.distance;
             }
         });
-        Queries {
-            points,
-            rays,
-            closest_qps: QUERIES as f64 / closest_s,
-            ray_qps: QUERIES as f64 / ray_s,
-            sink,
-        }
+        (QUERIES as f64 / closest_s, QUERIES as f64 / ray_s, sink)
     }
 }
 
