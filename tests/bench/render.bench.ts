@@ -15,7 +15,7 @@ import { MeshBuffers, polygonize } from "../../web/src/render/polygonize.js";
 import { heightField } from "../meshes.js";
 import { BaselineBleedingView } from "./baseline/BleedingView.js";
 import { recordResults } from "./results.js";
-import { cpuMs } from "./timing.js";
+import { cpuMs, mainThreadMs } from "./timing.js";
 
 await initNode();
 
@@ -323,7 +323,7 @@ describe("2,000 balls: ours vs the naive one-grid three.js MarchingCubes", () =>
 });
 
 /** Catching up: 20 s of five fronts' blood reaches the view in one update (the core stepped elsewhere). */
-const catchUp = { balls: 0, updates: 0, longestMs: 0 };
+const catchUp = { balls: 0, updates: 0, longestMs: 0, longestProcessCpuMs: 0 };
 describe("catching up: 20 s of 5 fronts' blood at once, drawn within the frame budget", () => {
   let g: Groove | null = null;
   bench(
@@ -332,15 +332,20 @@ describe("catching up: 20 s of 5 fronts' blood at once, drawn within the frame b
       const view = g!.view as BleedingView;
       g!.bleeding.step(20);
       let updates = 0;
-      let longest = 0;
+      let [longest, longestProcessCpu] = [0, 0];
       do {
-        longest = Math.max(
-          longest,
-          cpuMs(() => view.update(FRAME)),
-        );
+        // What blocks the page is the main thread's time (see `mainThreadMs`).
+        const { ms, processCpuMs } = mainThreadMs(() => view.update(FRAME));
+        longest = Math.max(longest, ms);
+        longestProcessCpu = Math.max(longestProcessCpu, processCpuMs);
         updates++;
       } while ((view.backlog().queued > 0 || view.backlog().pendingTiles > 0) && updates < 10000);
-      Object.assign(catchUp, { balls: view.stats().balls, updates, longestMs: longest });
+      Object.assign(catchUp, {
+        balls: view.stats().balls,
+        updates,
+        longestMs: longest,
+        longestProcessCpuMs: longestProcessCpu,
+      });
     },
     {
       time: 0,
@@ -383,6 +388,7 @@ afterAll(() => {
     catchUpBalls: catchUp.balls,
     catchUpUpdates: catchUp.updates,
     catchUpLongestUpdateMs: round(catchUp.longestMs, 1),
+    catchUpLongestUpdateProcessCpuMs: round(catchUp.longestProcessCpuMs, 1),
   };
   if (Object.values(values).some((v) => typeof v === "number" && !Number.isFinite(v))) {
     console.warn("frame bench: some figures are missing (a filtered run?); results.json not updated", values);

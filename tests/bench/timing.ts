@@ -16,3 +16,17 @@ export function cpuMs(run: () => void): number {
   const used = process.cpuUsage(t0);
   return (used.user + used.system) / 1000;
 }
+
+/**
+ * An upper bound of the main thread's own ms in `run`: process CPU time also counts V8's
+ * helper threads (concurrent GC marking, background JIT compiles, which do not block the
+ * page: a catch-up update measured 66 ms of process CPU in 34 ms of wall time), and wall
+ * time counts what other processes took; the main thread's own time is at most either.
+ */
+export function mainThreadMs(run: () => void): { ms: number; processCpuMs: number } {
+  const [t0, c0] = [performance.now(), process.cpuUsage()];
+  run();
+  const used = process.cpuUsage(c0);
+  const processCpuMs = (used.user + used.system) / 1000;
+  return { ms: Math.min(performance.now() - t0, processCpuMs), processCpuMs };
+}

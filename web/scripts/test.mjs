@@ -52,10 +52,16 @@ const vitest = (config) => runCounted(npmBin("vitest"), ["run", "--config", join
 const stages = [
   ["build", () => (ensureBuilt(), buildSite())],
   ["cargo fmt", () => run("cargo", ["fmt", "--check"], { cwd: CORE })],
-  ["cargo clippy", () => run("cargo", ["clippy", "--all-targets", "--", "-D", "warnings"], { cwd: CORE })],
+  [
+    "cargo clippy (native, and the WASM build's SIMD code)",
+    () => {
+      run("cargo", ["clippy", "--all-targets", "--", "-D", "warnings"], { cwd: CORE });
+      run("cargo", ["clippy", "--lib", "--target", "wasm32-unknown-unknown", "--", "-D", "warnings"], { cwd: CORE });
+    },
+  ],
   ["cargo test", () => runCounted("cargo", ["test"], { cwd: CORE })],
   ["tsc", () => run(npmBin("tsc"), ["--noEmit", "-p", join(ROOT, "tsconfig.json")])],
-  ["prettier", () => run(npmBin("prettier"), ["--check", "web", "tests"])],
+  ["prettier", () => run(npmBin("prettier"), ["--check", "web", "tests", "README.md"])],
   ["vitest (node)", () => vitest(["vitest.config.ts"])],
   ["chromium", () => ensureChromium()],
   ["vitest (e2e)", () => vitest(["e2e", "vitest.config.ts"])],

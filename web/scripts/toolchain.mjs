@@ -75,10 +75,11 @@ const WASM_OPT_FEATURES = [
   "--enable-mutable-globals",
   "--enable-reference-types",
   "--enable-multivalue",
+  "--enable-simd",
 ];
 
 function buildWasm() {
-  const inputs = [join(CORE, "src"), join(CORE, "Cargo.toml"), join(CORE, "Cargo.lock")];
+  const inputs = [join(CORE, "src"), join(CORE, "Cargo.toml"), join(CORE, "Cargo.lock"), join(CORE, ".cargo")];
   if (!isStale(WASM_OUT, inputs)) return;
   run("cargo", ["build", "--release", "--lib", "--target", WASM_TARGET], { cwd: CORE });
   const built = join(CORE, "target", WASM_TARGET, "release", "bloodstream_core.wasm");

@@ -5,6 +5,7 @@ use glam::DVec3;
 
 #[cfg(test)]
 mod brute;
+mod distance;
 mod leaf;
 mod raw;
 
@@ -60,6 +61,13 @@ impl Node {
         first: u32::MAX,
         count: 0,
     };
+
+    /// The f32 box as stored: its lower and upper corners (the SIMD slab test).
+    #[cfg(target_feature = "simd128")]
+    #[inline(always)]
+    pub(crate) fn bounds(&self) -> [[f32; 3]; 2] {
+        [self.lo, self.hi]
+    }
 
     pub(crate) fn min(&self) -> DVec3 {
         DVec3::from_array(self.lo.map(f64::from))
@@ -353,11 +361,11 @@ impl Bvh {
                 continue;
             }
             if count == 0 {
-                let Some([a, b]) = self.pair(first) else {
+                let Some(pair) = self.pair(first) else {
                     continue;
                 };
-                let da = box_distance_squared(p, a.min(), a.max());
-                let db = box_distance_squared(p, b.min(), b.max());
+                let [da, db] = distance::pair_distances(p, pair);
+                let [a, b] = pair;
                 // The nearer is pushed last, popped first; the farther only if it can still win.
                 let (near, far) = if da < db {
                     ((a, da), (b, db))
@@ -491,11 +499,6 @@ fn beyond_an_edge(
             h2 * ee + w * w > (best * (1.0 + 1e-6) + 1e-20 * ee) * nn * ee
         }
     })
-}
-
-fn box_distance_squared(p: DVec3, min: DVec3, max: DVec3) -> f64 {
-    let d = super::upper(super::upper(min - p, DVec3::ZERO), p - max);
-    d.length_squared()
 }
 
 #[cfg(test)]

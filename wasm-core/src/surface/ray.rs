@@ -1,9 +1,12 @@
 //! Ray casts against the surface through its BVH: where a falling drop lands,
 //! what a click picks. Exact Möller–Trumbore per triangle, slab tests per box.
 
-use super::bvh::{Bvh, Node, ROOT};
+mod slab;
+
+use super::bvh::{Bvh, ROOT};
 use super::{Surface, SurfacePoint};
 use glam::{BVec3, DVec3};
+use slab::Slabs;
 
 /// The first surface point a ray meets, and how far along it (in ray lengths).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -65,7 +68,7 @@ impl Bvh {
         (origin, direction, inverse, max_t): (DVec3, DVec3, DVec3, f64),
         positions: &[DVec3],
     ) -> Option<(u32, f64, DVec3)> {
-        let backward = BVec3::new(X, Y, Z);
+        let slabs = Slabs::new(origin, inverse, BVec3::new(X, Y, Z));
         let mut best: Option<(u32, f64, DVec3)> = None;
         // (node, where the ray enters its box): nearer boxes are visited first, so
         // the first hits found cut off the boxes behind them. A fixed array, no
@@ -78,13 +81,11 @@ impl Bvh {
                 continue;
             }
             if count == 0 {
-                let Some([a, b]) = self.pair(first) else {
+                let Some(pair) = self.pair(first) else {
                     continue;
                 };
-                let entry =
-                    |n: &Node| slab_entry(origin, inverse, backward, n.min(), n.max(), limit);
-                let (ea, eb) = (entry(a), entry(b));
-                let (a, b) = ((a.first, a.count), (b.first, b.count));
+                let [ea, eb] = slabs.entries(pair, limit);
+                let [a, b] = pair.map(|n| (n.first, n.count));
                 match (ea, eb) {
                     (Some(ta), Some(tb)) if ta <= tb => {
                         stack.push(b, tb);
@@ -149,32 +150,6 @@ impl Stack {
         self.len = self.len.checked_sub(1)?;
         self.items.get(self.len).copied()
     }
-}
-
-/// Where the ray enters the box, if it meets it for some t in [0, limit]. Per
-/// axis the slab's near side is picked by the direction's sign (`backward`), so
-/// no swap per box; an axis whose slab gives NaN (0 · ∞: the ray runs in a face
-/// of the box) does not constrain, as a NaN fails both comparisons (the same
-/// answers as testing for it). Comparisons, not f64::min/max (libm calls in WASM).
-#[inline]
-fn slab_entry(
-    origin: DVec3,
-    inverse: DVec3,
-    backward: BVec3,
-    min: DVec3,
-    max: DVec3,
-    limit: f64,
-) -> Option<f64> {
-    let near_side = DVec3::select(backward, max, min);
-    let far_side = DVec3::select(backward, min, max);
-    let a = (near_side - origin) * inverse;
-    let b = (far_side - origin) * inverse;
-    // Written out, axis by axis: each a select (a maximum or minimum instruction).
-    let later = |t: f64, near: f64| if t > near { t } else { near };
-    let sooner = |t: f64, far: f64| if t < far { t } else { far };
-    let near = later(a.z, later(a.y, later(a.x, 0.0)));
-    let far = sooner(b.z, sooner(b.y, sooner(b.x, limit)));
-    (near <= far).then_some(near)
 }
 
 /// Möller–Trumbore: t > 0 and the barycentrics of the hit, either side of the face.
