@@ -10,6 +10,7 @@ import { initNode, Surface } from "../../web/src/core/node.js";
 import { f64File, native, nativeRun, SPHERE_PATH, sphereBytes, threeStack } from "./core-fixture.js";
 import { timeMs } from "./timing.js";
 import { recordResults } from "./results.js";
+import { lcg } from "../random.js";
 
 const COLD = fileURLToPath(new URL("./load-cold.mjs", import.meta.url));
 const QUERIES = 2000;
@@ -50,12 +51,6 @@ interface NativeLoad {
 
 function cold(which: "ours" | "three"): { triangles: number; loadMs: number; initMs?: number; peakBytes?: number } {
   return JSON.parse(execFileSync(process.execPath, [COLD, which, SPHERE_PATH], { encoding: "utf8" }));
-}
-
-/** A deterministic generator in [0, 1) (exact integer LCG). */
-function lcg(seed: number): () => number {
-  let s = seed;
-  return () => (s = (Math.imul(s, 1103515245) + 12345) >>> 1) / 2 ** 31;
 }
 
 /** Picks timed against three.js's Raycaster on the drawn mesh (no BVH: every triangle tested). */

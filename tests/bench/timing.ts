@@ -9,12 +9,17 @@ export function timeMs(run: () => void): number {
   return performance.now() - t0;
 }
 
+/** CPU ms (user + system) of this process since `start` (a `process.cpuUsage()`). */
+function cpuMsSince(start: NodeJS.CpuUsage): number {
+  const used = process.cpuUsage(start);
+  return (used.user + used.system) / 1000;
+}
+
 /** CPU ms (user + system) that `run` takes. */
 export function cpuMs(run: () => void): number {
   const t0 = process.cpuUsage();
   run();
-  const used = process.cpuUsage(t0);
-  return (used.user + used.system) / 1000;
+  return cpuMsSince(t0);
 }
 
 /**
@@ -26,7 +31,6 @@ export function cpuMs(run: () => void): number {
 export function mainThreadMs(run: () => void): { ms: number; processCpuMs: number } {
   const [t0, c0] = [performance.now(), process.cpuUsage()];
   run();
-  const used = process.cpuUsage(c0);
-  const processCpuMs = (used.user + used.system) / 1000;
+  const processCpuMs = cpuMsSince(c0);
   return { ms: Math.min(performance.now() - t0, processCpuMs), processCpuMs };
 }

@@ -5,21 +5,15 @@
 import { readFileSync } from "node:fs";
 import { fileURLToPath } from "node:url";
 import * as THREE from "three";
-import { beforeAll, describe, expect, it } from "vitest";
+import { afterAll, beforeAll, describe, expect, it } from "vitest";
 import { initNode, Surface } from "../../web/src/core/node.js";
+import { lcg } from "../random.js";
 
 const ORGAN = fileURLToPath(new URL("../../public/organ.glb", import.meta.url));
 const QUERIES = 120;
 
-beforeAll(initNode);
-
-/** A deterministic generator in [0, 1) (exact integer LCG). */
-function lcg(seed: number): () => number {
-  let s = seed;
-  return () => (s = (Math.imul(s, 1103515245) + 12345) >>> 1) / 2 ** 31;
-}
-
-function organ() {
+/** The default organ, and its faces as three.js triangles (the reference every query is checked against). */
+function loadOrgan() {
   const surface = Surface.fromBytes(readFileSync(ORGAN));
   const { positions, indices } = surface.mesh();
   const corner = (f: number, c: number) => new THREE.Vector3().fromArray(positions, 3 * indices[3 * f + c]);
@@ -42,9 +36,18 @@ function onSurface(triangles: THREE.Triangle[], next: () => number): THREE.Vecto
     .addScaledVector(t.c, v);
 }
 
+let organ: ReturnType<typeof loadOrgan>;
+
+beforeAll(async () => {
+  await initNode();
+  organ = loadOrgan();
+});
+
+afterAll(() => organ?.surface.free());
+
 describe("queries against every face", () => {
   it("closestPoints finds the nearest face's distance, near the surface and anywhere in the box", () => {
-    const { surface, triangles, box, size } = organ();
+    const { surface, triangles, box, size } = organ;
     const next = lcg(7);
     const points: THREE.Vector3[] = [];
     for (let i = 0; i < QUERIES; i++) {
@@ -67,13 +70,13 @@ describe("queries against every face", () => {
       checked++;
     });
     expect(checked).toBe(QUERIES + QUERIES / 4);
-    surface.free();
   });
 
   it("rayCasts finds the first face along each ray, and misses where every face is missed", () => {
-    const { surface, triangles, box, size } = organ();
+    const { surface, triangles, box, size } = organ;
     const next = lcg(11);
     const centre = box.getCenter(new THREE.Vector3());
+    const span = box.getSize(new THREE.Vector3());
     const rays: THREE.Ray[] = [];
     for (let i = 0; i < QUERIES; i++) {
       // Picking rays from one model size outside toward a point on the organ, and rays in
@@ -82,7 +85,7 @@ describe("queries against every face", () => {
       const origin =
         i % 2 === 0
           ? target.clone().addScaledVector(target.clone().sub(centre).normalize(), size)
-          : new THREE.Vector3(next(), next(), next()).multiply(box.getSize(new THREE.Vector3())).add(box.min);
+          : new THREE.Vector3(next(), next(), next()).multiply(span).add(box.min);
       const direction =
         i % 2 === 0 ? target.clone().sub(origin) : new THREE.Vector3(next() - 0.5, next() - 0.5, next() - 0.5);
       rays.push(new THREE.Ray(origin, direction));
@@ -110,6 +113,5 @@ describe("queries against every face", () => {
     });
     expect(hit).toBeGreaterThan(QUERIES / 2);
     expect(missed).toBeGreaterThan(0);
-    surface.free();
   });
 });

@@ -6,6 +6,8 @@ use glam::DVec3;
 #[cfg(test)]
 mod brute;
 mod distance;
+#[cfg(target_feature = "simd128")]
+pub(crate) mod lanes;
 mod leaf;
 mod raw;
 
@@ -61,13 +63,6 @@ impl Node {
         first: u32::MAX,
         count: 0,
     };
-
-    /// The f32 box as stored: its lower and upper corners (the SIMD slab test).
-    #[cfg(target_feature = "simd128")]
-    #[inline(always)]
-    pub(crate) fn bounds(&self) -> [[f32; 3]; 2] {
-        [self.lo, self.hi]
-    }
 
     pub(crate) fn min(&self) -> DVec3 {
         DVec3::from_array(self.lo.map(f64::from))

@@ -31,17 +31,15 @@ impl Slabs {
             #[cfg(not(target_feature = "simd128"))]
             inverse,
             #[cfg(target_feature = "simd128")]
-            lanes: {
+            lanes: [
+                (origin.x, inverse.x),
+                (origin.y, inverse.y),
+                (origin.z, inverse.z),
+            ]
+            .map(|(o, i)| {
                 use core::arch::wasm32::f64x2_splat;
-                let (o, i) = (origin.to_array(), inverse.to_array());
-                [0, 1, 2].map(|k| {
-                    let (o, i) = (o.get(k), i.get(k));
-                    (
-                        f64x2_splat(o.copied().unwrap_or_default()),
-                        f64x2_splat(i.copied().unwrap_or_default()),
-                    )
-                })
-            },
+                (f64x2_splat(o), f64x2_splat(i))
+            }),
             backward,
         }
     }
@@ -72,21 +70,14 @@ impl Slabs {
     /// `entries`, the two boxes in the two lanes.
     #[cfg(target_feature = "simd128")]
     #[inline(always)]
-    pub(super) fn entries(&self, [a, b]: &[Node; 2], limit: f64) -> [Option<f64>; 2] {
+    pub(super) fn entries(&self, pair: &[Node; 2], limit: f64) -> [Option<f64>; 2] {
         use core::arch::wasm32::*;
-        let ([a_lo, a_hi], [b_lo, b_hi]) = (a.bounds(), b.bounds());
         let mut near = f64x2_splat(0.0);
         let mut far = f64x2_splat(limit);
         let sides = [self.backward.x, self.backward.y, self.backward.z];
-        for ((((&a_lo, &a_hi), (&b_lo, &b_hi)), &(origin, inverse)), backward) in a_lo
-            .iter()
-            .zip(&a_hi)
-            .zip(b_lo.iter().zip(&b_hi))
-            .zip(&self.lanes)
-            .zip(sides)
+        let boxes = crate::surface::bvh::lanes::pair_lanes(pair);
+        for ((&(lo, hi), &(origin, inverse)), backward) in boxes.iter().zip(&self.lanes).zip(sides)
         {
-            let lo = f64x2(f64::from(a_lo), f64::from(b_lo));
-            let hi = f64x2(f64::from(a_hi), f64::from(b_hi));
             let (near_side, far_side) = if backward { (hi, lo) } else { (lo, hi) };
             let t_near = f64x2_mul(f64x2_sub(near_side, origin), inverse);
             let t_far = f64x2_mul(f64x2_sub(far_side, origin), inverse);
