@@ -9,5 +9,9 @@ export default defineConfig({
     include: ["tests/**/*.test.ts"],
     exclude: ["tests/e2e/**", "tests/package/**", "**/node_modules/**"],
     environment: "node",
+    // A limit for a hang, not a measure of speed (that is `npm run bench`): tests that spawn
+    // the CLI took 30 s a file on a slow host, past vitest's 5 s default.
+    testTimeout: 60_000,
+    hookTimeout: 60_000,
   },
 });

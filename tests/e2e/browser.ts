@@ -22,6 +22,9 @@ export const CHROMIUM_ARGS = [
   "--enable-unsafe-swiftshader",
 ];
 
+/** How long an action or a navigation may wait (ms) unless a test says otherwise. */
+const ACTION_TIMEOUT = 180_000;
+
 /** Something the page reported that a test did not ask for. */
 export interface Problem {
   kind: "console error" | "page error" | "http error";
@@ -68,6 +71,11 @@ export async function launch(viewport = { width: 960, height: 640 }): Promise<Br
     viewport,
     deviceScaleFactor: 1,
   });
+  // Every action and navigation waits on a frame of software WebGL, a second or more each, and
+  // far more on a loaded machine: Playwright's 30 s defaults ran out on a slow host (a
+  // `goto`, a file input). A wait's limit is for a hang, not a measure of speed.
+  context.setDefaultTimeout(ACTION_TIMEOUT);
+  context.setDefaultNavigationTimeout(ACTION_TIMEOUT);
   const page = context.pages()[0] ?? (await context.newPage());
   const problems: Problem[] = [];
   page.on("console", (m) => {

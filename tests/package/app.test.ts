@@ -99,7 +99,7 @@ describe("a host's vite app, under a strict CSP", () => {
       const at = await organPoint(page, id);
       expect(at, `a point on #${id}'s organ`).not.toBeNull();
       await page.mouse.click(at!.x, at!.y);
-      await page.waitForFunction((id) => window.host.organ(id).sourceCount === 1, id, { timeout: 30_000 });
+      await page.waitForFunction((id) => window.host.organ(id).sourceCount === 1, id, { timeout: 120_000 });
     }
     for (const id of ["glb", "obj"]) {
       await page.waitForFunction((id) => (window.host.organ(id).stats()?.balls ?? 0) >= 12, id, { timeout: 120_000 });
@@ -150,7 +150,7 @@ describe("a host's vite app, under a strict CSP", () => {
 
   it("shows a missing and a too-large model's errors in their own elements, as error events", async () => {
     await page.waitForFunction(() => window.host.organ("missing").error && window.host.organ("huge").error, null, {
-      timeout: 30_000,
+      timeout: 120_000,
     });
     const missing = await page.evaluate(() => window.host.organ("missing").error);
     const huge = await page.evaluate(() => window.host.organ("huge").error);
@@ -171,7 +171,7 @@ describe("a host's vite app, under a strict CSP", () => {
     const before = await balls("glb");
     const at = (await organPoint(page, "glb"))!;
     await page.mouse.click(at.x, at.y); // where the first cut bled: beside it the CT liver may hang
-    await page.waitForFunction(() => window.host.organ("glb").sourceCount === 2, null, { timeout: 30_000 });
+    await page.waitForFunction(() => window.host.organ("glb").sourceCount === 2, null, { timeout: 120_000 });
     await page.waitForFunction((n) => (window.host.organ("glb").stats()?.balls ?? 0) > n + 3, before, {
       timeout: 60_000,
     });

@@ -52,7 +52,7 @@ describe("100 create / cut / remove cycles", () => {
     // An organ leaked per cycle would be ≥ 0.5 MB each: 45 MB over the last 90 cycles.
     expect(last.wasm).toBeLessThanOrEqual(warm.wasm + 1024 * 1024);
     expect(await page.evaluate(() => window.liveWebglContexts())).toBe(1);
-    await page.waitForFunction(() => window.liveWebglContexts() === 0, null, { timeout: 10_000 });
+    await page.waitForFunction(() => window.liveWebglContexts() === 0, null, { timeout: 60_000 });
     expect(await page.evaluate(() => window.cspViolations)).toEqual([]);
     expect(browser.problems).toEqual([]);
   });

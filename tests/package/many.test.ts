@@ -81,7 +81,7 @@ describe("twenty elements on a plain page with an import map", () => {
       expect(at, `a point on #${id}'s organ`).not.toBeNull();
       await page.mouse.click(at!.x, at!.y);
       await page.waitForFunction((id) => (document.getElementById(id) as Organ).sourceCount === 1, id, {
-        timeout: 30_000,
+        timeout: 120_000,
       });
       await page.waitForFunction((id) => ((document.getElementById(id) as Organ).stats()?.balls ?? 0) >= 3, id, {
         timeout: 60_000,
