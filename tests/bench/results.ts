@@ -12,14 +12,18 @@ export const RESULTS_PATH = join(dirname(fileURLToPath(import.meta.url)), "..", 
 
 type Section = Record<string, unknown>;
 
-/** The CPU's cache sizes (Linux's sysfs, e.g. "L2 2048K, L3 491520K"), or "" where unknown. */
+const CPU0_CACHES = "/sys/devices/system/cpu/cpu0/cache";
+
+/** The CPU's data cache sizes (Linux's sysfs, e.g. "L1 48K, L2 2048K, L3 491520K"), or "" where unknown. */
 function cacheSizes(): string {
   const sizes: string[] = [];
-  for (let i = 0; i < 8; i++) {
-    const dir = `/sys/devices/system/cpu/cpu0/cache/index${i}`;
-    if (!existsSync(dir)) break;
-    const read = (name: string) => readFileSync(join(dir, name), "utf8").trim();
-    if (read("type") !== "Instruction") sizes.push(`L${read("level")} ${read("size")}`);
+  try {
+    for (let i = 0; existsSync(join(CPU0_CACHES, `index${i}`)); i++) {
+      const read = (name: string) => readFileSync(join(CPU0_CACHES, `index${i}`, name), "utf8").trim();
+      if (read("type") !== "Instruction") sizes.push(`L${read("level")} ${read("size")}`);
+    }
+  } catch {
+    return ""; // another layout: the host is described without its caches
   }
   return sizes.join(", ");
 }
