@@ -22,8 +22,8 @@ export const CHROMIUM_ARGS = [
   "--enable-unsafe-swiftshader",
 ];
 
-/** How long an action or a navigation may wait (ms) unless a test says otherwise. */
-const ACTION_TIMEOUT = 180_000;
+/** How long an action, a navigation or a `waitForFunction` may wait (ms) unless a test says otherwise. */
+const ACTION_TIMEOUT = 120_000;
 
 /** Something the page reported that a test did not ask for. */
 export interface Problem {

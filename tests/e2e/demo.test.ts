@@ -61,7 +61,7 @@ describe("demo page", () => {
     const options = { baseline: beforeShot };
     const programsBefore = await page.evaluate(() => window.bloodstream!.shaderPrograms());
     await page.mouse.click(first.x, first.y);
-    await page.waitForFunction(() => window.bloodstream!.sourceCount() === 1, null, { timeout: 120_000 });
+    await page.waitForFunction(() => window.bloodstream!.sourceCount() === 1);
 
     await bleedFor(0.3);
     const early = bloodPixels(await shot("e2e-1-early"), [first], options);
@@ -92,7 +92,7 @@ describe("demo page", () => {
     expect(second).toBeDefined();
     const beforeSecond = bloodPixels(await shot("e2e-3-before-second"), [second], options);
     await page.mouse.click(second.x, second.y);
-    await page.waitForFunction(() => window.bloodstream!.sourceCount() === 2, null, { timeout: 120_000 });
+    await page.waitForFunction(() => window.bloodstream!.sourceCount() === 2);
     await bleedFor(0.7);
     const after = bloodPixels(await shot("e2e-4-two-streams"), [first, second], options);
     console.log("second stream", { beforeSecond, after });
@@ -144,7 +144,7 @@ describe("demo page", () => {
       mimeType: "model/gltf-binary",
       buffer: Buffer.from("nope"),
     });
-    await page.waitForFunction(() => window.bloodstream!.error !== null, null, { timeout: 120_000 });
+    await page.waitForFunction(() => window.bloodstream!.error !== null);
     const message = await page.locator("#error").textContent();
     expect(message).toContain("broken.glb");
     expect(await page.locator("#error").isVisible()).toBe(true);
@@ -175,7 +175,7 @@ describe("demo page", () => {
     expect(cut).not.toBeNull();
     const before = await shot("e2e-6-mm-before");
     await page.mouse.click(cut!.x, cut!.y);
-    await page.waitForFunction(() => window.bloodstream!.sourceCount() === 1, null, { timeout: 120_000 });
+    await page.waitForFunction(() => window.bloodstream!.sourceCount() === 1);
     // 2 mm balls every 0.5 mm, as on an organ in meters: wait for 6 mm of track.
     await page.waitForFunction(() => window.bloodstream!.stats().balls >= 12, null, { timeout: 90_000 });
     const blood = bloodPixels(await shot("e2e-7-mm-blood"), [cut!], { baseline: before });

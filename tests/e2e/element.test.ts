@@ -82,7 +82,7 @@ describe("element page", () => {
     // Count only what changed in the element's box (the camera stays put until the drag below).
     const options = { region: box, baseline: beforeShot };
     await page.mouse.click(middle.x, middle.y);
-    await page.waitForFunction(() => window.organ("organ").sourceCount === 1, null, { timeout: 120_000 });
+    await page.waitForFunction(() => window.organ("organ").sourceCount === 1);
 
     // Wait for the blood to get somewhere, not for a time: software WebGL runs at a few fps
     // and the view never steps more than 1/20 s per frame. One ball is laid every 0.5 mm.
@@ -129,7 +129,7 @@ describe("element page", () => {
 
   it("shows a readable error in the element with a bad src, and sends it as an event", async () => {
     await page.locator("#broken").scrollIntoViewIfNeeded(); // it loads once on screen
-    await page.waitForFunction(() => window.organ("broken").error !== null, null, { timeout: 120_000 });
+    await page.waitForFunction(() => window.organ("broken").error !== null);
     const message = `could not load ${BAD_SRC}: could not fetch ${inject("baseUrl")}${BAD_SRC}: HTTP 404`;
     const shown = page.locator("#broken").locator(".error"); // inside its (open) shadow root
     expect(await shown.textContent()).toBe(message);

@@ -68,8 +68,9 @@ describe("exercise: pulsing arterial bleed", () => {
     // Four logged steps a frame: software WebGL draws about one frame a second.
     await page.evaluate(() => window.bloodstream!.look.fastForward(4));
     // A click waits for the page's next frame: seconds each under software WebGL, far more
-    // on a loaded machine (a fresh clone's run here once missed Playwright's 30 s default).
-    await page.locator("#intro button").click({ timeout: 120_000 });
+    // on a loaded machine (a fresh clone's run here once missed Playwright's 30 s default;
+    // `launch` now gives every action 120 s).
+    await page.locator("#intro button").click();
     const s = await state();
     expect(s.running).toBe(true);
     expect(s.wounds).toHaveLength(1);

@@ -140,7 +140,7 @@ describe("the look of blood on the liver", () => {
     // A venous bleed (8 mL/min): a rivulet wide enough on screen (about 2.5 mm) to judge its colour inside the edge.
     await page.evaluate(() => window.bloodstream!.look.bleed("venous"));
     await page.mouse.click(cut.x, cut.y);
-    await page.waitForFunction(() => window.bloodstream!.sourceCount() === 1, null, { timeout: 120_000 });
+    await page.waitForFunction(() => window.bloodstream!.sourceCount() === 1);
     await bleedUntil(5);
     await shot("2-fresh-cut-5s");
     await bleedUntil(30);

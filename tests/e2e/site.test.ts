@@ -51,7 +51,7 @@ const error = () => browser.page.locator("#error span").textContent();
 describe("the built demo site", () => {
   it("works from a folder deep inside a server", async () => {
     await browser.page.goto(place("whole", () => false));
-    await browser.page.waitForFunction(() => window.bloodstream?.ready === true, null, { timeout: 120_000 });
+    await browser.page.waitForFunction(() => window.bloodstream?.ready === true);
     expect(server.requests.filter((r) => r.status !== 200)).toEqual([]);
     expect(server.requests.every((r) => r.path.startsWith("/a/b/whole/"))).toBe(true);
   });

@@ -80,9 +80,7 @@ describe("a host's vite app, under a strict CSP", () => {
   });
 
   it("shows both organs with the units it read them in", async () => {
-    await page.waitForFunction(() => window.host.organ("glb").loaded && window.host.organ("obj").loaded, null, {
-      timeout: 120_000,
-    });
+    await page.waitForFunction(() => window.host.organ("glb").loaded && window.host.organ("obj").loaded);
     const [glb] = await events("glb", "load");
     const [obj] = await events("obj", "load");
     expect(glb.detail).toMatchObject({ units: "m", unitsGuessed: true, triangles: 30726 });
@@ -99,10 +97,10 @@ describe("a host's vite app, under a strict CSP", () => {
       const at = await organPoint(page, id);
       expect(at, `a point on #${id}'s organ`).not.toBeNull();
       await page.mouse.click(at!.x, at!.y);
-      await page.waitForFunction((id) => window.host.organ(id).sourceCount === 1, id, { timeout: 120_000 });
+      await page.waitForFunction((id) => window.host.organ(id).sourceCount === 1, id);
     }
     for (const id of ["glb", "obj"]) {
-      await page.waitForFunction((id) => (window.host.organ(id).stats()?.balls ?? 0) >= 12, id, { timeout: 120_000 });
+      await page.waitForFunction((id) => (window.host.organ(id).stats()?.balls ?? 0) >= 12, id);
     }
     const after = await browser.shot("host-1-bleeding");
     for (const id of ["glb", "obj"]) {
@@ -130,14 +128,12 @@ describe("a host's vite app, under a strict CSP", () => {
   });
 
   it("bleeds on the host's own mesh (non-indexed, turned, scaled) through the add-on", async () => {
-    await page.waitForFunction(() => window.host.sceneReady || window.host.sceneError !== null, null, {
-      timeout: 120_000,
-    });
+    await page.waitForFunction(() => window.host.sceneReady || window.host.sceneError !== null);
     expect(await page.evaluate(() => window.host.sceneError)).toBeNull();
     const before = await browser.shot("host-2-scene-before");
     const target = (await page.evaluate(() => window.host.sceneTarget))!;
     await page.mouse.click(Math.round(target.x), Math.round(target.y));
-    await page.waitForFunction(() => (window.host.view?.stats().balls ?? 0) >= 60, null, { timeout: 120_000 });
+    await page.waitForFunction(() => (window.host.view?.stats().balls ?? 0) >= 60);
     const blood = bloodPixels(await browser.shot("host-3-scene-bleeding"), [target], {
       region: boxes.scene,
       baseline: before,
@@ -149,9 +145,7 @@ describe("a host's vite app, under a strict CSP", () => {
   });
 
   it("shows a missing and a too-large model's errors in their own elements, as error events", async () => {
-    await page.waitForFunction(() => window.host.organ("missing").error && window.host.organ("huge").error, null, {
-      timeout: 120_000,
-    });
+    await page.waitForFunction(() => window.host.organ("missing").error && window.host.organ("huge").error);
     const missing = await page.evaluate(() => window.host.organ("missing").error);
     const huge = await page.evaluate(() => window.host.organ("huge").error);
     expect(missing).toMatchObject({ kind: "io", src: "../../models/missing.glb" });
@@ -171,7 +165,7 @@ describe("a host's vite app, under a strict CSP", () => {
     const before = await balls("glb");
     const at = (await organPoint(page, "glb"))!;
     await page.mouse.click(at.x, at.y); // where the first cut bled: beside it the CT liver may hang
-    await page.waitForFunction(() => window.host.organ("glb").sourceCount === 2, null, { timeout: 120_000 });
+    await page.waitForFunction(() => window.host.organ("glb").sourceCount === 2);
     await page.waitForFunction((n) => (window.host.organ("glb").stats()?.balls ?? 0) > n + 3, before, {
       timeout: 60_000,
     });

@@ -53,9 +53,7 @@ describe("twenty elements on a plain page with an import map", () => {
       /^default-src 'self'; script-src 'self' 'sha256-[A-Za-z0-9+/]+=*' 'wasm-unsafe-eval'; style-src 'self'$/,
     );
     expect(await styleInjectionIsBlocked(browser)).toBe(true);
-    await page.waitForFunction(() => (document.getElementById("organ-0") as Organ | null)?.loaded === true, null, {
-      timeout: 120_000,
-    });
+    await page.waitForFunction(() => (document.getElementById("organ-0") as Organ | null)?.loaded === true);
     const loaded = (await state()).filter((s) => s.loaded).length;
     expect(loaded).toBeGreaterThan(0);
     expect(loaded).toBeLessThan(COUNT); // the rest load when they come on screen
@@ -80,9 +78,7 @@ describe("twenty elements on a plain page with an import map", () => {
       const at = await organPoint(page, id);
       expect(at, `a point on #${id}'s organ`).not.toBeNull();
       await page.mouse.click(at!.x, at!.y);
-      await page.waitForFunction((id) => (document.getElementById(id) as Organ).sourceCount === 1, id, {
-        timeout: 120_000,
-      });
+      await page.waitForFunction((id) => (document.getElementById(id) as Organ).sourceCount === 1, id);
       await page.waitForFunction((id) => ((document.getElementById(id) as Organ).stats()?.balls ?? 0) >= 3, id, {
         timeout: 60_000,
       });
