@@ -4,6 +4,7 @@ import { readFileSync } from "node:fs";
 import { bench, describe } from "vitest";
 import { Bleeding, initNode, Surface, trace, type Vec3 } from "../../web/src/core/node.js";
 import { corpusPath } from "../corpus.js";
+import { lcg } from "../random.js";
 
 await initNode();
 const liverBytes = readFileSync(corpusPath("organs/openhelp/Liver.stl"));
@@ -12,8 +13,7 @@ const { min, max } = liver.info().bbox;
 
 /** Deterministic points inside the organ's box. */
 function randomPoints(count: number, seed = 7): Vec3[] {
-  let s = seed;
-  const next = () => (s = (s * 1103515245 + 12345) % 2147483648) / 2147483648;
+  const next = lcg(seed);
   return Array.from({ length: count }, () => [0, 1, 2].map((i) => min[i] + next() * (max[i] - min[i])) as Vec3);
 }
 const starts = randomPoints(64);

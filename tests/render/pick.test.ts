@@ -8,13 +8,9 @@ import { initNode, Surface } from "../../web/src/core/node.js";
 import { geometryFromMesh } from "../../web/src/render/surfaceGeometry.js";
 import { pickSurface } from "../../web/src/render/pick.js";
 import { bowl } from "../meshes.js";
+import { lcg } from "../random.js";
 
 beforeAll(initNode);
-
-function random(seed: number): () => number {
-  let s = seed;
-  return () => (s = (s * 1103515245 + 12345) % 2147483648) / 2147483648;
-}
 
 describe("picking through the surface's BVH", () => {
   it("lands where three.js's Raycaster lands on the drawn mesh, in a turned and moved frame", () => {
@@ -30,7 +26,7 @@ describe("picking through the surface's BVH", () => {
     model.add(mesh);
     organ.updateMatrixWorld(true);
 
-    const next = random(7);
+    const next = lcg(7);
     const raycaster = new Raycaster();
     let hits = 0;
     let misses = 0;
