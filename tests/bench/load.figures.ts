@@ -35,6 +35,19 @@ function bestMsSideBySide(ours: () => void, theirs: () => void): { ours: number;
   return best;
 }
 
+/**
+ * Each side's best of `QUERY_ROUNDS` rounds in a row, the same batch again and again: all of
+ * it in cache. Not the figure (nothing asks the same batch twice): beside the alternating
+ * one, it shows how much of a side's time was cache misses, which on a shared host grow with
+ * every millisecond the batch waits (README, Performance), so that a fall in a ratio can be
+ * told from a change in the code.
+ */
+function bestMsInARow(run: () => void): number {
+  let best = Infinity;
+  for (let round = 0; round < QUERY_ROUNDS; round++) best = Math.min(best, timeMs(run));
+  return best;
+}
+
 /** The native bench's query rates (`--queries-only`: the same queries as here, one batch each, best of 15). */
 interface NativeQueries {
   closestQps: number;
@@ -95,18 +108,19 @@ function pointsIn(min: number[], max: number[], count: number, seed = 11): Float
   return Float64Array.from({ length: 3 * count }, (_, i) => min[i % 3] + next() * (max[i % 3] - min[i % 3]));
 }
 
-/** Closest-point queries per second, ours and MeshBVH's, on the same points. */
-function closestQps(surface: Surface, bvh: MeshBVH, points: Float64Array): { ours: number; bvh: number } {
+/** Closest points a second, ours and MeshBVH's, side by side; `inARow`: also each side's in a row (`bestMsInARow`). */
+function closestQps(surface: Surface, bvh: MeshBVH, points: Float64Array, inARow = false) {
   const count = points.length / 3;
   const target = { point: new THREE.Vector3(), distance: 0, faceIndex: 0 };
   const p = new THREE.Vector3();
-  const ms = bestMsSideBySide(
-    () => surface.closestPoints(points),
-    () => {
-      for (let i = 0; i < count; i++) bvh.closestPointToPoint(p.fromArray(points, 3 * i), target);
-    },
-  );
-  return { ours: Math.round(count / (ms.ours / 1000)), bvh: Math.round(count / (ms.theirs / 1000)) };
+  const ours = () => surface.closestPoints(points);
+  const theirs = () => {
+    for (let i = 0; i < count; i++) bvh.closestPointToPoint(p.fromArray(points, 3 * i), target);
+  };
+  const ms = bestMsSideBySide(ours, theirs);
+  const rate = (spent: number) => Math.round(count / (spent / 1000));
+  const row = inARow ? { oursInARow: rate(bestMsInARow(ours)), bvhInARow: rate(bestMsInARow(theirs)) } : {};
+  return { ours: rate(ms.ours), bvh: rate(ms.theirs), ...row };
 }
 
 beforeAll(initNode);
@@ -139,7 +153,7 @@ describe("surface figures", () => {
     // The native queries take turns with ours (a fresh native process before, between and
     // after ours; the best of its three), so that their ratio is measured side by side.
     const nativeQueries = [nativeRun<NativeQueries>("--queries-only")];
-    const near = closestQps(surface, bvh, nearPoints);
+    const near = closestQps(surface, bvh, nearPoints, true);
     nativeQueries.push(nativeRun<NativeQueries>("--queries-only"));
     const spread = closestQps(surface, bvh, pointsIn(bbox.min, bbox.max, QUERIES));
     // Picking rays: from one model size outside, along the outward direction from the
@@ -148,21 +162,21 @@ describe("surface figures", () => {
     expect(rays.length).toBe(6 * QUERIES);
     let [hitsOurs, hitsBvh] = [0, 0];
     const ray = new THREE.Ray();
-    const raycastMs = bestMsSideBySide(
-      () => {
-        const hits = surface.rayCasts(rays);
-        hitsOurs = 0;
-        for (let i = 0; i < QUERIES; i++) if (!Number.isNaN(hits[4 * i])) hitsOurs++;
-      },
-      () => {
-        hitsBvh = 0;
-        for (let i = 0; i < QUERIES; i++) {
-          ray.origin.fromArray(rays, 6 * i);
-          ray.direction.fromArray(rays, 6 * i + 3).normalize();
-          if (bvh.raycastFirst(ray, THREE.DoubleSide)) hitsBvh++;
-        }
-      },
-    );
+    const castOurs = () => {
+      const hits = surface.rayCasts(rays);
+      hitsOurs = 0;
+      for (let i = 0; i < QUERIES; i++) if (!Number.isNaN(hits[4 * i])) hitsOurs++;
+    };
+    const castBvh = () => {
+      hitsBvh = 0;
+      for (let i = 0; i < QUERIES; i++) {
+        ray.origin.fromArray(rays, 6 * i);
+        ray.direction.fromArray(rays, 6 * i + 3).normalize();
+        if (bvh.raycastFirst(ray, THREE.DoubleSide)) hitsBvh++;
+      }
+    };
+    const raycastMs = bestMsSideBySide(castOurs, castBvh);
+    const raycastInARowMs = { ours: bestMsInARow(castOurs), theirs: bestMsInARow(castBvh) };
     nativeQueries.push(nativeRun<NativeQueries>("--queries-only"));
     const nativeClosestQps = Math.max(...nativeQueries.map((q) => q.closestQps));
     const nativeRaycastQps = Math.max(...nativeQueries.map((q) => q.raycastQps));
@@ -184,6 +198,9 @@ describe("surface figures", () => {
       closestOursQps: near.ours,
       closestBvhQps: near.bvh,
       closestSpeedup: +(near.ours / near.bvh).toFixed(2),
+      // The same batch in a row, each side alone (all in cache): see `bestMsInARow`.
+      closestOursInARowQps: near.oursInARow,
+      closestBvhInARowQps: near.bvhInARow,
       closestPoints:
         "near the surface: a random point of a random face, each coordinate moved by up to ±2% of the model size",
       closestInBoxOursQps: spread.ours,
@@ -193,6 +210,8 @@ describe("surface figures", () => {
       raycastOursQps: qps(raycastMs.ours),
       raycastBvhQps: qps(raycastMs.theirs),
       raycastSpeedup: +(raycastMs.theirs / raycastMs.ours).toFixed(2),
+      raycastOursInARowQps: qps(raycastInARowMs.ours),
+      raycastBvhInARowQps: qps(raycastInARowMs.theirs),
       pickRays: `one ray a call, as a click or pointer move asks (the first ${PICKS} picking rays)`,
       pickOursMs: +pick.ours.toFixed(4),
       pickMeshMs: +pick.mesh.toFixed(1),
