@@ -35,6 +35,11 @@ function bestMsSideBySide(ours: () => void, theirs: () => void): { ours: number;
   return best;
 }
 
+/** `count` queries in `ms` milliseconds, as queries a second. */
+function perSecond(count: number, ms: number): number {
+  return Math.round(count / (ms / 1000));
+}
+
 /**
  * Each side's best of `QUERY_ROUNDS` rounds in a row, the same batch again and again: all of
  * it in cache. Not the figure (nothing asks the same batch twice): beside the alternating
@@ -118,7 +123,7 @@ function closestQps(surface: Surface, bvh: MeshBVH, points: Float64Array, inARow
     for (let i = 0; i < count; i++) bvh.closestPointToPoint(p.fromArray(points, 3 * i), target);
   };
   const ms = bestMsSideBySide(ours, theirs);
-  const rate = (spent: number) => Math.round(count / (spent / 1000));
+  const rate = (spent: number) => perSecond(count, spent);
   const row = inARow ? { oursInARow: rate(bestMsInARow(ours)), bvhInARow: rate(bestMsInARow(theirs)) } : {};
   return { ours: rate(ms.ours), bvh: rate(ms.theirs), ...row };
 }
@@ -185,7 +190,7 @@ describe("surface figures", () => {
     expect(hitsOurs).toBe(QUERIES);
     expect(hitsBvh).toBe(QUERIES);
 
-    const qps = (ms: number) => Math.round(QUERIES / (ms / 1000));
+    const qps = (ms: number) => perSecond(QUERIES, ms);
     const surfaceFigures = {
       triangles: ours.triangles,
       oursColdMs: Math.round(ours.loadMs),
