@@ -23,6 +23,7 @@ pub mod film;
 pub mod flow;
 pub mod load;
 pub mod options;
+mod parallel;
 pub mod speed;
 pub mod stream;
 pub mod surface;

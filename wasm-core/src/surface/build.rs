@@ -7,6 +7,7 @@ use super::weld::Welder;
 use super::SurfaceOptions;
 use crate::error::{Error, Result};
 use crate::load::TriangleSoup;
+use crate::parallel::{self, touched, Beside};
 use glam::DVec3;
 
 /// Welded, compacted faces: only vertices used by kept faces, numbered in
@@ -26,6 +27,24 @@ pub(crate) fn weld_and_clean(soup: &TriangleSoup, options: &SurfaceOptions) -> R
         return Err(Error::invalid("the model has no triangles"));
     }
     reserve_memory(soup.triangles.len());
+    let (count, faces) = (soup.positions.len(), soup.triangles.len());
+    // The storage of the weld and of its faces, touched beside the first use and
+    // the grid (natively; at most a point or a face per item).
+    let storage = || Storage {
+        welds: (touched(count, DVec3::ZERO), touched(count, 0)),
+        kept: touched(faces, [0; 3]),
+        lowest: touched(count + 1, 0),
+    };
+    let worth = faces >= parallel::WORTH_A_THREAD;
+    parallel::beside(worth, storage, |storage| weld(soup, options, storage))
+}
+
+/// `weld_and_clean` itself, its storage made `beside`.
+fn weld(
+    soup: &TriangleSoup,
+    options: &SurfaceOptions,
+    storage: Beside<'_, '_, Storage>,
+) -> Result<Faces> {
     let count = soup.positions.len();
     let mut min = DVec3::INFINITY;
     let mut max = DVec3::NEG_INFINITY;
@@ -68,15 +87,20 @@ pub(crate) fn weld_and_clean(soup: &TriangleSoup, options: &SurfaceOptions) -> R
     let diagonal = (max - min).length();
     let mut welder = Welder::new(&used, [min, max], options.weld_tolerance * diagonal);
     laps.lap("weld grid");
+    let Storage {
+        welds,
+        mut kept,
+        mut lowest,
+    } = storage.join();
+    welder.store_in(welds);
     match welder.packed() {
         true => weld_all::<true>(&mut welder, &used_ids, &mut welded_id),
         false => weld_all::<false>(&mut welder, &used_ids, &mut welded_id),
     }
     laps.lap("weld insert");
-    let mut kept = Vec::with_capacity(soup.triangles.len());
     let mut dropped = 0;
     // Kept faces by their lowest vertex, at `[v + 1]`, for `without_duplicates`.
-    let mut lowest = vec![0u32; welder.positions.len() + 1];
+    lowest.resize(welder.positions.len() + 1, 0);
     chunked(soup.triangles.len(), |range| {
         for t in soup.triangles.get(range).unwrap_or_default() {
             let ids = t.map(|v| welded_id.get(v as usize).copied().unwrap_or(0));
@@ -144,6 +168,13 @@ pub(crate) fn weld_and_clean(soup: &TriangleSoup, options: &SurfaceOptions) -> R
         dropped,
         spare: used,
     })
+}
+
+/// What `weld_and_clean` fills, made beside it.
+struct Storage {
+    welds: (Vec<DVec3>, Vec<u32>),
+    kept: Vec<[u32; 3]>,
+    lowest: Vec<u32>,
 }
 
 /// Welds the used points in order, noting each one's welded id at its soup id.

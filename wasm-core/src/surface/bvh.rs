@@ -140,6 +140,12 @@ pub(crate) struct Bvh {
     corners: Vec<[u32; 3]>,
 }
 
+/// Leaves whose framing is worth a second thread (about `WORTH_A_THREAD` faces).
+const LEAVES_WORTH_A_THREAD: usize = crate::parallel::WORTH_A_THREAD / LEAF_SIZE;
+
+/// Where leaves being framed go: their frames, and their boxes.
+type Framed<'a> = (&'a mut Vec<Leaf>, &'a mut Vec<(DVec3, DVec3)>);
+
 /// The closest face, its barycentrics and the squared distance.
 pub(crate) struct Hit {
     pub face: u32,
@@ -203,16 +209,66 @@ impl Bvh {
         self.leaves.len() >= self.runs.len()
     }
 
-    /// Frames up to `most` more leaves; true once every leaf has its frame (a
-    /// function of its own, called in runs: an adoption steps through it, and a
-    /// cold WASM load runs its later calls optimized, see `chunks`).
-    #[inline(never)]
+    /// Frames up to `most` more leaves; true once every leaf has its frame (an
+    /// adoption steps through it).
     pub(crate) fn frame_leaves(&mut self, positions: &[DVec3], most: usize) -> bool {
         let done = self.leaves.len();
         let end = done.saturating_add(most).min(self.runs.len());
+        let mut framed = std::mem::take(&mut self.leaves);
+        let mut bounds = std::mem::take(&mut self.bounds);
+        self.frame_runs(done..end, positions, (&mut framed, &mut bounds));
+        (self.leaves, self.bounds) = (framed, bounds);
+        if self.framed() {
+            self.fill_boxes();
+        }
+        self.framed()
+    }
+
+    /// Frames every leaf: natively the later half on a second thread.
+    fn frame_all_leaves(&mut self, positions: &[DVec3]) {
+        let count = self.runs.len();
+        // WASM has one thread: every leaf in place, none copied.
+        let split = if cfg!(target_arch = "wasm32") {
+            count
+        } else {
+            count / 2
+        };
+        let mut framed = std::mem::take(&mut self.leaves);
+        let mut bounds = std::mem::take(&mut self.bounds);
+        let worth = count >= LEAVES_WORTH_A_THREAD;
+        let (later, ()) = crate::parallel::both(
+            worth,
+            || {
+                let mut later = (Vec::new(), Vec::new());
+                self.frame_runs(split..count, positions, (&mut later.0, &mut later.1));
+                later
+            },
+            || self.frame_runs(0..split, positions, (&mut framed, &mut bounds)),
+        );
+        framed.extend(later.0);
+        bounds.extend(later.1);
+        (self.leaves, self.bounds) = (framed, bounds);
+        self.fill_boxes();
+    }
+
+    /// Frames the leaves `range` (by id) onto `out`, with their boxes, in runs of
+    /// 512 leaves (a function of its own: on a cold WASM load only its first few
+    /// calls run in baseline code, see `chunks`; runs of 4,096 cost ~90 ms, of 512 ~5).
+    fn frame_runs(&self, range: std::ops::Range<usize>, positions: &[DVec3], out: Framed) {
+        let (framed, bounds) = out;
+        framed.reserve(range.len());
+        bounds.reserve(range.len());
+        let runs = self.runs.get(range).unwrap_or_default();
+        for part in runs.chunks(1 << 9) {
+            self.frame_part(part, positions, (&mut *framed, &mut *bounds));
+        }
+    }
+
+    #[inline(never)]
+    fn frame_part(&self, runs: &[[u32; 2]], positions: &[DVec3], (framed, bounds): Framed) {
         let at = |v: u32| positions.get(v as usize).copied().unwrap_or(DVec3::ZERO);
         let mut faces = Vec::with_capacity(LEAF_SIZE);
-        for &[start, count] in self.runs.get(done..end).unwrap_or_default() {
+        for &[start, count] in runs {
             let (first, n) = (start as usize, count as usize);
             let run = self.corners.get(first..first + n).unwrap_or_default();
             faces.clear();
@@ -220,13 +276,9 @@ impl Bvh {
             // The box of its corners comes with it: measured in the frame's pass
             // over them, not in a pass of its own.
             let (leaf, bound) = Leaf::new(start, count, &faces);
-            self.leaves.push(leaf);
-            self.bounds.push(bound);
+            framed.push(leaf);
+            bounds.push(bound);
         }
-        if self.framed() {
-            self.fill_boxes();
-        }
-        self.framed()
     }
 
     /// Every node's box, from the leaves' (`bounds`) up. Pairs come after the
@@ -330,9 +382,7 @@ impl Bvh {
         laps.lap("  bvh splits");
         let order: Vec<u32> = super::chunks::gathered(items.into_iter().map(|(_, f)| f));
         let mut bvh = Bvh::with_corners(pairs, order, triangles);
-        // Short runs: on a cold WASM load only the first few run in baseline code
-        // (runs of 4,096 leaves cost the cold load ~90 ms; of 512, ~5).
-        while !bvh.frame_leaves(positions, 1 << 9) {}
+        bvh.frame_all_leaves(positions);
         laps.lap("  bvh corners + leaf frames");
         bvh
     }

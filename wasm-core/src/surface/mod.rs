@@ -168,6 +168,47 @@ fn bounds(points: &[DVec3]) -> (DVec3, DVec3) {
 /// Coordinates stored coarser than this fraction of the model size lose its shape.
 const PRECISION_WARNING: f64 = 1e-4;
 
+/// Area-weighted vertex normals, summed in `spare` (memory the weld is done with).
+fn vertex_normals(
+    positions: &[DVec3],
+    triangles: &[[u32; 3]],
+    adjacency: &adjacency::Adjacency,
+    spare: Vec<DVec3>,
+) -> Vec<DVec3> {
+    let corners =
+        |t: &[u32; 3]| t.map(|v| positions.get(v as usize).copied().unwrap_or(DVec3::ZERO));
+    let mut vertex_sums = spare;
+    vertex_sums.clear();
+    vertex_sums.resize(positions.len(), DVec3::ZERO);
+    chunks::chunked(triangles.len(), |range| {
+        for t in triangles.get(range).unwrap_or_default() {
+            let [a, b, c] = corners(t);
+            // Unnormalised cross product: its length is twice the area (the weight).
+            let n = (b - a).cross(c - a);
+            for &v in t {
+                if let Some(sum) = vertex_sums.get_mut(v as usize) {
+                    *sum += n;
+                }
+            }
+        }
+    });
+    // Inconsistent winding can cancel a vertex's sum; fall back to any face normal
+    // (looked up only then: a random read per vertex otherwise). Normalized in place.
+    let mut vertex_normals = vertex_sums;
+    chunks::chunked(vertex_normals.len(), |range| {
+        let first = range.start;
+        let sums = vertex_normals.get_mut(range).unwrap_or_default().iter_mut();
+        for (i, sum) in sums.enumerate() {
+            *sum = sum.try_normalize().unwrap_or_else(|| {
+                let faces = adjacency.vertex_faces.row((first + i) as u32);
+                let fallback = faces.first().and_then(|&f| triangles.get(f as usize));
+                fallback.map_or(DVec3::Y, |t| triangle::unit_normal(corners(t)))
+            });
+        }
+    });
+    vertex_normals
+}
+
 /// A warning when the file's own number format spaced coordinates coarsely
 /// relative to the model (32-bit floats far from the origin).
 fn precision_warning(stored_precision: f64, size: f64) -> Option<String> {
@@ -236,44 +277,21 @@ impl Surface {
             positions.iter_mut().for_each(|p| *p *= meters);
             (min, max) = bounds(&positions);
         }
-        // The BVH first: its build's scratch fits in what the weld freed, and the
-        // adjacency and normals come after it (a lower peak: 200 -> 175 MB of WASM
-        // memory on the 1M-triangle organ, each 4 KiB a page fault at first touch).
-        let bvh = Bvh::build(&positions, &triangles, (min, max));
-        laps.lap("bvh");
-        let adjacency = adjacency::build(positions.len(), &triangles);
-        laps.lap("adjacency");
-        let corners =
-            |t: &[u32; 3]| t.map(|v| positions.get(v as usize).copied().unwrap_or(DVec3::ZERO));
-        let mut vertex_sums = faces.spare;
-        vertex_sums.clear();
-        vertex_sums.resize(positions.len(), DVec3::ZERO);
-        chunks::chunked(triangles.len(), |range| {
-            for t in triangles.get(range).unwrap_or_default() {
-                let [a, b, c] = corners(t);
-                // Unnormalised cross product: its length is twice the area (the weight).
-                let n = (b - a).cross(c - a);
-                for &v in t {
-                    if let Some(sum) = vertex_sums.get_mut(v as usize) {
-                        *sum += n;
-                    }
-                }
-            }
-        });
-        // Inconsistent winding can cancel a vertex's sum; fall back to any face normal
-        // (looked up only then: a random read per vertex otherwise). Normalized in place.
-        let mut vertex_normals = vertex_sums;
-        chunks::chunked(vertex_normals.len(), |range| {
-            let first = range.start;
-            let sums = vertex_normals.get_mut(range).unwrap_or_default().iter_mut();
-            for (i, sum) in sums.enumerate() {
-                *sum = sum.try_normalize().unwrap_or_else(|| {
-                    let faces = adjacency.vertex_faces.row((first + i) as u32);
-                    let fallback = faces.first().and_then(|&f| triangles.get(f as usize));
-                    fallback.map_or(DVec3::Y, |t| triangle::unit_normal(corners(t)))
-                });
-            }
-        });
+        // The BVH beside the adjacency and normals (natively on two threads). In WASM
+        // the BVH first: its build's scratch fits in what the weld freed (a lower peak:
+        // 200 -> 175 MB of WASM memory on the 1M-triangle organ, each 4 KiB a page
+        // fault at first touch).
+        let spare = faces.spare;
+        let (bvh, (adjacency, vertex_normals)) = crate::parallel::both(
+            triangles.len() >= crate::parallel::WORTH_A_THREAD,
+            || Bvh::build(&positions, &triangles, (min, max)),
+            || {
+                let adjacency = adjacency::build(positions.len(), &triangles);
+                let normals = vertex_normals(&positions, &triangles, &adjacency, spare);
+                (adjacency, normals)
+            },
+        );
+        laps.lap("bvh, adjacency, normals");
         let info = SurfaceInfo {
             triangles: triangles.len() as u32,
             vertices: positions.len() as u32,
@@ -292,7 +310,7 @@ impl Surface {
                 .into_iter()
                 .collect(),
         };
-        laps.lap("normals + info");
+        laps.lap("info");
         Ok(Surface {
             bvh,
             scale: (max - min).length(),

@@ -106,8 +106,9 @@ impl<'a> Welder<'a> {
             tolerance,
             inverse: fine,
             cells: Cells::Hashed(FastMap::default()),
-            next: Vec::with_capacity(points.len()),
-            positions: Vec::with_capacity(points.len()),
+            // Storage from `store_in`, or grown as points weld.
+            next: Vec::new(),
+            positions: Vec::new(),
         };
         // Coarse cells first (fewer radix passes, fewer points near a cell's side),
         // unless they crowd: then the fine ones, and the hash map past those.
@@ -220,6 +221,14 @@ impl<'a> Welder<'a> {
             }
         });
         (keys, rank, crowding)
+    }
+
+    /// Welds into `positions` and `next` (empty, before the first insert): room for
+    /// every point spares the inserts' growth, pages touched in advance their faults.
+    pub(crate) fn store_in(&mut self, (positions, next): (Vec<DVec3>, Vec<u32>)) {
+        if self.positions.is_empty() && positions.is_empty() && next.is_empty() {
+            (self.positions, self.next) = (positions, next);
+        }
     }
 
     /// The cells are the packed grid: `insert_as::<true>` is the insert to use.

@@ -25,7 +25,11 @@ impl Lcg {
 /// A bumpy lat-long sphere (slivers at the poles) far from the origin, plus
 /// loose random triangles through it: overlapping boxes, thin and large faces.
 fn mesh(offset: DVec3) -> (Vec<DVec3>, Vec<[u32; 3]>) {
-    let (rings, segments) = (24u32, 40u32);
+    sphere(offset, 24, 40)
+}
+
+/// `mesh` with `rings` × `segments` quads.
+fn sphere(offset: DVec3, rings: u32, segments: u32) -> (Vec<DVec3>, Vec<[u32; 3]>) {
     let mut rng = Lcg(3);
     let mut positions = Vec::new();
     for i in 0..=rings {
@@ -163,6 +167,38 @@ fn the_flat_parts_give_back_the_same_hierarchy() {
             back.closest(p, &positions).map(|h| h.face),
             bvh.closest(p, &positions).map(|h| h.face)
         );
+    }
+}
+
+/// Past `WORTH_A_THREAD` faces a native build frames the later half of the leaves on
+/// a second thread: the same leaves, boxes and answers as leaves framed a few at a
+/// time in order (halves joined the wrong way round would swap leaves and boxes).
+#[test]
+fn leaves_framed_on_two_threads_are_the_leaves_framed_in_order() {
+    let (positions, triangles) = sphere(DVec3::ZERO, 120, 150);
+    let bvh = Bvh::build(&positions, &triangles, bounds(&positions));
+    let (nodes, order) = bvh.raw();
+    let mut in_order = Bvh::from_raw(nodes.clone(), order.to_vec(), &triangles).expect("valid");
+    while !in_order.frame_leaves(&positions, 7) {}
+    assert!(
+        bvh.leaves.len() >= LEAVES_WORTH_A_THREAD,
+        "{} leaves",
+        bvh.leaves.len()
+    );
+    // Debug prints every float's shortest exact form: equal text, equal bits. The
+    // flat parts number leaves their own way: compared by where their run starts.
+    let by_start = |b: &Bvh| {
+        let mut leaves = b.leaves.clone();
+        leaves.sort_by_key(|l| l.start);
+        format!("{leaves:?}")
+    };
+    assert_eq!(by_start(&in_order), by_start(&bvh));
+    assert_eq!(format!("{:?}", in_order.raw().0), format!("{nodes:?}"));
+    let mut rng = Lcg(11);
+    for _ in 0..200 {
+        let p = rng.vec(1.2);
+        let [ours, theirs] = [&bvh, &in_order].map(|b| b.closest(p, &positions).map(|h| h.face));
+        assert_eq!(ours, theirs, "closest to {p}");
     }
 }
 
