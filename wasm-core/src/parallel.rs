@@ -5,9 +5,14 @@
 
 use std::marker::PhantomData;
 
-/// Items (points, faces, leaves) below which work is not worth a thread: starting
-/// one costs tens of microseconds.
-pub(crate) const WORTH_A_THREAD: usize = 1 << 15;
+/// Items (points, faces) below which work is not worth a thread: starting one
+/// costs tens of microseconds.
+const WORTH_A_THREAD: usize = 1 << 15;
+
+/// Is work on `items` worth a second thread? Never in WASM, which has one.
+pub(crate) fn worth_a_thread(items: usize) -> bool {
+    !cfg!(target_arch = "wasm32") && items >= WORTH_A_THREAD
+}
 
 /// Runs `work` beside `body`, which gets its value from `Beside::join`.
 /// Natively, where `worth` it, `work` starts on a scoped thread at once; else

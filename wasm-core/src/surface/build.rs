@@ -35,7 +35,7 @@ pub(crate) fn weld_and_clean(soup: &TriangleSoup, options: &SurfaceOptions) -> R
         kept: touched(faces, [0; 3]),
         lowest: touched(count + 1, 0),
     };
-    let worth = faces >= parallel::WORTH_A_THREAD;
+    let worth = parallel::worth_a_thread(faces);
     parallel::beside(worth, storage, |storage| weld(soup, options, storage))
 }
 

@@ -140,11 +140,43 @@ pub(crate) struct Bvh {
     corners: Vec<[u32; 3]>,
 }
 
-/// Leaves whose framing is worth a second thread (about `WORTH_A_THREAD` faces).
-const LEAVES_WORTH_A_THREAD: usize = crate::parallel::WORTH_A_THREAD / LEAF_SIZE;
-
 /// Where leaves being framed go: their frames, and their boxes.
 type Framed<'a> = (&'a mut Vec<Leaf>, &'a mut Vec<(DVec3, DVec3)>);
+
+/// Frames the leaves of `runs` (their runs of `corners`) onto `out`, with their
+/// boxes, 512 leaves a call (a function of its own: on a cold WASM load only its
+/// first few calls run in baseline code, see `chunks`; runs of 4,096 cost ~90 ms,
+/// of 512 ~5).
+fn frame_runs(runs: &[[u32; 2]], corners: &[[u32; 3]], positions: &[DVec3], out: Framed) {
+    let (framed, bounds) = out;
+    framed.reserve(runs.len());
+    bounds.reserve(runs.len());
+    for part in runs.chunks(1 << 9) {
+        frame_part(part, corners, positions, (&mut *framed, &mut *bounds));
+    }
+}
+
+#[inline(never)]
+fn frame_part(
+    runs: &[[u32; 2]],
+    corners: &[[u32; 3]],
+    positions: &[DVec3],
+    (framed, bounds): Framed,
+) {
+    let at = |v: u32| positions.get(v as usize).copied().unwrap_or(DVec3::ZERO);
+    let mut faces = Vec::with_capacity(LEAF_SIZE);
+    for &[start, count] in runs {
+        let (first, n) = (start as usize, count as usize);
+        let run = corners.get(first..first + n).unwrap_or_default();
+        faces.clear();
+        faces.extend(run.iter().map(|t| t.map(at)));
+        // The box of its corners comes with it: measured in the frame's pass
+        // over them, not in a pass of its own.
+        let (leaf, bound) = Leaf::new(start, count, &faces);
+        framed.push(leaf);
+        bounds.push(bound);
+    }
+}
 
 /// The closest face, its barycentrics and the squared distance.
 pub(crate) struct Hit {
@@ -214,71 +246,37 @@ impl Bvh {
     pub(crate) fn frame_leaves(&mut self, positions: &[DVec3], most: usize) -> bool {
         let done = self.leaves.len();
         let end = done.saturating_add(most).min(self.runs.len());
-        let mut framed = std::mem::take(&mut self.leaves);
-        let mut bounds = std::mem::take(&mut self.bounds);
-        self.frame_runs(done..end, positions, (&mut framed, &mut bounds));
-        (self.leaves, self.bounds) = (framed, bounds);
+        let runs = self.runs.get(done..end).unwrap_or_default();
+        let out = (&mut self.leaves, &mut self.bounds);
+        frame_runs(runs, &self.corners, positions, out);
         if self.framed() {
             self.fill_boxes();
         }
         self.framed()
     }
 
-    /// Frames every leaf: natively the later half on a second thread.
+    /// Frames every leaf: the later half on a second thread where that is worth it.
     fn frame_all_leaves(&mut self, positions: &[DVec3]) {
         let count = self.runs.len();
-        // WASM has one thread: every leaf in place, none copied.
-        let split = if cfg!(target_arch = "wasm32") {
-            count
-        } else {
-            count / 2
-        };
-        let mut framed = std::mem::take(&mut self.leaves);
-        let mut bounds = std::mem::take(&mut self.bounds);
-        let worth = count >= LEAVES_WORTH_A_THREAD;
+        let worth = crate::parallel::worth_a_thread(count * LEAF_SIZE);
+        let split = if worth { count / 2 } else { count };
+        let (first, second) = self
+            .runs
+            .split_at_checked(split)
+            .unwrap_or((&self.runs, &[]));
+        let (corners, here) = (&self.corners, (&mut self.leaves, &mut self.bounds));
         let (later, ()) = crate::parallel::both(
             worth,
             || {
                 let mut later = (Vec::new(), Vec::new());
-                self.frame_runs(split..count, positions, (&mut later.0, &mut later.1));
+                frame_runs(second, corners, positions, (&mut later.0, &mut later.1));
                 later
             },
-            || self.frame_runs(0..split, positions, (&mut framed, &mut bounds)),
+            || frame_runs(first, corners, positions, here),
         );
-        framed.extend(later.0);
-        bounds.extend(later.1);
-        (self.leaves, self.bounds) = (framed, bounds);
+        self.leaves.extend(later.0);
+        self.bounds.extend(later.1);
         self.fill_boxes();
-    }
-
-    /// Frames the leaves `range` (by id) onto `out`, with their boxes, in runs of
-    /// 512 leaves (a function of its own: on a cold WASM load only its first few
-    /// calls run in baseline code, see `chunks`; runs of 4,096 cost ~90 ms, of 512 ~5).
-    fn frame_runs(&self, range: std::ops::Range<usize>, positions: &[DVec3], out: Framed) {
-        let (framed, bounds) = out;
-        framed.reserve(range.len());
-        bounds.reserve(range.len());
-        let runs = self.runs.get(range).unwrap_or_default();
-        for part in runs.chunks(1 << 9) {
-            self.frame_part(part, positions, (&mut *framed, &mut *bounds));
-        }
-    }
-
-    #[inline(never)]
-    fn frame_part(&self, runs: &[[u32; 2]], positions: &[DVec3], (framed, bounds): Framed) {
-        let at = |v: u32| positions.get(v as usize).copied().unwrap_or(DVec3::ZERO);
-        let mut faces = Vec::with_capacity(LEAF_SIZE);
-        for &[start, count] in runs {
-            let (first, n) = (start as usize, count as usize);
-            let run = self.corners.get(first..first + n).unwrap_or_default();
-            faces.clear();
-            faces.extend(run.iter().map(|t| t.map(at)));
-            // The box of its corners comes with it: measured in the frame's pass
-            // over them, not in a pass of its own.
-            let (leaf, bound) = Leaf::new(start, count, &faces);
-            framed.push(leaf);
-            bounds.push(bound);
-        }
     }
 
     /// Every node's box, from the leaves' (`bounds`) up. Pairs come after the

@@ -283,7 +283,7 @@ impl Surface {
         // fault at first touch).
         let spare = faces.spare;
         let (bvh, (adjacency, vertex_normals)) = crate::parallel::both(
-            triangles.len() >= crate::parallel::WORTH_A_THREAD,
+            crate::parallel::worth_a_thread(triangles.len()),
             || Bvh::build(&positions, &triangles, (min, max)),
             || {
                 let adjacency = adjacency::build(positions.len(), &triangles);

@@ -170,7 +170,7 @@ fn the_flat_parts_give_back_the_same_hierarchy() {
     }
 }
 
-/// Past `WORTH_A_THREAD` faces a native build frames the later half of the leaves on
+/// Where `worth_a_thread`, a native build frames the later half of the leaves on
 /// a second thread: the same leaves, boxes and answers as leaves framed a few at a
 /// time in order (halves joined the wrong way round would swap leaves and boxes).
 #[test]
@@ -180,11 +180,8 @@ fn leaves_framed_on_two_threads_are_the_leaves_framed_in_order() {
     let (nodes, order) = bvh.raw();
     let mut in_order = Bvh::from_raw(nodes.clone(), order.to_vec(), &triangles).expect("valid");
     while !in_order.frame_leaves(&positions, 7) {}
-    assert!(
-        bvh.leaves.len() >= LEAVES_WORTH_A_THREAD,
-        "{} leaves",
-        bvh.leaves.len()
-    );
+    let faces = bvh.leaves.len() * LEAF_SIZE;
+    assert!(crate::parallel::worth_a_thread(faces), "{faces} faces");
     // Debug prints every float's shortest exact form: equal text, equal bits. The
     // flat parts number leaves their own way: compared by where their run starts.
     let by_start = |b: &Bvh| {
