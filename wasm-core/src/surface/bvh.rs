@@ -172,7 +172,7 @@ fn frame_part(
         faces.extend(run.iter().map(|t| t.map(at)));
         // The box of its corners comes with it: measured in the frame's pass
         // over them, not in a pass of its own.
-        let (leaf, bound) = Leaf::new(start, count, &faces);
+        let (leaf, bound) = Leaf::new(start, &faces);
         framed.push(leaf);
         bounds.push(bound);
     }
@@ -191,11 +191,11 @@ impl Bvh {
         self.pairs.get(index as usize).map(|p| &p.0)
     }
 
-    /// Leaf `id`: its run and frame, and its faces' vertices.
-    pub(crate) fn leaf(&self, id: u32) -> Option<(&Leaf, &[[u32; 3]])> {
+    /// Leaf `id` (`count` faces): its frame, and its faces' vertices.
+    pub(crate) fn leaf(&self, id: u32, count: u32) -> Option<(&Leaf, &[[u32; 3]])> {
         let leaf = self.leaves.get(id as usize)?;
         let start = leaf.start as usize;
-        let corners = self.corners.get(start..start + leaf.count as usize)?;
+        let corners = self.corners.get(start..start + count as usize)?;
         Some((leaf, corners))
     }
 
@@ -423,7 +423,7 @@ impl Bvh {
                 }
                 continue;
             }
-            let Some((leaf, faces)) = self.leaf(first) else {
+            let Some((leaf, faces)) = self.leaf(first, count) else {
                 continue;
             };
             if leaf.distance_squared_below(p) >= best.distance_squared {

@@ -3,8 +3,9 @@
 //! or drip off if the flow crosses an edge with no face across it.
 
 use super::descent::{is_sloped, move_slope, side, FaceView, Side};
-use super::face::cross_face;
+use super::face::{cross_face_at, scaled_rates};
 use super::{Carrier, Move, Stop};
+use crate::surface::tolerance::DIRECTION_SINE;
 use crate::surface::{corner as corner_of, Edge, Surface, SurfacePoint, NO_FACE};
 use glam::DVec3;
 
@@ -25,8 +26,9 @@ pub(super) fn leave_edge(
         if let Some(next) = the_other(&edge, left) {
             let (face, corners) = FaceView::read_with_corners(surface, gravity, next);
             face.warm(surface);
-            return match flows_into(&face, corners, &edge, ends) {
-                Some(corner) => enter(surface, gravity, &face, corners, &edge, t, corner),
+            let rates = scaled_rates(corners, &face);
+            return match flows_into(&face, rates, &edge, ends) {
+                Some(corner) => enter(surface, gravity, (&face, corners, rates), &edge, t, corner),
                 None => along(gravity, edge_id, &edge, ends),
             };
         }
@@ -68,7 +70,8 @@ pub(super) fn leave_edge(
     }
     if let Some((face, corner)) = best {
         let corners = surface.corners(face.id);
-        return enter(surface, gravity, &face, corners, &edge, t, corner);
+        let rates = scaled_rates(corners, &face);
+        return enter(surface, gravity, (&face, corners, rates), &edge, t, corner);
     }
     // An edge with no face across it is the mesh boundary: flow over it drips off.
     if missing && (flows_over || edge.faces == [NO_FACE; 2]) {
@@ -85,27 +88,25 @@ fn the_other(edge: &Edge, face: u32) -> Option<u32> {
     }
 }
 
-/// The corner opposite `edge` of `face` when the face's flow runs into it from the edge.
-fn flows_into(
-    face: &FaceView,
-    corners: [DVec3; 3],
-    edge: &Edge,
-    [a, b]: [DVec3; 2],
-) -> Option<usize> {
+/// The corner opposite `edge` of `face` when the face's flow runs into it from the
+/// edge: `side`'s `Into`, told from the corner's scaled rate (`rates`), which is the
+/// flow's component square to the edge times the edge's length (no division).
+fn flows_into(face: &FaceView, rates: DVec3, edge: &Edge, [a, b]: [DVec3; 2]) -> Option<usize> {
     let corner = face.opposite_corner(edge)?;
     if !is_sloped(face.rate) {
         return None;
     }
-    let o = corner_of(corners, corner);
-    (side(face.flow, face.rate, a, b, o) == Side::Into).then_some(corner)
+    let rate = corner_of(rates.to_array(), corner);
+    let limit = DIRECTION_SINE * DIRECTION_SINE * face.rate * face.rate * a.distance_squared(b);
+    (rate > 0.0 && rate * rate > limit).then_some(corner)
 }
 
-/// Into `face` from the point at `t` on `edge` (its corner opposite the edge is `corner`).
+/// Into `face` (its view, corners and rates) from the point at `t` on `edge` (its
+/// corner opposite the edge is `corner`).
 fn enter(
     surface: &Surface,
     gravity: DVec3,
-    face: &FaceView,
-    corners: [DVec3; 3],
+    (face, corners, rates): (&FaceView, [DVec3; 3], DVec3),
     edge: &Edge,
     t: f64,
     corner: usize,
@@ -117,7 +118,7 @@ fn enter(
         bary[at] = weight;
     }
     let exits = [0, 1, 2].map(|i| i != corner);
-    cross_face(surface, gravity, face, corners, bary, exits)
+    cross_face_at(surface, gravity, face, corners, rates, bary, exits)
 }
 
 /// Down the edge itself (a valley or crease), to its lower end.

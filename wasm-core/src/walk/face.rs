@@ -3,7 +3,6 @@
 
 use super::descent::{is_sloped, FaceView};
 use super::{Carrier, Move};
-use crate::surface::triangle::barycentric_gradients;
 use crate::surface::Surface;
 use crate::walk::Stop;
 use glam::DVec3;
@@ -21,12 +20,23 @@ pub(super) fn cross_face(
     bary: DVec3,
     exits: [bool; 3],
 ) -> Result<Move, Stop> {
+    let rates = scaled_rates(corners, face);
+    cross_face_at(surface, gravity, face, corners, rates, bary, exits)
+}
+
+/// `cross_face` with the face's `scaled_rates` worked out already.
+pub(super) fn cross_face_at(
+    surface: &Surface,
+    gravity: DVec3,
+    face: &FaceView,
+    corners: [DVec3; 3],
+    rate: DVec3,
+    bary: DVec3,
+    exits: [bool; 3],
+) -> Result<Move, Stop> {
     if !is_sloped(face.rate) {
         return Err(Stop::Flat);
     }
-    let rate = DVec3::from(
-        barycentric_gradients(corners[0], corners[1], corners[2]).map(|g| face.flow.dot(g)),
-    );
     let mut exit: Option<(usize, f64)> = None;
     let (rates, barys) = (rate.to_array(), bary.to_array());
     for (i, ((&open, &r), &b)) in exits.iter().zip(&rates).zip(&barys).enumerate() {
@@ -52,4 +62,15 @@ pub(super) fn cross_face(
         end,
         position,
     })
+}
+
+/// How fast each barycentric coordinate changes along a face's `flow`, times the
+/// face's doubled area |n| (n = e₁ × e₂; the scale cancels in `bary + rate · t`, so
+/// no division is needed). With m = n̂ × flow (n̂ the unit normal, zero for a
+/// degenerate face: then nothing changes and no exit is found), `flow · (e₂ × n) / |n|`
+/// = `e₂ · m` and `flow · (n × e₁) / |n|` = `−e₁ · m`.
+pub(super) fn scaled_rates([a, b, c]: [DVec3; 3], face: &FaceView) -> DVec3 {
+    let m = face.normal.cross(face.flow);
+    let (r1, r2) = ((c - a).dot(m), -(b - a).dot(m));
+    DVec3::new(-r1 - r2, r1, r2)
 }

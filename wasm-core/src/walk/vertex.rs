@@ -95,12 +95,21 @@ fn offers(
             continue;
         };
         let [_, a, b] = from_corner(corners, corner);
+        let [along_a, along_b] = [a - p, b - p];
+        let drops = [along_a.dot(gravity), along_b.dot(gravity)];
+        // Neither side going down: no edge of this face leads down from `v`, and the
+        // face's downhill direction cannot start in this corner (see `at_a_minimum`;
+        // only an all but flat face or a sliver corner, whose sines cannot tell a
+        // direction from its opposite, could pass the wedge test), so neither its
+        // edges nor its dip are worked out.
+        if !drops.into_iter().any(positive) {
+            o.unread = true;
+            continue;
+        }
         let [_, a_id, b_id] = from_corner(triangle, corner);
         // Side k runs from corner k to k + 1: the sides at `v` are `corner` (to a) and
         // `corner` + 2 (from b).
         let [to_a, _, from_b] = from_corner(surface.face_edges(face), corner);
-        let [along_a, along_b] = [a - p, b - p];
-        let drops = [along_a.dot(gravity), along_b.dot(gravity)];
         let sides = [
             (to_a, a_id, along_a, drops[0]),
             (from_b, b_id, along_b, drops[1]),
@@ -116,14 +125,6 @@ fn offers(
                     o.steepest = Some((rate, edge, to));
                 }
             }
-        }
-        // Neither side going down: the face's downhill direction cannot start in this
-        // corner (see `at_a_minimum`; only an all but flat face or a sliver corner, whose
-        // sines cannot tell a direction from its opposite, could pass the wedge test), so
-        // its dip is not worked out.
-        if !drops.into_iter().any(positive) {
-            o.unread = true;
-            continue;
         }
         let view = FaceView::of(face, triangle, corners, gravity);
         if !is_sloped(view.rate) {

@@ -8,15 +8,18 @@
 use glam::{DVec3, Vec3};
 
 /// A leaf's run of `order` and its turned box: `{x : lo ≤ axes·(x − centre) ≤ hi}`
-/// (per axis). The axes are unit vectors rounded to f32: near enough orthonormal
-/// for `distance_squared_below`, and the box is measured with them as stored, so it
-/// holds every corner, widened by a margin for rounding.
+/// (per axis). Two axes are stored, unit vectors rounded to f32, and the third is
+/// their cross product, worked out the same way when the box is measured and when
+/// it is asked: near enough orthonormal for `distance_squared_below`, and the box
+/// holds every corner, widened by a margin for rounding. 64 bytes, aligned: a
+/// query reads one cache line a leaf (a closest point tests some 14 leaves).
 #[derive(Debug, Clone, Copy)]
+#[repr(C, align(64))]
 pub(crate) struct Leaf {
     pub start: u32,
-    pub count: u32,
-    centre: [f64; 3],
-    axes: [[f32; 3]; 3],
+    centre: [f32; 3],
+    normal: [f32; 3],
+    across: [f32; 3],
     lo: [f32; 3],
     hi: [f32; 3],
 }
@@ -27,13 +30,11 @@ pub(crate) struct Leaf {
 const SHRINK: f64 = 1.0 - 1e-5;
 
 impl Leaf {
-    /// The frame of faces `start..start + count` of `order`, whose corners are
-    /// `faces`, and their axis-aligned box. This runs for every leaf at every
-    /// load, so it is cheap: the normal from three faces (a leaf is a small,
-    /// nearly flat patch), each corner measured along it alone, and the two
-    /// other axes' extents taken from the axis-aligned box (looser, still a
-    /// bound), measured in the same pass over the corners.
-    pub(crate) fn new(start: u32, count: u32, faces: &[[DVec3; 3]]) -> (Leaf, (DVec3, DVec3)) {
+    /// The frame of faces `start..` of `order`, whose corners are `faces`, and their
+    /// axis-aligned box. This runs for every leaf at every load, so it is cheap: the
+    /// normal from three faces (a leaf is a small, nearly flat patch), and each
+    /// corner measured along the three axes and the coordinate axes in one pass.
+    pub(crate) fn new(start: u32, faces: &[[DVec3; 3]]) -> (Leaf, (DVec3, DVec3)) {
         let face = |k: usize| faces.get(k).copied().unwrap_or_default();
         let n = faces.len();
         let normal: DVec3 = [0, n / 2, n.saturating_sub(1)]
@@ -43,58 +44,46 @@ impl Leaf {
             })
             .iter()
             .sum();
-        let [centre, _, _] = face(0);
-        let axes: [Vec3; 3] = frame(normal).map(|a| a.as_vec3());
-        let [u, v, w] = axes.map(|a| a.as_dvec3());
-        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+        let [corner, _, _] = face(0);
+        let centre = corner.as_vec3();
+        let [normal, across] = frame(normal).map(|a| a.as_vec3());
+        let axes = axes(normal, across);
+        let offset_from = centre.as_dvec3();
+        let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
         let (mut lowest, mut highest) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
+        // In place, per coordinate: in WASM this measured 4-9 ms faster over the
+        // bench organ's leaves than `lower`/`upper`, which build vectors.
+        let widen = |low: &mut [f64; 3], high: &mut [f64; 3], x: [f64; 3]| {
+            for ((low, high), x) in low.iter_mut().zip(high.iter_mut()).zip(x) {
+                if x < *low {
+                    *low = x;
+                }
+                if x > *high {
+                    *high = x;
+                }
+            }
+        };
         for k in 0..n {
             for p in face(k) {
-                let h = u.dot(p - centre);
-                if h < lo {
-                    lo = h;
-                }
-                if h > hi {
-                    hi = h;
-                }
-                // In place, per coordinate: in WASM this measured 4-9 ms faster over
-                // the bench organ's leaves than `lower`/`upper`, which build vectors.
-                for ((low, high), x) in lowest.iter_mut().zip(&mut highest).zip(p.to_array()) {
-                    if x < *low {
-                        *low = x;
-                    }
-                    if x > *high {
-                        *high = x;
-                    }
-                }
+                let offset = p - offset_from;
+                widen(&mut lo, &mut hi, axes.map(|a| a.dot(offset)));
+                widen(&mut lowest, &mut highest, p.to_array());
             }
         }
         let (lowest, highest) = (DVec3::from_array(lowest), DVec3::from_array(highest));
-        let (min, max) = (lowest - centre, highest - centre);
-        // The leaf's axis-aligned box (`lowest`..`highest`, given: its node's)
-        // projected onto the other two axes: its centre's projection, ± its half
-        // sizes weighted by the axis's components.
-        let (middle, half) = ((min + max) * 0.5, (max - min) * 0.5);
-        let spread = |axis: DVec3| {
-            let (t, r) = (axis.dot(middle), axis.abs().dot(half));
-            (t - r, t + r)
-        };
-        let ((lo_v, hi_v), (lo_w, hi_w)) = (spread(v), spread(w));
         // Rounding of the offsets and dot products, here and in the queries, is
         // far below a billionth of the coordinates' magnitude.
-        let reach = super::super::upper(centre.abs(), super::super::upper(min.abs(), max.abs()));
-        let reach = reach
-            .to_array()
-            .into_iter()
-            .fold(0.0, |m, x| if x > m { x } else { m });
+        let reach = super::super::upper(lowest.abs(), highest.abs())
+            .max_element()
+            .max(offset_from.abs().max_element());
         let margin = 1e-9 * reach + f64::MIN_POSITIVE;
         let leaf = Leaf {
             start,
-            count,
             centre: centre.to_array(),
-            axes: axes.map(|a| a.to_array()),
-            lo: [lo, lo_v, lo_w].map(|x| super::f32_below(x - margin)),
-            hi: [hi, hi_v, hi_w].map(|x| super::f32_above(x + margin)),
+            normal: normal.to_array(),
+            across: across.to_array(),
+            lo: lo.map(|x| super::f32_below(x - margin)),
+            hi: hi.map(|x| super::f32_above(x + margin)),
         };
         (leaf, (lowest, highest))
     }
@@ -102,10 +91,11 @@ impl Leaf {
     /// A lower bound of the squared distance from `p` to the leaf's faces.
     #[inline]
     pub(crate) fn distance_squared_below(&self, p: DVec3) -> f64 {
-        let offset = p - DVec3::from_array(self.centre);
+        let offset = p - Vec3::from_array(self.centre).as_dvec3();
+        let axes = axes(Vec3::from_array(self.normal), Vec3::from_array(self.across));
         let mut sum = 0.0;
-        for (k, (&lo, &hi)) in self.lo.iter().zip(&self.hi).enumerate() {
-            let t = self.axis(k).dot(offset);
+        for ((&lo, &hi), axis) in self.lo.iter().zip(&self.hi).zip(axes) {
+            let t = axis.dot(offset);
             let (lo, hi) = (f64::from(lo), f64::from(hi));
             let excess = if t < lo {
                 lo - t
@@ -118,22 +108,22 @@ impl Leaf {
         }
         sum * SHRINK
     }
-
-    #[inline]
-    fn axis(&self, k: usize) -> DVec3 {
-        let [x, y, z] = self.axes.get(k).copied().unwrap_or_default();
-        DVec3::new(f64::from(x), f64::from(y), f64::from(z))
-    }
 }
 
-/// Orthonormal axes with the first along `normal` (the coordinate axes when it
-/// is zero or not finite: the turned box is then the axis-aligned one).
-fn frame(normal: DVec3) -> [DVec3; 3] {
+/// The three axes of a frame from the two stored: the third is their cross product.
+#[inline(always)]
+fn axes(normal: Vec3, across: Vec3) -> [DVec3; 3] {
+    let (u, v) = (normal.as_dvec3(), across.as_dvec3());
+    [u, v, u.cross(v)]
+}
+
+/// Two orthonormal axes, the first along `normal` (the coordinate axes when it is
+/// zero or not finite: the turned box is then the axis-aligned one).
+fn frame(normal: DVec3) -> [DVec3; 2] {
     let Some(n) = normal.try_normalize() else {
-        return [DVec3::X, DVec3::Y, DVec3::Z];
+        return [DVec3::X, DVec3::Y];
     };
-    let (u, v) = n.any_orthonormal_pair();
-    [n, u, v]
+    [n, n.any_orthonormal_pair().0]
 }
 
 #[cfg(test)]
@@ -169,7 +159,7 @@ mod tests {
             let corners = faces.iter().flatten();
             let lowest = corners.clone().fold(DVec3::INFINITY, |m, &p| m.min(p));
             let highest = corners.fold(DVec3::NEG_INFINITY, |m, &p| m.max(p));
-            let (leaf, bound) = Leaf::new(0, faces.len() as u32, &faces);
+            let (leaf, bound) = Leaf::new(0, &faces);
             assert_eq!(bound, (lowest, highest), "the box of the corners");
             for k in 0..20 {
                 let reach = [0.0, 1e-6, 0.01, 0.3, 1e3][k % 5];
