@@ -27,6 +27,8 @@ mod parallel;
 pub mod speed;
 pub mod stream;
 pub mod surface;
+#[cfg(test)]
+mod test_numbers;
 pub mod traces;
 pub mod units;
 pub mod walk;

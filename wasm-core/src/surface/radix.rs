@@ -68,14 +68,9 @@ mod tests {
 
     #[test]
     fn sorts_like_a_stable_comparison_sort() {
-        let mut s: u64 = 5;
+        let mut numbers = crate::test_numbers::Lcg(5);
         let mut pairs: Vec<(u64, u32)> = (0..5000u32)
-            .map(|i| {
-                s = s
-                    .wrapping_mul(6364136223846793005)
-                    .wrapping_add(1442695040888963407);
-                ((s >> 20) % 977, i)
-            })
+            .map(|i| ((numbers.bits() >> 20) % 977, i))
             .collect();
         let mut expected = pairs.clone();
         expected.sort_by_key(|p| p.0);

@@ -166,3 +166,56 @@ pub(super) fn carries_flow(surface: &Surface, gravity: DVec3, edge_id: u32) -> b
         }
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `flows_into` (from the entered corner's scaled rate) is `side`'s `Into` (from the
+    /// inward direction): on random faces and gravities, and on flows at sines of 1e-7,
+    /// 2e-9, 5e-10 and 1e-11 from the edge's direction (clear of it, just clear of it,
+    /// along it within `DIRECTION_SINE`), into and out of the face.
+    #[test]
+    fn flows_into_is_sides_into_told_from_the_entered_corners_rate() {
+        let mut numbers = crate::test_numbers::Lcg(5);
+        let mut next = move || numbers.unit() - 0.5;
+        let edge = Edge {
+            vertices: [0, 1],
+            faces: [0, 1],
+        };
+        let (mut into, mut not_into) = (0, 0);
+        for round in 0..5000 {
+            let size = [1e-3, 1.0, 1e3][round % 3];
+            let corners = [0; 3].map(|_| DVec3::new(next(), next(), next()) * size);
+            let [a, b, o] = corners;
+            let normal = (b - a).cross(o - a);
+            let (Some(along), Some(up)) = ((b - a).try_normalize(), normal.try_normalize()) else {
+                continue;
+            };
+            let inward = up.cross(along);
+            let gravity = match round % 5 {
+                0 => DVec3::new(next(), next(), next()),
+                // Nearly along the edge, a little into or out of the face: clear of it,
+                // just clear (twice `DIRECTION_SINE`), just along it (half) and along it.
+                k => {
+                    let sine = [1e-7, 2e-9, 5e-10, 1e-11][k - 1] * next().signum();
+                    along * next().signum() + inward * sine + up * next()
+                }
+            };
+            let face = FaceView::of(0, [0, 1, 2], corners, gravity);
+            let expected =
+                is_sloped(face.rate) && side(face.flow, face.rate, a, b, o) == Side::Into;
+            let got = flows_into(&face, scaled_rates(corners, &face), &edge, [a, b]);
+            assert_eq!(got.is_some(), expected, "round {round}: {face:?}");
+            if let Some(corner) = got {
+                assert_eq!(corner, 2, "round {round}: the corner opposite the edge");
+            }
+            if expected {
+                into += 1;
+            } else {
+                not_into += 1;
+            }
+        }
+        assert!(into > 500 && not_into > 500, "into {into}, not {not_into}");
+    }
+}

@@ -74,3 +74,40 @@ pub(super) fn scaled_rates([a, b, c]: [DVec3; 3], face: &FaceView) -> DVec3 {
     let (r1, r2) = ((c - a).dot(m), -(b - a).dot(m));
     DVec3::new(-r1 - r2, r1, r2)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::surface::triangle::barycentric_gradients;
+
+    /// `scaled_rates` is each barycentric coordinate's gradient dotted with the face's
+    /// flow, times the face's doubled area: for faces of any shape, size and tilt, and
+    /// any gravity (a wrong sign, axis or scale fails it).
+    #[test]
+    fn scaled_rates_are_the_gradients_along_the_flow_times_the_doubled_area() {
+        let mut numbers = crate::test_numbers::Lcg(11);
+        let mut next = move || numbers.unit() - 0.5;
+        let mut checked = 0;
+        for round in 0..600 {
+            let size = [1e-3, 1.0, 1e3][round % 3];
+            let corners = [0; 3].map(|_| DVec3::new(next(), next(), next()) * size);
+            let Some(gravity) = DVec3::new(next(), next(), next()).try_normalize() else {
+                continue;
+            };
+            let face = FaceView::of(0, [0, 1, 2], corners, gravity);
+            let [a, b, c] = corners;
+            let doubled_area = (b - a).cross(c - a).length();
+            let expected = barycentric_gradients(a, b, c).map(|g| g.dot(face.flow) * doubled_area);
+            let got = scaled_rates(corners, &face).to_array();
+            for (k, (got, expected)) in got.into_iter().zip(expected).enumerate() {
+                let tolerance = 1e-9 * (expected.abs() + size);
+                assert!(
+                    (got - expected).abs() <= tolerance,
+                    "round {round}, corner {k}: {got} against {expected}"
+                );
+            }
+            checked += 1;
+        }
+        assert!(checked > 500, "only {checked} faces checked");
+    }
+}

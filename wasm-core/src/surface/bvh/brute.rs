@@ -5,22 +5,7 @@
 use super::*;
 use crate::surface::bounds;
 use crate::surface::ray::intersect;
-
-/// A deterministic generator in [0, 1).
-struct Lcg(u64);
-
-impl Lcg {
-    fn next(&mut self) -> f64 {
-        self.0 = self
-            .0
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn vec(&mut self, scale: f64) -> DVec3 {
-        DVec3::new(self.next(), self.next(), self.next()) * 2.0 * scale - scale
-    }
-}
+use crate::test_numbers::Lcg;
 
 /// A bumpy lat-long sphere (slivers at the poles) far from the origin, plus
 /// loose random triangles through it: overlapping boxes, thin and large faces.
@@ -38,7 +23,7 @@ fn sphere(offset: DVec3, rings: u32, segments: u32) -> (Vec<DVec3>, Vec<[u32; 3]
                 std::f64::consts::PI * i as f64 / rings as f64,
                 std::f64::consts::TAU * j as f64 / segments as f64,
             );
-            let r = 1.0 + 0.05 * rng.next();
+            let r = 1.0 + 0.05 * rng.unit();
             positions.push(offset + r * DVec3::new(t.sin() * f.cos(), t.cos(), t.sin() * f.sin()));
         }
     }

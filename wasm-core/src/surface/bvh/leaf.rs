@@ -136,13 +136,8 @@ mod tests {
     /// near, on and far from them.
     #[test]
     fn the_turned_box_never_bounds_above_a_face() {
-        let mut seed = 7u64;
-        let mut next = move || {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-        };
+        let mut numbers = crate::test_numbers::Lcg(7);
+        let mut next = move || numbers.unit() - 0.5;
         for round in 0..400 {
             let offset = [0.0, 1e5, -3e7][round % 3];
             let centre = DVec3::splat(offset) + DVec3::new(next(), next(), next());

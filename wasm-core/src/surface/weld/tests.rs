@@ -30,13 +30,8 @@ fn brute_force(points: &[DVec3], tolerance: f64) -> Vec<u32> {
 /// Points around `centre` within `radius`, each repeated nearby (within about
 /// a tolerance) now and then, as seams of a model are.
 fn cloud(count: usize, centre: DVec3, radius: f64, tolerance: f64) -> Vec<DVec3> {
-    let mut s: u64 = 11;
-    let mut next = || {
-        s = s
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (s >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-    };
+    let mut numbers = crate::test_numbers::Lcg(11);
+    let mut next = || numbers.unit() * 2.0 - 1.0;
     let mut points: Vec<DVec3> = Vec::new();
     while points.len() < count {
         let p = centre + DVec3::new(next(), next(), next()) * radius;
