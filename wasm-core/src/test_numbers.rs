@@ -25,3 +25,9 @@ impl Lcg {
         DVec3::new(self.unit(), self.unit(), self.unit()) * 2.0 * scale - scale
     }
 }
+
+/// The stream of `Lcg(seed)` as numbers in [-0.5, 0.5).
+pub(crate) fn centred(seed: u64) -> impl FnMut() -> f64 {
+    let mut numbers = Lcg(seed);
+    move || numbers.unit() - 0.5
+}

@@ -177,8 +177,7 @@ mod tests {
     /// along it within `DIRECTION_SINE`), into and out of the face.
     #[test]
     fn flows_into_is_sides_into_told_from_the_entered_corners_rate() {
-        let mut numbers = crate::test_numbers::Lcg(5);
-        let mut next = move || numbers.unit() - 0.5;
+        let mut next = crate::test_numbers::centred(5);
         let edge = Edge {
             vertices: [0, 1],
             faces: [0, 1],

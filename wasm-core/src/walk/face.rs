@@ -85,8 +85,7 @@ mod tests {
     /// any gravity (a wrong sign, axis or scale fails it).
     #[test]
     fn scaled_rates_are_the_gradients_along_the_flow_times_the_doubled_area() {
-        let mut numbers = crate::test_numbers::Lcg(11);
-        let mut next = move || numbers.unit() - 0.5;
+        let mut next = crate::test_numbers::centred(11);
         let mut checked = 0;
         for round in 0..600 {
             let size = [1e-3, 1.0, 1e3][round % 3];

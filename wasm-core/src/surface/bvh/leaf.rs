@@ -136,8 +136,7 @@ mod tests {
     /// near, on and far from them.
     #[test]
     fn the_turned_box_never_bounds_above_a_face() {
-        let mut numbers = crate::test_numbers::Lcg(7);
-        let mut next = move || numbers.unit() - 0.5;
+        let mut next = crate::test_numbers::centred(7);
         for round in 0..400 {
             let offset = [0.0, 1e5, -3e7][round % 3];
             let centre = DVec3::splat(offset) + DVec3::new(next(), next(), next());
