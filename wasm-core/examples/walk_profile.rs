@@ -15,7 +15,7 @@
 use bloodstream_core::load::{self, no_files, LoadLimits, TriangleSoup};
 use bloodstream_core::options::JsOptions;
 use bloodstream_core::surface::{Surface, SurfaceOptions, SurfacePoint};
-use bloodstream_core::traces::flat_traces;
+use bloodstream_core::traces::{flat_traces, walk_order};
 use bloodstream_core::walk::{Step, Walker};
 use glam::DVec3;
 
@@ -53,10 +53,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .map(|c| DVec3::new(c[0], c[1], c[2]))
         .collect();
 
+    // In the order the timed traces walk them (`walk_order`), so that the bare walk and
+    // the traces find the same faces in cache and differ by the timing alone.
+    let order = walk_order(&at, walk.gravity);
     let mut points = Vec::new();
     let closest_s = best_of_3(|| {
-        points = at
+        points = order
             .iter()
+            .filter_map(|&i| at.get(i))
             .map(|&p| surface.closest_point(p))
             .collect::<Vec<SurfacePoint>>()
     });
