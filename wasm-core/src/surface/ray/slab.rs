@@ -48,7 +48,13 @@ impl Slabs {
     #[cfg(not(target_feature = "simd128"))]
     #[inline(always)]
     pub(super) fn entries(&self, pair: &[Node; 2], limit: f64) -> [Option<f64>; 2] {
-        pair.map(|n| self.entry(n.min(), n.max(), limit))
+        // (Not `pair.map`: that was not inlined, and took 45 % of a native ray cast's
+        // instructions.)
+        let [a, b] = pair;
+        [
+            self.entry(a.min(), a.max(), limit),
+            self.entry(b.min(), b.max(), limit),
+        ]
     }
 
     #[cfg(not(target_feature = "simd128"))]
