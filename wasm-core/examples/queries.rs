@@ -6,10 +6,8 @@
 //!
 //! For ray casts alone (profiling): RAYS_ONLY=1 skips the closest points; RAYS=N
 //! casts N rays (20,000), POINTS=N asks N closest points near the surface (20,000),
-//! each round REPEAT times over (CPU time is counted in scheduler ticks: 2,000, as
-//! the WASM figures ask, need REPEAT=20 or so; 200 repeated stay in cache, the
-//! compute alone); RAYS_OUT=FILE writes the rays as f64 (origin, direction) for a
-//! WASM run alongside.
+//! each round REPEAT times over (200 repeated stay in cache: the compute alone);
+//! RAYS_OUT=FILE writes the rays as f64 (origin, direction) for a WASM run alongside.
 
 use bloodstream_core::load::{self, no_files, LoadLimits};
 use bloodstream_core::surface::{Surface, SurfaceOptions, SurfacePoint};
@@ -49,14 +47,15 @@ fn point_bits(p: &SurfacePoint) -> Vec<u64> {
     }
 }
 
-/// Best-of-`rounds` queries per second of `run` over `count` queries (on-CPU time
-/// where the system reports it, else wall time), and its digest.
+/// Best-of-`rounds` queries per second of `run` over `count` queries, and its
+/// digest. Wall time, as `bench.rs` times queries: a batch of 2,000 takes a few ms,
+/// and the CPU clock counts in 4 ms ticks (A/B differences under ~5 % were lost).
 fn timed(rounds: usize, count: usize, mut run: impl FnMut() -> u64) -> (f64, u64) {
     let (mut best, mut hash) = (f64::INFINITY, 0);
     for _ in 0..rounds {
         let (answers, spent) = common::timed(&mut run);
         hash = answers;
-        best = best.min(spent.cpu);
+        best = best.min(spent.wall);
     }
     (count as f64 / best, hash)
 }
@@ -144,7 +143,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             .collect();
         std::fs::write(path, lines.join("\n"))?;
     }
-    // A run too short for the CPU clock's ticks has no rate: null, not `inf` (not JSON).
+    // A rate that is not finite (a run timed at 0 s) is null, not `inf` (not JSON).
     let rate = |qps: f64| {
         if qps.is_finite() {
             format!("{qps:.0}")

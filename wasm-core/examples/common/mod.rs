@@ -53,8 +53,9 @@ fn cpu_seconds() -> Option<f64> {
 }
 
 /// How long a run took, in seconds.
+// Each example is a crate of its own, and not every one reads both.
+#[allow(dead_code)]
 pub struct Spent {
-    #[allow(dead_code)] // each example is a crate of its own: only bench reads it
     pub wall: f64,
     /// On this thread's CPU; the wall time where the system does not report it.
     pub cpu: f64,
