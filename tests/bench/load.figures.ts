@@ -113,12 +113,16 @@ function pointsIn(min: number[], max: number[], count: number, seed = 11): Float
   return Float64Array.from({ length: 3 * count }, (_, i) => min[i % 3] + next() * (max[i % 3] - min[i % 3]));
 }
 
-/** Closest points a second, ours and MeshBVH's, side by side; `inARow`: also each side's in a row (`bestMsInARow`). */
-function closestQps(surface: Surface, bvh: MeshBVH, points: Float64Array, inARow = false) {
+/**
+ * Closest points a second, ours and MeshBVH's, side by side; `inARow`: also each side's in a row
+ * (`bestMsInARow`). Ours answer what `closestPointToPoint` does, the point (its distance and face
+ * are at hand in both), unless `normals`: then with the smooth normal there as well.
+ */
+function closestQps(surface: Surface, bvh: MeshBVH, points: Float64Array, { inARow = false, normals = false } = {}) {
   const count = points.length / 3;
   const target = { point: new THREE.Vector3(), distance: 0, faceIndex: 0 };
   const p = new THREE.Vector3();
-  const ours = () => surface.closestPoints(points);
+  const ours = () => surface.closestPoints(points, { normals });
   const theirs = () => {
     for (let i = 0; i < count; i++) bvh.closestPointToPoint(p.fromArray(points, 3 * i), target);
   };
@@ -158,7 +162,8 @@ describe("surface figures", () => {
     // The native queries take turns with ours (a fresh native process before, between and
     // after ours; the best of its three), so that their ratio is measured side by side.
     const nativeQueries = [nativeRun<NativeQueries>("--queries-only")];
-    const near = closestQps(surface, bvh, nearPoints, true);
+    const near = closestQps(surface, bvh, nearPoints, { inARow: true });
+    const nearWithNormals = closestQps(surface, bvh, nearPoints, { normals: true });
     nativeQueries.push(nativeRun<NativeQueries>("--queries-only"));
     const spread = closestQps(surface, bvh, pointsIn(bbox.min, bbox.max, QUERIES));
     // Picking rays: from one model size outside, along the outward direction from the
@@ -207,7 +212,11 @@ describe("surface figures", () => {
       closestOursInARowQps: near.oursInARow,
       closestBvhInARowQps: near.bvhInARow,
       closestPoints:
-        "near the surface: a random point of a random face, each coordinate moved by up to ±2% of the model size",
+        "near the surface: a random point of a random face, each coordinate moved by up to ±2% of the model size; the point, as closestPointToPoint answers",
+      // The same, ours with the smooth normal at each point too (which MeshBVH does not give).
+      closestWithNormalsOursQps: nearWithNormals.ours,
+      closestWithNormalsBvhQps: nearWithNormals.bvh,
+      closestWithNormalsSpeedup: +(nearWithNormals.ours / nearWithNormals.bvh).toFixed(2),
       closestInBoxOursQps: spread.ours,
       closestInBoxBvhQps: spread.bvh,
       closestInBoxSpeedup: +(spread.ours / spread.bvh).toFixed(2),

@@ -58,15 +58,23 @@ describe("queries against every face", () => {
     for (let i = 0; i < QUERIES / 4; i++) {
       points.push(new THREE.Vector3(next(), next(), next()).multiply(span).add(box.min));
     }
-    const answers = surface.closestPoints(new Float64Array(points.flatMap((p) => p.toArray())));
+    const asked = new Float64Array(points.flatMap((p) => p.toArray()));
+    const answers = surface.closestPoints(asked);
+    // Without normals: the same points, three numbers each (only the snap to an edge or
+    // vertex within 1e-9 of a face can move one, by as little).
+    const positions = surface.closestPoints(asked, { normals: false });
+    expect(positions.length).toBe(3 * points.length);
     const q = new THREE.Vector3();
     let checked = 0;
     points.forEach((p, i) => {
-      const found = p.distanceTo(new THREE.Vector3().fromArray(answers, 6 * i));
+      const at = new THREE.Vector3().fromArray(answers, 6 * i);
+      const found = p.distanceTo(at);
       let nearest = Infinity;
       for (const t of triangles) nearest = Math.min(nearest, p.distanceTo(t.closestPointToPoint(p, q)));
       expect(found, `point ${i}`).toBeCloseTo(nearest, 12);
       expect(Math.abs(found - nearest), `point ${i}`).toBeLessThanOrEqual(1e-9 * size);
+      const alone = new THREE.Vector3().fromArray(positions, 3 * i);
+      expect(alone.distanceTo(at), `point ${i} without normals`).toBeLessThanOrEqual(1e-9 * size);
       checked++;
     });
     expect(checked).toBe(QUERIES + QUERIES / 4);

@@ -183,13 +183,13 @@ impl Queries {
     }
 
     /// Closest points and ray casts a second, each timed as one batch, as the WASM figures
-    /// ask them (`closestPoints`, `rayCasts`), best of as many rounds; and a sum folded
-    /// from every answer, so that none is optimized away.
+    /// ask them (`closestPoints` without normals, `rayCasts`), best of as many rounds; and
+    /// a sum folded from every answer, so that none is optimized away.
     fn rates(&self, surface: &Surface) -> (f64, f64, f64) {
         let mut sink = 0.0;
         let closest_s = best_seconds(|| {
-            for point in surface.closest_points(&self.points) {
-                sink += surface.point_position(&point).x;
+            for at in surface.closest_positions(&self.points) {
+                sink += at.x;
             }
         });
         let ray_s = best_seconds(|| {

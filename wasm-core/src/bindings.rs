@@ -308,10 +308,12 @@ impl RawSurface {
 /// Batched queries: points and rays cross the boundary as one typed array each way.
 #[wasm_bindgen]
 impl RawSurface {
-    /// For each xyz of `points`: `[x, y, z, nx, ny, nz]` of the closest surface point
-    /// (answered in an order that follows space: see `surface::batch`).
+    /// For each xyz of `points`: `[x, y, z, nx, ny, nz]` of the closest surface point,
+    /// or with `normals` false its `[x, y, z]` alone (no normal to read and blend: what
+    /// `MeshBVH.closestPointToPoint` answers). Answered in an order that follows space
+    /// (see `surface::batch`).
     #[wasm_bindgen(js_name = closestPoints)]
-    pub fn closest_points(&self, points: &[f64]) -> JsResult<Vec<f64>> {
+    pub fn closest_points(&self, points: &[f64], normals: bool) -> JsResult<Vec<f64>> {
         let s = &self.inner;
         let points = triples(points, "points")?
             .map(|xyz| match *xyz {
@@ -319,6 +321,13 @@ impl RawSurface {
                 _ => Ok(DVec3::ZERO),
             })
             .collect::<JsResult<Vec<DVec3>>>()?;
+        if !normals {
+            return Ok(s
+                .closest_positions(&points)
+                .iter()
+                .flat_map(|v| v.to_array())
+                .collect());
+        }
         let answers = in_coherent_order(&points, |i| {
             let point = s.closest_point(points.get(i).copied().unwrap_or_default());
             [s.point_position(&point), s.point_normal(&point)]

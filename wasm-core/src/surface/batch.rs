@@ -15,6 +15,13 @@ impl Surface {
         })
     }
 
+    /// `closest_position` of each of `points`, in their order.
+    pub fn closest_positions(&self, points: &[DVec3]) -> Vec<DVec3> {
+        in_coherent_order(points, |i| {
+            self.closest_position(points.get(i).copied().unwrap_or(DVec3::NAN))
+        })
+    }
+
     /// `ray_cast` of each (origin, direction) of `rays`, in their order. Ordered
     /// by the point one model size along each ray: rays from one camera then go
     /// by direction, rays from around the model by where they aim.

@@ -172,16 +172,17 @@ fn frame_part(
         faces.extend(run.iter().map(|t| t.map(at)));
         // The box of its corners comes with it: measured in the frame's pass
         // over them, not in a pass of its own.
-        let (leaf, bound) = Leaf::new(start, &faces);
+        let (leaf, bound) = Leaf::new(&faces);
         framed.push(leaf);
         bounds.push(bound);
     }
 }
 
-/// The closest face, its barycentrics and the squared distance.
+/// The closest face, its barycentrics, the point there and the squared distance.
 pub(crate) struct Hit {
     pub face: u32,
     pub bary: DVec3,
+    pub point: DVec3,
     pub distance_squared: f64,
 }
 
@@ -191,12 +192,9 @@ impl Bvh {
         self.pairs.get(index as usize).map(|p| &p.0)
     }
 
-    /// Leaf `id` (`count` faces): its frame, and its faces' vertices.
-    pub(crate) fn leaf(&self, id: u32, count: u32) -> Option<(&Leaf, &[[u32; 3]])> {
-        let leaf = self.leaves.get(id as usize)?;
-        let start = leaf.start as usize;
-        let corners = self.corners.get(start..start + count as usize)?;
-        Some((leaf, corners))
+    /// Leaf `id`'s frame.
+    pub(crate) fn frame(&self, id: u32) -> Option<&Leaf> {
+        self.leaves.get(id as usize)
     }
 
     /// Leaf `id` (`count` faces): where its run starts in `order`, and its faces' vertices.
@@ -395,6 +393,7 @@ impl Bvh {
         let mut best = Hit {
             face: u32::MAX,
             bary: DVec3::ZERO,
+            point: DVec3::ZERO,
             distance_squared: f64::INFINITY,
         };
         let mut stack = super::ray::Stack::new();
@@ -423,13 +422,16 @@ impl Bvh {
                 }
                 continue;
             }
-            let Some((leaf, faces)) = self.leaf(first, count) else {
+            // Where its faces are comes from `runs` (mostly in cache), not from the frame:
+            // their reads need not wait for the frame's.
+            let (Some(frame), Some((start, faces))) =
+                (self.frame(first), self.leaf_run(first, count))
+            else {
                 continue;
             };
-            if leaf.distance_squared_below(p) >= best.distance_squared {
+            if frame.distance_squared_below(p) >= best.distance_squared {
                 continue;
             }
-            let start = leaf.start as usize;
             for (k, t) in faces.iter().enumerate() {
                 let [a, b, c] =
                     t.map(|v| positions.get(v as usize).copied().unwrap_or(DVec3::ZERO));
@@ -451,6 +453,7 @@ impl Bvh {
                     best = Hit {
                         face: self.face(start + k),
                         bary,
+                        point: q,
                         distance_squared: d,
                     };
                 }

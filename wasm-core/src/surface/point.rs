@@ -60,6 +60,19 @@ impl Surface {
         })
         .unwrap_or(centroid)
     }
+    /// Where the surface point closest to `p` is: `closest_point`'s position, as
+    /// the search found it (before snapping to an edge or vertex within `SNAP_BARY`,
+    /// so it may differ in the last bits), without reading the face again. A
+    /// non-finite `p` gives the centroid of face 0.
+    pub fn closest_position(&self, p: DVec3) -> DVec3 {
+        match self.bvh.closest(self.within_reach(p), &self.positions) {
+            Some(hit) => hit.point,
+            None => self.point_position(&SurfacePoint::Face {
+                face: 0,
+                bary: DVec3::splat(1.0 / 3.0),
+            }),
+        }
+    }
     /// A point far beyond the model (squared distances would overflow) moved
     /// toward it, to 1e6 model sizes away along the same direction: from there
     /// the closest point is the same to within 1e-6 of the model's size.

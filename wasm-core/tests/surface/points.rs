@@ -141,9 +141,14 @@ fn batched_queries_answer_exactly_as_one_at_a_time_in_the_order_asked() {
         .map(|_| rng.direction() * rng.range(0.0, 2.0))
         .collect();
     let batched = s.closest_points(&points);
+    let positions = s.closest_positions(&points);
     assert_eq!(batched.len(), points.len());
-    for (p, answer) in points.iter().zip(&batched) {
+    assert_eq!(positions.len(), points.len());
+    for ((p, answer), at) in points.iter().zip(&batched).zip(&positions) {
         assert_eq!(*answer, s.closest_point(*p));
+        // The point as found, before the snap (which moves it by at most 1e-9 of a face).
+        assert_eq!(*at, s.closest_position(*p));
+        assert!(at.distance(s.point_position(answer)) <= 1e-9 * s.scale());
     }
     // Rays from outside toward the blob's centre hit it; some aimed away miss.
     let rays: Vec<(DVec3, DVec3)> = points

@@ -217,9 +217,15 @@ export class Surface {
     return { distance: r[0], position: [r[1], r[2], r[3]], normal: [r[4], r[5], r[6]] };
   }
 
-  /** Closest points of many: xyz per point in, `[x, y, z, nx, ny, nz]` per point out (no JSON, one call). */
-  closestPoints(points: Float64Array | ArrayLike<number>): Float64Array {
-    return this.raw.closestPoints(Float64Array.from(points));
+  /**
+   * Closest points of many: xyz per point in, `[x, y, z, nx, ny, nz]` per point out (no JSON,
+   * one call); with `normals: false`, `[x, y, z]` per point (no smooth normal to read and blend).
+   */
+  closestPoints(
+    points: Float64Array | ArrayLike<number>,
+    { normals = true }: { normals?: boolean } = {},
+  ): Float64Array {
+    return this.raw.closestPoints(Float64Array.from(points), normals);
   }
 
   /**

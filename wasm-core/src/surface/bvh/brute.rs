@@ -170,8 +170,9 @@ fn leaves_framed_on_two_threads_are_the_leaves_framed_in_order() {
     // Debug prints every float's shortest exact form: equal text, equal bits. The
     // flat parts number leaves their own way: compared by where their run starts.
     let by_start = |b: &Bvh| {
-        let mut leaves = b.leaves.clone();
-        leaves.sort_by_key(|l| l.start);
+        let mut leaves: Vec<(u32, Leaf)> =
+            b.runs.iter().map(|r| r[0]).zip(b.leaves.clone()).collect();
+        leaves.sort_by_key(|&(start, _)| start);
         format!("{leaves:?}")
     };
     assert_eq!(by_start(&in_order), by_start(&bvh));

@@ -7,7 +7,7 @@
 
 use glam::{DVec3, Vec3};
 
-/// A leaf's run of `order` and its turned box: `{x : lo ≤ axes·(x − centre) ≤ hi}`
+/// A leaf's turned box: `{x : lo ≤ axes·(x − centre) ≤ hi}`
 /// (per axis). Two axes are stored, unit vectors rounded to f32, and the third is
 /// their cross product, worked out the same way when the box is measured and when
 /// it is asked: near enough orthonormal for `distance_squared_below`, and the box
@@ -16,7 +16,6 @@ use glam::{DVec3, Vec3};
 #[derive(Debug, Clone, Copy)]
 #[repr(C, align(64))]
 pub(crate) struct Leaf {
-    pub start: u32,
     centre: [f32; 3],
     normal: [f32; 3],
     across: [f32; 3],
@@ -30,11 +29,10 @@ pub(crate) struct Leaf {
 const SHRINK: f64 = 1.0 - 1e-5;
 
 impl Leaf {
-    /// The frame of faces `start..` of `order`, whose corners are `faces`, and their
-    /// axis-aligned box. This runs for every leaf at every load, so it is cheap: the
+    /// The frame of a leaf's faces, whose corners are `faces`, and their axis-aligned box. This runs for every leaf at every load, so it is cheap: the
     /// normal from three faces (a leaf is a small, nearly flat patch), and each
     /// corner measured along the three axes and the coordinate axes in one pass.
-    pub(crate) fn new(start: u32, faces: &[[DVec3; 3]]) -> (Leaf, (DVec3, DVec3)) {
+    pub(crate) fn new(faces: &[[DVec3; 3]]) -> (Leaf, (DVec3, DVec3)) {
         let face = |k: usize| faces.get(k).copied().unwrap_or_default();
         let n = faces.len();
         let normal: DVec3 = [0, n / 2, n.saturating_sub(1)]
@@ -78,7 +76,6 @@ impl Leaf {
             .max(offset_from.abs().max_element());
         let margin = 1e-9 * reach + f64::MIN_POSITIVE;
         let leaf = Leaf {
-            start,
             centre: centre.to_array(),
             normal: normal.to_array(),
             across: across.to_array(),
@@ -153,7 +150,7 @@ mod tests {
             let corners = faces.iter().flatten();
             let lowest = corners.clone().fold(DVec3::INFINITY, |m, &p| m.min(p));
             let highest = corners.fold(DVec3::NEG_INFINITY, |m, &p| m.max(p));
-            let (leaf, bound) = Leaf::new(0, &faces);
+            let (leaf, bound) = Leaf::new(&faces);
             assert_eq!(bound, (lowest, highest), "the box of the corners");
             for k in 0..20 {
                 let reach = [0.0, 1e-6, 0.01, 0.3, 1e3][k % 5];
