@@ -385,7 +385,10 @@ impl Bvh {
 
     /// Closest face to `p`; `None` only when there are no faces or `p` is not finite.
     /// Near child first; each box's squared distance is computed once, kept on the
-    /// stack with it, and compared again when popped (the best may have shrunk).
+    /// stack with it, and compared again when popped (the best may have shrunk). Faces
+    /// are compared by `distance_below`; the winner's point and distance are then those
+    /// of `closest_barycentric` (the two agree to rounding: in a tie within it, either
+    /// face may win).
     pub(crate) fn closest(&self, p: DVec3, positions: &[DVec3]) -> Option<Hit> {
         if self.pairs.is_empty() || !p.is_finite() {
             return None;
@@ -396,6 +399,7 @@ impl Bvh {
             point: DVec3::ZERO,
             distance_squared: f64::INFINITY,
         };
+        let mut winner = [DVec3::ZERO; 3];
         let mut stack = super::ray::Stack::new();
         stack.push(ROOT, 0.0);
         while let Some(((first, count), distance)) = stack.pop() {
@@ -433,33 +437,26 @@ impl Bvh {
                 continue;
             }
             for (k, t) in faces.iter().enumerate() {
-                let [a, b, c] =
-                    t.map(|v| positions.get(v as usize).copied().unwrap_or(DVec3::ZERO));
-                // No point of the face is nearer than its plane: most faces a query
-                // reaches are rejected here, before the exact test.
-                let n = (b - a).cross(c - a);
-                let (height, nn) = (n.dot(p - a), n.length_squared());
-                if nn > 0.0 && height * height >= best.distance_squared * nn {
+                let corners = t.map(|v| positions.get(v as usize).copied().unwrap_or(DVec3::ZERO));
+                let Some(d) = distance_below(p, corners, best.distance_squared) else {
                     continue;
-                }
-                // Nor nearer than the line of an edge it lies beyond (in its plane).
-                if nn > 0.0 && beyond_an_edge(p, [a, b, c], n, height, nn, best.distance_squared) {
-                    continue;
-                }
-                let bary = closest_barycentric(p, a, b, c);
-                let q = a * bary.x + b * bary.y + c * bary.z;
-                let d = p.distance_squared(q);
+                };
                 if d < best.distance_squared {
-                    best = Hit {
-                        face: self.face(start + k),
-                        bary,
-                        point: q,
-                        distance_squared: d,
-                    };
+                    (best.face, best.distance_squared) = (self.face(start + k), d);
+                    winner = corners;
                 }
             }
         }
-        (best.face != u32::MAX).then_some(best)
+        if best.face == u32::MAX {
+            return None;
+        }
+        // The winner's point, once, as `closest_barycentric` gives it (exact zeros on an
+        // edge or a vertex), and the distance from it.
+        let [a, b, c] = winner;
+        best.bary = closest_barycentric(p, a, b, c);
+        best.point = a * best.bary.x + b * best.bary.y + c * best.bary.z;
+        best.distance_squared = p.distance_squared(best.point);
+        Some(best)
     }
 }
 
@@ -520,31 +517,60 @@ fn split_point(items: &[Item]) -> usize {
     items.partition_point(|&(code, _)| code & bit == 0)
 }
 
-/// Is face abc (normal `n`, |n|² = `nn`, `height` = n·(p − a)) farther from `p`
-/// than `best` (squared) by its distance to the line of an edge that `p`
-/// projects beyond? The squared distance is at least (height² + w²/|e|²)/|n|²
-/// with w = n·(e × (p − start)) < 0: compared without divisions, and with a
-/// margin (relative 1e-6, plus (1e-10 of the edge's length)²) so that near-ties
-/// at the scale of rounding are left to the exact test, as before.
+/// The squared distance from `p` to face abc, or `None` when the face is surely not
+/// nearer than `best` (squared).
+///
+/// No point of the face is nearer than its plane (most faces a query reaches are
+/// rejected there), nor than the line of a side `p` lies beyond (in the plane): with
+/// n = (b − a) × (c − a), h = n·(p − a) and per side w = n·(e × (p − start)) (< 0
+/// beyond it), the squared distance is at least (h² + w²/|e|²)/|n|², compared without
+/// divisions and with a margin (relative 1e-6, plus (1e-10 of the side's length)²) so
+/// that near-ties at the scale of rounding are left to the distance itself. That is
+/// h²/|n|² where `p` lies beyond no side (it projects into the face), else the nearest
+/// point of the sides it lies beyond (the face's nearest point is on one of them):
+/// from the same products, which `closest_barycentric` would take again.
 #[inline]
-fn beyond_an_edge(
-    p: DVec3,
-    [a, b, c]: [DVec3; 3],
-    n: DVec3,
-    height: f64,
-    nn: f64,
-    best: f64,
-) -> bool {
+fn distance_below(p: DVec3, [a, b, c]: [DVec3; 3], best: f64) -> Option<f64> {
+    let n = (b - a).cross(c - a);
+    let (height, nn) = (n.dot(p - a), n.length_squared());
+    if !(nn > 0.0 && nn.is_finite()) {
+        // Degenerate (welding drops such faces): its nearest point, without bounds.
+        let bary = closest_barycentric(p, a, b, c);
+        return Some(p.distance_squared(a * bary.x + b * bary.y + c * bary.z));
+    }
     let h2 = height * height;
-    [(a, b), (b, c), (c, a)].into_iter().any(|(from, to)| {
+    if h2 >= best * nn {
+        return None;
+    }
+    let sides = [(a, b), (b, c), (c, a)];
+    // Every side's bound before any nearest point: most faces that reach the bounds
+    // are rejected by one. |e|² of each side `p` lies beyond, 0 for the others.
+    let mut beyond = [0.0; 3];
+    for ((from, to), beyond) in sides.into_iter().zip(&mut beyond) {
         let e = to - from;
         let w = n.dot(e.cross(p - from));
-        // NaN fails (no bound).
-        w < 0.0 && {
-            let ee = e.length_squared();
-            h2 * ee + w * w > (best * (1.0 + 1e-6) + 1e-20 * ee) * nn * ee
+        // NaN is not beyond (no bound from it).
+        let is_beyond = w < 0.0;
+        if !is_beyond {
+            continue;
         }
-    })
+        let ee = e.length_squared();
+        if h2 * ee + w * w > (best * (1.0 + 1e-6) + 1e-20 * ee) * nn * ee {
+            return None;
+        }
+        *beyond = ee;
+    }
+    let mut nearest: Option<f64> = None;
+    for ((from, to), ee) in sides.into_iter().zip(beyond) {
+        if ee > 0.0 {
+            let e = to - from;
+            let t = ((p - from).dot(e) / ee).clamp(0.0, 1.0);
+            let d = p.distance_squared(from + e * t);
+            // Not `f64::min`: a libm call in WASM.
+            nearest = Some(nearest.map_or(d, |n| if d < n { d } else { n }));
+        }
+    }
+    Some(nearest.unwrap_or(h2 / nn))
 }
 
 #[cfg(test)]

@@ -1,5 +1,5 @@
 //! The BVH's answers against a scan of every face with the same exact tests:
-//! the same face (up to exact ties), the same point, the same ray hit; also
+//! the same distance (up to ties within rounding), the same point, the same ray hit; also
 //! after a round trip through the flat parts.
 
 use super::*;
@@ -46,17 +46,15 @@ fn sphere(offset: DVec3, rings: u32, segments: u32) -> (Vec<DVec3>, Vec<[u32; 3]
     (positions, triangles)
 }
 
-fn brute_closest(p: DVec3, positions: &[DVec3], triangles: &[[u32; 3]]) -> (f64, Vec<u32>) {
+/// The squared distance from `p` to each face, and the least.
+fn brute_closest(p: DVec3, positions: &[DVec3], triangles: &[[u32; 3]]) -> (f64, Vec<f64>) {
     let distance = |t: &[u32; 3]| {
         let [a, b, c] = t.map(|v| positions[v as usize]);
         let bary = closest_barycentric(p, a, b, c);
         p.distance_squared(a * bary.x + b * bary.y + c * bary.z)
     };
-    let best = triangles.iter().map(distance).fold(f64::INFINITY, f64::min);
-    let ties = (0..triangles.len() as u32)
-        .filter(|&f| distance(&triangles[f as usize]) == best)
-        .collect();
-    (best, ties)
+    let each: Vec<f64> = triangles.iter().map(distance).collect();
+    (each.iter().copied().fold(f64::INFINITY, f64::min), each)
 }
 
 fn brute_ray(o: DVec3, d: DVec3, positions: &[DVec3], triangles: &[[u32; 3]]) -> Option<f64> {
@@ -74,9 +72,18 @@ fn check(bvh: &Bvh, positions: &[DVec3], triangles: &[[u32; 3]], offset: DVec3) 
         let scale = [0.1, 1.0, 1.5, 30.0][i % 4];
         let p = offset + rng.vec(scale);
         let hit = bvh.closest(p, positions).expect("a face");
-        let (best, ties) = brute_closest(p, positions, triangles);
-        assert_eq!(hit.distance_squared, best, "query {p}");
-        assert!(ties.contains(&hit.face), "query {p}: face {}", hit.face);
+        let (best, each) = brute_closest(p, positions, triangles);
+        // Its face's own distance, and the least to rounding at the coordinates' size
+        // (faces tie within it where the nearest point is on an edge or a vertex they
+        // share; 1e-14 is some 50 ulps of the largest coordinate).
+        assert_eq!(hit.distance_squared, each[hit.face as usize], "query {p}");
+        let rounding = 1e-14 * (p.abs().max_element() + offset.abs().max_element() + 1.0);
+        assert!(
+            hit.distance_squared.sqrt() - best.sqrt() <= rounding,
+            "query {p}: face {} at {} against {best}",
+            hit.face,
+            hit.distance_squared
+        );
         let [a, b, c] = triangles[hit.face as usize].map(|v| positions[v as usize]);
         assert_eq!(hit.bary, closest_barycentric(p, a, b, c));
 
