@@ -1,6 +1,6 @@
 //! Bounding-volume hierarchy over faces, for closest-point queries in O(log n).
 
-use super::triangle::closest_barycentric;
+use super::triangle::nearest_on_triangle;
 use glam::DVec3;
 
 #[cfg(test)]
@@ -178,12 +178,18 @@ fn frame_part(
     }
 }
 
-/// The closest face, its barycentrics, the point there and the squared distance.
+/// The nearest face a closest-point search has found so far, by `distance_below`.
+struct Nearest {
+    face: u32,
+    distance_squared: f64,
+    corners: [DVec3; 3],
+}
+
+/// The closest face, its barycentrics and the point there.
 pub(crate) struct Hit {
     pub face: u32,
     pub bary: DVec3,
     pub point: DVec3,
-    pub distance_squared: f64,
 }
 
 impl Bvh {
@@ -386,20 +392,18 @@ impl Bvh {
     /// Closest face to `p`; `None` only when there are no faces or `p` is not finite.
     /// Near child first; each box's squared distance is computed once, kept on the
     /// stack with it, and compared again when popped (the best may have shrunk). Faces
-    /// are compared by `distance_below`; the winner's point and distance are then those
-    /// of `closest_barycentric` (the two agree to rounding: in a tie within it, either
+    /// are compared by `distance_below`; the winner's point is then the one
+    /// `closest_barycentric` gives (the two agree to rounding: in a tie within it, either
     /// face may win).
     pub(crate) fn closest(&self, p: DVec3, positions: &[DVec3]) -> Option<Hit> {
         if self.pairs.is_empty() || !p.is_finite() {
             return None;
         }
-        let mut best = Hit {
+        let mut best = Nearest {
             face: u32::MAX,
-            bary: DVec3::ZERO,
-            point: DVec3::ZERO,
             distance_squared: f64::INFINITY,
+            corners: [DVec3::ZERO; 3],
         };
-        let mut winner = [DVec3::ZERO; 3];
         let mut stack = super::ray::Stack::new();
         stack.push(ROOT, 0.0);
         while let Some(((first, count), distance)) = stack.pop() {
@@ -442,21 +446,24 @@ impl Bvh {
                     continue;
                 };
                 if d < best.distance_squared {
-                    (best.face, best.distance_squared) = (self.face(start + k), d);
-                    winner = corners;
+                    best = Nearest {
+                        face: self.face(start + k),
+                        distance_squared: d,
+                        corners,
+                    };
                 }
             }
         }
-        if best.face == u32::MAX {
-            return None;
-        }
         // The winner's point, once, as `closest_barycentric` gives it (exact zeros on an
-        // edge or a vertex), and the distance from it.
-        let [a, b, c] = winner;
-        best.bary = closest_barycentric(p, a, b, c);
-        best.point = a * best.bary.x + b * best.bary.y + c * best.bary.z;
-        best.distance_squared = p.distance_squared(best.point);
-        Some(best)
+        // edge or a vertex).
+        (best.face != u32::MAX).then(|| {
+            let (bary, point) = nearest_on_triangle(p, best.corners);
+            Hit {
+                face: best.face,
+                bary,
+                point,
+            }
+        })
     }
 }
 
@@ -526,18 +533,17 @@ fn split_point(items: &[Item]) -> usize {
 /// w = n·(e × (p − start)) (< 0 beyond it), the squared distance is at least
 /// (h² + w²/|e|²)/|n|², compared without divisions and with a margin (relative 1e-6,
 /// plus (1e-10 of the side's length)²) so that near-ties at the scale of rounding are
-/// left to the distance itself. That is
-/// h²/|n|² where `p` lies beyond no side (it projects into the face), else the nearest
-/// point of the sides it lies beyond (the face's nearest point is on one of them):
-/// from the same products, which `closest_barycentric` would take again.
+/// left to the distance itself. That is h²/|n|² where `p` lies beyond no side (it
+/// projects into the face), else the nearest point of the sides it lies beyond (the
+/// face's nearest point is on one of them): from the same products, which
+/// `closest_barycentric` would take again.
 #[inline]
 fn distance_below(p: DVec3, [a, b, c]: [DVec3; 3], best: f64) -> Option<f64> {
     let n = (b - a).cross(c - a);
     let (height, nn) = (n.dot(p - a), n.length_squared());
     if !(nn > 0.0 && nn.is_finite()) {
         // Degenerate (welding drops such faces): its nearest point, without bounds.
-        let bary = closest_barycentric(p, a, b, c);
-        return Some(p.distance_squared(a * bary.x + b * bary.y + c * bary.z));
+        return Some(p.distance_squared(nearest_on_triangle(p, [a, b, c]).1));
     }
     let h2 = height * height;
     if h2 >= best * nn {

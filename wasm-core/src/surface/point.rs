@@ -5,6 +5,13 @@ use super::tolerance::SNAP_BARY;
 use super::{corner, triangle, Surface, SurfacePoint};
 use glam::DVec3;
 
+/// What a closest-point query without an answer (a non-finite point) gives: the
+/// centroid of face 0.
+const NO_CLOSEST_POINT: SurfacePoint = SurfacePoint::Face {
+    face: 0,
+    bary: DVec3::splat(1.0 / 3.0),
+};
+
 impl Surface {
     /// World position of a surface point.
     pub fn point_position(&self, point: &SurfacePoint) -> DVec3 {
@@ -46,19 +53,15 @@ impl Surface {
     /// Lands on an `Edge` or `Vertex` when it is (within `SNAP_BARY`) on one.
     /// A non-finite `p` gives the centroid of face 0.
     pub fn closest_point(&self, p: DVec3) -> SurfacePoint {
-        let centroid = SurfacePoint::Face {
-            face: 0,
-            bary: DVec3::splat(1.0 / 3.0),
-        };
         let p = self.within_reach(p);
         let Some(hit) = self.bvh.closest(p, &self.positions) else {
-            return centroid;
+            return NO_CLOSEST_POINT;
         };
         self.snap(SurfacePoint::Face {
             face: hit.face,
             bary: hit.bary,
         })
-        .unwrap_or(centroid)
+        .unwrap_or(NO_CLOSEST_POINT)
     }
     /// Where the surface point closest to `p` is: `closest_point`'s position, as
     /// the search found it (before snapping to an edge or vertex within `SNAP_BARY`,
@@ -67,10 +70,7 @@ impl Surface {
     pub fn closest_position(&self, p: DVec3) -> DVec3 {
         match self.bvh.closest(self.within_reach(p), &self.positions) {
             Some(hit) => hit.point,
-            None => self.point_position(&SurfacePoint::Face {
-                face: 0,
-                bary: DVec3::splat(1.0 / 3.0),
-            }),
+            None => self.point_position(&NO_CLOSEST_POINT),
         }
     }
     /// A point far beyond the model (squared distances would overflow) moved

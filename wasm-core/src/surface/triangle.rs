@@ -48,6 +48,13 @@ pub(crate) fn closest_barycentric(p: DVec3, a: DVec3, b: DVec3, c: DVec3) -> DVe
     }
 }
 
+/// The point of triangle abc closest to `p`: its barycentrics (`closest_barycentric`)
+/// and where it is.
+pub(crate) fn nearest_on_triangle(p: DVec3, [a, b, c]: [DVec3; 3]) -> (DVec3, DVec3) {
+    let bary = closest_barycentric(p, a, b, c);
+    (bary, a * bary.x + b * bary.y + c * bary.z)
+}
+
 /// Gradients of the three barycentric coordinates in the triangle's plane:
 /// moving by `d` changes coordinate i by `d · grad[i]`.
 pub(crate) fn barycentric_gradients(a: DVec3, b: DVec3, c: DVec3) -> [DVec3; 3] {

@@ -49,9 +49,7 @@ fn sphere(offset: DVec3, rings: u32, segments: u32) -> (Vec<DVec3>, Vec<[u32; 3]
 /// The squared distance from `p` to each face, and the least.
 fn brute_closest(p: DVec3, positions: &[DVec3], triangles: &[[u32; 3]]) -> (f64, Vec<f64>) {
     let distance = |t: &[u32; 3]| {
-        let [a, b, c] = t.map(|v| positions[v as usize]);
-        let bary = closest_barycentric(p, a, b, c);
-        p.distance_squared(a * bary.x + b * bary.y + c * bary.z)
+        p.distance_squared(nearest_on_triangle(p, t.map(|v| positions[v as usize])).1)
     };
     let each: Vec<f64> = triangles.iter().map(distance).collect();
     (each.iter().copied().fold(f64::INFINITY, f64::min), each)
@@ -76,16 +74,16 @@ fn check(bvh: &Bvh, positions: &[DVec3], triangles: &[[u32; 3]], offset: DVec3) 
         // Its face's own distance, and the least to rounding at the coordinates' size
         // (faces tie within it where the nearest point is on an edge or a vertex they
         // share; 1e-14 is some 50 ulps of the largest coordinate).
-        assert_eq!(hit.distance_squared, each[hit.face as usize], "query {p}");
+        let found = p.distance_squared(hit.point);
+        assert_eq!(found, each[hit.face as usize], "query {p}");
         let rounding = 1e-14 * (p.abs().max_element() + offset.abs().max_element() + 1.0);
         assert!(
-            hit.distance_squared.sqrt() - best.sqrt() <= rounding,
-            "query {p}: face {} at {} against {best}",
-            hit.face,
-            hit.distance_squared
+            found.sqrt() - best.sqrt() <= rounding,
+            "query {p}: face {} at {found} against {best}",
+            hit.face
         );
-        let [a, b, c] = triangles[hit.face as usize].map(|v| positions[v as usize]);
-        assert_eq!(hit.bary, closest_barycentric(p, a, b, c));
+        let corners = triangles[hit.face as usize].map(|v| positions[v as usize]);
+        assert_eq!((hit.bary, hit.point), nearest_on_triangle(p, corners));
 
         let (o, d) = (offset + rng.vec(3.0), rng.vec(1.0));
         let found = bvh.ray(o, d, f64::INFINITY, positions);

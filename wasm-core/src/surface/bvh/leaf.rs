@@ -29,9 +29,10 @@ pub(crate) struct Leaf {
 const SHRINK: f64 = 1.0 - 1e-5;
 
 impl Leaf {
-    /// The frame of a leaf's faces, whose corners are `faces`, and their axis-aligned box. This runs for every leaf at every load, so it is cheap: the
-    /// normal from three faces (a leaf is a small, nearly flat patch), and each
-    /// corner measured along the three axes and the coordinate axes in one pass.
+    /// The frame of a leaf's faces, whose corners are `faces`, and their axis-aligned
+    /// box. This runs for every leaf at every load, so it is cheap: the normal from
+    /// three faces (a leaf is a small, nearly flat patch), and each corner measured
+    /// along the three axes and the coordinate axes in one pass.
     pub(crate) fn new(faces: &[[DVec3; 3]]) -> (Leaf, (DVec3, DVec3)) {
         let face = |k: usize| faces.get(k).copied().unwrap_or_default();
         let n = faces.len();
@@ -126,7 +127,7 @@ fn frame(normal: DVec3) -> [DVec3; 2] {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::surface::triangle::closest_barycentric;
+    use crate::surface::triangle::nearest_on_triangle;
 
     /// The bound is a lower bound: never above the squared distance to any face
     /// of the leaf, for flat, tilted, far-off and degenerate leaves, and points
@@ -161,9 +162,8 @@ mod tests {
                     _ => centre + DVec3::new(next(), next(), next()) * reach,
                 };
                 let below = leaf.distance_squared_below(p);
-                for &[a, b, c] in &faces {
-                    let w = closest_barycentric(p, a, b, c);
-                    let d = p.distance_squared(a * w.x + b * w.y + c * w.z);
+                for &face in &faces {
+                    let d = p.distance_squared(nearest_on_triangle(p, face).1);
                     assert!(
                         below <= d,
                         "round {round}, point {k}: bound {below} above {d}"
